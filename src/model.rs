@@ -116,6 +116,66 @@ pub struct Gear {
     pub origin: Origin,
 }
 
+/// Spanwise blade properties at one radius, as given (SI), linear to the next station.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BladeSection {
+    /// Radius from the rotor axis, m.
+    pub radius: f64,
+    /// Mass per length, kg/m.
+    pub mass: f64,
+    /// In-plane (lag) bending stiffness, N m^2.
+    pub ei_lag: f64,
+    /// Out-of-plane (flap) bending stiffness, N m^2.
+    pub ei_flap: f64,
+    /// Torsional rigidity GJ, N m^2 (`None`: torsion not modelled).
+    pub gj: Option<f64>,
+    /// Polar mass moment of inertia per length about the elastic axis, kg m.
+    pub polar_inertia: Option<f64>,
+    /// Flapwise minus lagwise section inertia, kg m: the propeller-moment
+    /// coefficient (seed 001 eq. 7); defaults to `polar_inertia` (thin section).
+    pub propeller_inertia: Option<f64>,
+}
+
+/// A hinge of an articulated blade: its radius and restraint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hinge {
+    /// Radius of the hinge from the rotor axis (the hinge offset), m.
+    pub radius: f64,
+    /// Rotational spring across the hinge, N m/rad.
+    pub spring: f64,
+    /// Viscous damper across the hinge, N m s/rad (time domain only).
+    pub damper: f64,
+}
+
+/// A rotor of identical elastic blades on a hub node; it turns at the hub's speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rotor {
+    /// Unique name.
+    pub name: String,
+    /// Hub node (its inertia is the hub without blades).
+    pub hub: NodeId,
+    /// Number of blades.
+    pub blades: usize,
+    /// Radius where the blade leaves the hub, m.
+    pub root: f64,
+    /// Rotor radius, m.
+    pub tip: f64,
+    /// Sections from `root` to `tip` as given (cut and interpolated to that span).
+    pub sections: Vec<BladeSection>,
+    /// Lag hinge (`None`: hingeless in lag, clamped at `root`).
+    pub lag_hinge: Option<Hinge>,
+    /// Flap hinge (`None`: hingeless in flap).
+    pub flap_hinge: Option<Hinge>,
+    /// Torsional spring of the pitch link at the root, N m/rad (`None`: clamped).
+    pub pitch_link_stiffness: Option<f64>,
+    /// Collective pitch angle, rad (propeller moment only).
+    pub pitch: f64,
+    /// Tags such as `main rotor`, `tail rotor`.
+    pub tags: Vec<String>,
+    /// Where the rotor was defined.
+    pub origin: Origin,
+}
+
 /// The node whose speed all reduced quantities refer to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reference {
@@ -138,6 +198,8 @@ pub struct Model {
     pub shafts: Vec<Shaft>,
     /// Gear meshes.
     pub gears: Vec<Gear>,
+    /// Rotors with elastic blades, each on a hub node.
+    pub rotors: Vec<Rotor>,
     /// Speed of each node divided by the reference speed (signed).
     pub speed_ratio: Vec<f64>,
 }

@@ -36,6 +36,12 @@ pub enum Quantity {
     MeshStiffnessPerWidth,
     /// Frequency, Hz.
     Frequency,
+    /// Mass per unit length (blade sections), kg/m.
+    MassPerLength,
+    /// Bending or torsional rigidity EI, GJ, N m^2.
+    Rigidity,
+    /// Mass moment of inertia per unit length (blade sections), kg m^2/m = kg m.
+    InertiaPerLength,
     /// A plain number (ratios, counts).
     Dimensionless,
 }
@@ -56,6 +62,9 @@ impl Quantity {
             Quantity::Angle => "rad",
             Quantity::MeshStiffnessPerWidth => "N/m^2",
             Quantity::Frequency => "Hz",
+            Quantity::MassPerLength => "kg/m",
+            Quantity::Rigidity => "N m^2",
+            Quantity::InertiaPerLength => "kg m",
             Quantity::Dimensionless => "",
         }
     }
@@ -141,6 +150,28 @@ impl Quantity {
                 ("rad/s", 1.0 / (2.0 * PI)),
                 ("rpm", 1.0 / 60.0),
             ],
+            Quantity::MassPerLength => &[
+                ("kg/m", 1.0),
+                ("g/mm", 1.0),
+                ("lb/ft", 0.453_592_37 / 0.3048),
+                ("lb/in", 0.453_592_37 / 0.0254),
+                ("slug/ft", 14.593_902_937 / 0.3048),
+            ],
+            Quantity::Rigidity => &[
+                ("n m^2", 1.0),
+                ("kn m^2", 1.0e3),
+                ("mn m^2", 1.0e6),
+                ("n mm^2", 1.0e-6),
+                ("lbf in^2", 4.448_221_615_260_5 * 0.0254 * 0.0254),
+                ("lb in^2", 4.448_221_615_260_5 * 0.0254 * 0.0254),
+                ("lbf ft^2", 4.448_221_615_260_5 * 0.3048 * 0.3048),
+            ],
+            Quantity::InertiaPerLength => &[
+                ("kg m", 1.0),
+                ("kg m^2/m", 1.0),
+                ("slug ft^2/ft", 14.593_902_937 * 0.3048),
+                ("lb in^2/in", 0.453_592_37 * 0.0254),
+            ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
         }
     }
@@ -193,6 +224,9 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::Angle => "angle",
         Quantity::MeshStiffnessPerWidth => "specific mesh stiffness",
         Quantity::Frequency => "frequency",
+        Quantity::MassPerLength => "mass per length",
+        Quantity::Rigidity => "bending or torsional rigidity",
+        Quantity::InertiaPerLength => "inertia per length",
         Quantity::Dimensionless => "plain number",
     }
 }

@@ -9,6 +9,7 @@ use toml::Spanned;
 
 use super::elements::{read_gear, read_node, read_shaft};
 use super::fields::{number_of, type_name, Fields, ParameterValue, Parameters, Sink};
+use super::rotor::{read_rotor, RawRotor};
 use super::source::{Diagnostic, SourceFile};
 use crate::model::{Origin, ShaftKind};
 use crate::units::Quantity;
@@ -95,6 +96,8 @@ pub struct RawModel {
     pub shafts: Vec<RawShaft>,
     /// Gears.
     pub gears: Vec<RawGear>,
+    /// Rotors.
+    pub rotors: Vec<RawRotor>,
     /// Problems found while reading.
     pub diags: Vec<Diagnostic>,
 }
@@ -136,6 +139,7 @@ const TOP_KEYS: &[&str] = &[
     "node",
     "shaft",
     "gear",
+    "rotor",
 ];
 
 /// What an included file is read with.
@@ -255,6 +259,11 @@ fn read_file_into(
             raw.gears.push(g);
         }
     }
+    for table in array_of_tables(&mut sink, &doc, "rotor") {
+        if let Some(r) = read_rotor(&mut sink, table, file, prefix, read_file) {
+            raw.rotors.push(r);
+        }
+    }
     let includes: Vec<(String, String, Range<usize>)> = array_of_tables(&mut sink, &doc, "include")
         .into_iter()
         .filter_map(|t| read_include(&mut sink, t))
@@ -266,6 +275,7 @@ fn read_file_into(
         "node",
         "shaft",
         "gear",
+        "rotor",
     ] {
         top_fields.raw(key);
     }

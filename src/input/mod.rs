@@ -9,6 +9,8 @@ mod document;
 mod elements;
 pub mod fields;
 mod resolve;
+mod rotor;
+mod rotor_table;
 pub mod source;
 
 use std::path::Path;

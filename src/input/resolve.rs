@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use super::document::{RawModel, RawName};
 use super::fields::closest;
-use crate::model::{Gear, Model, Node, NodeId, Reference, Shaft};
+use crate::model::{Gear, Model, Node, NodeId, Reference, Rotor, Shaft};
 
 /// One connection of the graph, for the topology checks.
 struct Edge {
@@ -80,6 +80,8 @@ pub fn resolve(raw: &mut RawModel) -> Option<Model> {
         });
     }
 
+    let rotors = resolve_rotors(raw, &index, &names);
+
     let reference = raw
         .reference
         .clone()
@@ -136,8 +138,73 @@ pub fn resolve(raw: &mut RawModel) -> Option<Model> {
         nodes,
         shafts,
         gears,
+        rotors,
         speed_ratio: speed_ratio?,
     })
+}
+
+/// Hub names resolved, rotor names unique, at most one rotor per hub.
+fn resolve_rotors(
+    raw: &mut RawModel,
+    index: &HashMap<String, NodeId>,
+    names: &[String],
+) -> Vec<Rotor> {
+    let mut rotors: Vec<Rotor> = Vec::new();
+    let raw_rotors = raw.rotors.clone();
+    for r in &raw_rotors {
+        let element = format!("rotor `{}`", r.name.text);
+        if let Some(prev) = rotors.iter().find(|p| p.name == r.name.text) {
+            let msg = format!(
+                "rotor name `{}` is used twice (first at {})",
+                r.name.text, prev.origin
+            );
+            raw.error(
+                &r.name,
+                Some(element),
+                msg,
+                "give every rotor a unique name",
+            );
+            continue;
+        }
+        let Some(&hub) = index.get(&r.hub.text) else {
+            let hint = suggest(&r.hub.text, names);
+            raw.error(
+                &r.hub,
+                Some(element),
+                format!("hub `{}` is not a node of the model", r.hub.text),
+                format!("{hint}name the [[node]] the blades are attached to"),
+            );
+            continue;
+        };
+        if let Some(prev) = rotors.iter().find(|p| p.hub == hub) {
+            let msg = format!(
+                "node `{}` already carries rotor `{}`",
+                r.hub.text, prev.name
+            );
+            raw.error(
+                &r.hub,
+                Some(element),
+                msg,
+                "attach each rotor to its own hub node",
+            );
+            continue;
+        }
+        rotors.push(Rotor {
+            name: r.name.text.clone(),
+            hub,
+            blades: r.blades,
+            root: r.root,
+            tip: r.tip,
+            sections: r.sections.clone(),
+            lag_hinge: r.lag_hinge,
+            flap_hinge: r.flap_hinge,
+            pitch_link_stiffness: r.pitch_link_stiffness,
+            pitch: r.pitch,
+            tags: r.tags.clone(),
+            origin: raw.origin(&r.at),
+        });
+    }
+    rotors
 }
 
 fn suggest(word: &str, names: &[String]) -> String {

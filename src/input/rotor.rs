@@ -1,0 +1,599 @@
+//! Reading `[[rotor]]` blocks: blade count, span, hinges, and the spanwise
+//! sections, inline or from a CSV table.
+
+use std::ops::Range;
+use std::path::Path;
+
+use toml::de::{DeTable, DeValue};
+
+use super::document::RawName;
+use super::fields::{read_quantity, type_name, Fields, Sink};
+use super::rotor_table::read_section_table;
+use super::source::SourceFile;
+use crate::model::{BladeSection, Hinge};
+use crate::units::Quantity;
+
+const ROTOR_KEYS: &[&str] = &[
+    "name",
+    "hub",
+    "blades",
+    "root",
+    "tip",
+    "sections",
+    "lag_hinge",
+    "flap_hinge",
+    "pitch_link_stiffness",
+    "pitch",
+    "tags",
+    "aero",
+    "source",
+    "note",
+];
+const HINGE_KEYS: &[&str] = &["offset", "spring", "damper", "source", "note"];
+/// Keys of one section, with their quantity; `r`, `mass`, `ei_lag`, `ei_flap` are required.
+pub(super) const SECTION_KEYS: &[(&str, Quantity)] = &[
+    ("r", Quantity::Length),
+    ("mass", Quantity::MassPerLength),
+    ("ei_lag", Quantity::Rigidity),
+    ("ei_flap", Quantity::Rigidity),
+    ("gj", Quantity::Rigidity),
+    ("polar_inertia", Quantity::InertiaPerLength),
+    ("propeller_inertia", Quantity::InertiaPerLength),
+];
+/// Couplings real blades have that this model does not represent (yet):
+/// refused with a clear message rather than silently ignored.
+const UNMODELLED: &[(&str, &str)] = &[
+    ("precone", "precone (torsion-lag coupling)"),
+    ("twist", "built-in twist (flap-lag elastic coupling)"),
+    ("mass_offset", "mass-axis offset (flap-torsion coupling)"),
+];
+
+/// A `[[rotor]]` as read.
+#[derive(Clone, Debug)]
+pub struct RawRotor {
+    /// Its name.
+    pub name: RawName,
+    /// Span of the block.
+    pub at: RawName,
+    /// Hub node.
+    pub hub: RawName,
+    /// Blade count.
+    pub blades: usize,
+    /// Root radius, m.
+    pub root: f64,
+    /// Tip radius, m.
+    pub tip: f64,
+    /// Sections cut to [root, tip].
+    pub sections: Vec<BladeSection>,
+    /// Lag hinge.
+    pub lag_hinge: Option<Hinge>,
+    /// Flap hinge.
+    pub flap_hinge: Option<Hinge>,
+    /// Pitch-link torsional spring, N m/rad.
+    pub pitch_link_stiffness: Option<f64>,
+    /// Collective pitch, rad.
+    pub pitch: f64,
+    /// Tags.
+    pub tags: Vec<String>,
+}
+
+/// One station as read, with the span to blame.
+struct SpannedSection {
+    section: BladeSection,
+    span: Range<usize>,
+}
+
+/// Read a `[[rotor]]`; `read_file` loads a CSV section table relative to the model file.
+pub fn read_rotor(
+    sink: &mut Sink<'_>,
+    (t, span): (&DeTable<'_>, Range<usize>),
+    file: usize,
+    prefix: &str,
+    read_file: &mut dyn FnMut(&Path) -> std::io::Result<String>,
+) -> Option<RawRotor> {
+    let mut f = Fields::new(t, span.clone(), "[[rotor]]");
+    let name = f.string(sink, "name");
+    if let Some((n, _)) = &name {
+        f.set_element(format!("rotor `{prefix}{n}`"));
+    } else if !f.has("name") {
+        f.missing(sink, "name", "add name = \"main rotor\"");
+    }
+    let hub = f.string(sink, "hub");
+    if hub.is_none() && !f.has("hub") {
+        f.missing(
+            sink,
+            "hub",
+            "add hub = \"<node the blades are attached to>\"",
+        );
+    }
+    let blades = read_blade_count(sink, &mut f);
+    let root = f.non_negative(sink, "root", Quantity::Length);
+    if root.is_none() && !f.has("root") {
+        f.missing(
+            sink,
+            "root",
+            "add root = <m from the rotor axis where the elastic blade begins>",
+        );
+    }
+    let tip = f.positive(sink, "tip", Quantity::Length);
+    if tip.is_none() && !f.has("tip") {
+        f.missing(sink, "tip", "add tip = <rotor radius, m>");
+    }
+    let span_ok = match (&root, &tip) {
+        (Some((r, rs)), Some((t, _))) if r >= t => {
+            sink.error(
+                rs.clone(),
+                Some(f.element()),
+                format!("root {r} m is not inside the tip radius {t} m"),
+                "the blade runs from root to tip: give root < tip",
+            );
+            false
+        }
+        _ => true,
+    };
+    let lag_hinge = read_hinge(sink, &mut f, "lag_hinge");
+    let flap_hinge = read_hinge(sink, &mut f, "flap_hinge");
+    let pitch_link_stiffness = f
+        .positive(sink, "pitch_link_stiffness", Quantity::TorsionalStiffness)
+        .map(|x| x.0);
+    let pitch = f
+        .quantity(sink, "pitch", Quantity::Angle)
+        .map_or(0.0, |x| x.0);
+    let tags = f
+        .strings(sink, "tags")
+        .map(|v| v.into_iter().map(|(s, _)| s).collect())
+        .unwrap_or_default();
+    for key in ["source", "note"] {
+        f.string(sink, key);
+    }
+    // The aerodynamic description belongs to the performance model; the
+    // structural reader leaves it to that reader.
+    f.raw("aero");
+    for (key, what) in UNMODELLED {
+        if f.has(key) {
+            sink.error(
+                f.span_of(key),
+                Some(f.element()),
+                format!("`{key}`: {what} is not modelled by rotordrive's blade model"),
+                "remove the key; blades are straight Euler-Bernoulli beams with uncoupled flap, lag and torsion (see docs/rotor.md)",
+            );
+            f.raw(key);
+        }
+    }
+    let sections = match f.raw("sections") {
+        None => {
+            f.missing(
+                sink,
+                "sections",
+                "add sections = [{ r = ..., mass = ..., ei_lag = ..., ei_flap = ... }, ...] or sections = \"blade.csv\"",
+            );
+            None
+        }
+        Some(v) => match v.get_ref() {
+            DeValue::Array(items) => read_inline_sections(sink, f.element(), items),
+            DeValue::String(rel) => {
+                let base = Path::new(&sink.src.path).parent().unwrap_or(Path::new(""));
+                let target = base.join(rel.as_ref());
+                match read_file(&target) {
+                    Ok(text) => {
+                        let csv = SourceFile::new(target.to_string_lossy().into_owned(), text);
+                        read_section_table(sink, &csv, f.element())
+                    }
+                    Err(e) => {
+                        sink.error(
+                            v.span(),
+                            Some(f.element()),
+                            format!("cannot read section table `{}`: {e}", target.display()),
+                            "give a CSV path relative to the model file",
+                        );
+                        None
+                    }
+                }
+            }
+            other => {
+                sink.error(
+                    v.span(),
+                    Some(f.element()),
+                    format!(
+                        "`sections` must be a list of tables or a CSV file name, found {}",
+                        type_name(other)
+                    ),
+                    "write sections = [{ r = 0.5, mass = 12.0, ei_lag = 6.0e5, ei_flap = 2.0e5 }, ...]",
+                );
+                None
+            }
+        },
+    };
+    let element = f.element().to_string();
+    f.finish(sink, ROTOR_KEYS);
+    let sections = sections?;
+    let stations = check_stations(sink, &element, sections)?;
+    let (root, root_span) = root?;
+    let (tip, _) = tip?;
+    if !span_ok {
+        return None;
+    }
+    let cut = cut_to_span(sink, &element, &stations, root, tip, &span)?;
+    let hinges_ok = [("lag_hinge", &lag_hinge), ("flap_hinge", &flap_hinge)]
+        .into_iter()
+        .all(|(key, h)| match h {
+            Some((h, hs)) if h.radius < root || h.radius >= tip => {
+                sink.error(
+                    hs.clone(),
+                    Some(&element),
+                    format!(
+                        "{key} offset {} m is outside the blade (root {root} m, tip {tip} m)",
+                        h.radius
+                    ),
+                    "put the hinge between root and tip (root <= offset < tip)",
+                );
+                false
+            }
+            _ => true,
+        });
+    let _ = root_span;
+    let (name, name_span) = name?;
+    let (hub, hub_span) = hub?;
+    if !hinges_ok {
+        return None;
+    }
+    Some(RawRotor {
+        name: RawName {
+            text: format!("{prefix}{name}"),
+            file,
+            span: name_span,
+        },
+        at: RawName {
+            text: String::new(),
+            file,
+            span,
+        },
+        hub: RawName {
+            text: format!("{prefix}{hub}"),
+            file,
+            span: hub_span,
+        },
+        blades: blades?,
+        root,
+        tip,
+        sections: cut,
+        lag_hinge: lag_hinge.map(|h| h.0),
+        flap_hinge: flap_hinge.map(|h| h.0),
+        pitch_link_stiffness,
+        pitch,
+        tags,
+    })
+}
+
+fn read_blade_count(sink: &mut Sink<'_>, f: &mut Fields<'_, '_>) -> Option<usize> {
+    let Some(v) = f.raw("blades") else {
+        f.missing(sink, "blades", "add blades = <number of blades, e.g. 4>");
+        return None;
+    };
+    match v.get_ref() {
+        DeValue::Integer(i) => match i.as_str().replace('_', "").parse::<i64>() {
+            Ok(n) if (1..=64).contains(&n) => Some(n as usize),
+            _ => {
+                sink.error(
+                    v.span(),
+                    Some(f.element()),
+                    format!("blades = {} is not a blade count", i.as_str()),
+                    "give a whole number of blades between 1 and 64",
+                );
+                None
+            }
+        },
+        other => {
+            sink.error(
+                v.span(),
+                Some(f.element()),
+                format!("`blades` must be an integer, found {}", type_name(other)),
+                "write blades = 4",
+            );
+            None
+        }
+    }
+}
+
+fn read_hinge(
+    sink: &mut Sink<'_>,
+    f: &mut Fields<'_, '_>,
+    key: &str,
+) -> Option<(Hinge, Range<usize>)> {
+    let v = f.raw(key)?;
+    let element = format!("{} {key}", f.element());
+    match v.get_ref() {
+        DeValue::Table(t) => {
+            let mut h = Fields::new(t, v.span(), element);
+            let offset = h.non_negative(sink, "offset", Quantity::Length);
+            if offset.is_none() && !h.has("offset") {
+                h.missing(
+                    sink,
+                    "offset",
+                    "add offset = <hinge radius from the rotor axis, m>",
+                );
+            }
+            let spring = h
+                .non_negative(sink, "spring", Quantity::TorsionalStiffness)
+                .map_or(0.0, |x| x.0);
+            let damper = h
+                .non_negative(sink, "damper", Quantity::TorsionalDamping)
+                .map_or(0.0, |x| x.0);
+            for k in ["source", "note"] {
+                h.string(sink, k);
+            }
+            h.finish(sink, HINGE_KEYS);
+            offset.map(|(radius, span)| {
+                (
+                    Hinge {
+                        radius,
+                        spring,
+                        damper,
+                    },
+                    span,
+                )
+            })
+        }
+        _ => {
+            // A bare number is the offset of a free hinge.
+            read_quantity(sink, v, &element, key, Quantity::Length).map(|radius| {
+                (
+                    Hinge {
+                        radius,
+                        spring: 0.0,
+                        damper: 0.0,
+                    },
+                    v.span(),
+                )
+            })
+        }
+    }
+}
+
+fn read_inline_sections(
+    sink: &mut Sink<'_>,
+    element: &str,
+    items: &[toml::Spanned<DeValue<'_>>],
+) -> Option<Vec<(BladeSection, Range<usize>)>> {
+    let mut out = Vec::new();
+    let mut ok = true;
+    for (i, item) in items.iter().enumerate() {
+        let DeValue::Table(t) = item.get_ref() else {
+            sink.error(
+                item.span(),
+                Some(element),
+                format!(
+                    "section {} must be a table, found {}",
+                    i + 1,
+                    type_name(item.get_ref())
+                ),
+                "write { r = 0.5, mass = 12.0, ei_lag = 6.0e5, ei_flap = 2.0e5 }",
+            );
+            ok = false;
+            continue;
+        };
+        let label = format!("{element} section {}", i + 1);
+        let mut f = Fields::new(t, item.span(), label.clone());
+        let mut values = [None; 7];
+        for (slot, (key, q)) in values.iter_mut().zip(SECTION_KEYS) {
+            *slot = f.quantity(sink, key, *q).map(|x| x.0);
+        }
+        let known: Vec<&str> = SECTION_KEYS.iter().map(|(k, _)| *k).collect();
+        for (key, _) in &SECTION_KEYS[..4] {
+            if !f.has(key) {
+                f.missing(
+                    sink,
+                    key,
+                    format!("each section needs {}", known[..4].join(", ")),
+                );
+            }
+        }
+        f.finish(sink, &known);
+        match section_from(&values) {
+            Some(s) => out.push((s, item.span())),
+            None => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
+
+/// A section from values in [`SECTION_KEYS`] order (the four required ones present).
+pub(super) fn section_from(v: &[Option<f64>; 7]) -> Option<BladeSection> {
+    Some(BladeSection {
+        radius: v[0]?,
+        mass: v[1]?,
+        ei_lag: v[2]?,
+        ei_flap: v[3]?,
+        gj: v[4],
+        polar_inertia: v[5],
+        propeller_inertia: v[6],
+    })
+}
+
+/// Increasing radii, positive stiffness, non-negative mass; torsion all or nothing.
+fn check_stations(
+    sink: &mut Sink<'_>,
+    element: &str,
+    sections: Vec<(BladeSection, Range<usize>)>,
+) -> Option<Vec<SpannedSection>> {
+    let mut ok = true;
+    if sections.len() < 2 {
+        let span = sections.first().map_or(0..1, |s| s.1.clone());
+        sink.error(
+            span,
+            Some(element),
+            format!(
+                "a blade needs at least two sections, found {}",
+                sections.len()
+            ),
+            "give the properties at the root and at the tip at least (linear in between)",
+        );
+        return None;
+    }
+    for (i, (s, span)) in sections.iter().enumerate() {
+        let bad = |sink: &mut Sink<'_>, what: String, help: &str| {
+            sink.error(span.clone(), Some(element), what, help.to_string());
+        };
+        if i > 0 && !(s.radius > sections[i - 1].0.radius) {
+            bad(
+                sink,
+                format!(
+                    "section {}: r = {} m does not increase (previous section at r = {} m)",
+                    i + 1,
+                    s.radius,
+                    sections[i - 1].0.radius
+                ),
+                "list the sections by increasing radius; for a step in properties use two sections a short distance apart",
+            );
+            ok = false;
+        }
+        if !(s.mass >= 0.0 && s.mass.is_finite()) {
+            bad(
+                sink,
+                format!(
+                    "section {}: mass {} kg/m must be finite and >= 0",
+                    i + 1,
+                    s.mass
+                ),
+                "give the mass per length in kg/m",
+            );
+            ok = false;
+        }
+        for (key, v) in [("ei_lag", s.ei_lag), ("ei_flap", s.ei_flap)] {
+            if !(v > 0.0 && v.is_finite()) {
+                bad(
+                    sink,
+                    format!(
+                        "section {}: {key} = {v} N m^2 must be finite and positive",
+                        i + 1
+                    ),
+                    "bending stiffness EI is positive; use a large value for a rigid direction",
+                );
+                ok = false;
+            }
+        }
+        for (key, v) in [
+            ("gj", s.gj),
+            ("polar_inertia", s.polar_inertia),
+            ("propeller_inertia", s.propeller_inertia),
+        ] {
+            if let Some(v) = v {
+                let positive_required = key != "propeller_inertia";
+                if !v.is_finite() || (positive_required && v <= 0.0) {
+                    bad(
+                        sink,
+                        format!(
+                            "section {}: {key} = {v} must be finite{}",
+                            i + 1,
+                            if positive_required {
+                                " and positive"
+                            } else {
+                                ""
+                            }
+                        ),
+                        "torsion needs gj > 0 (N m^2) and polar_inertia > 0 (kg m)",
+                    );
+                    ok = false;
+                }
+            }
+        }
+        let torsion = [s.gj.is_some(), s.polar_inertia.is_some()];
+        let first = [
+            sections[0].0.gj.is_some(),
+            sections[0].0.polar_inertia.is_some(),
+        ];
+        if torsion[0] != torsion[1] || torsion != first {
+            bad(
+                sink,
+                format!("section {}: torsion data is incomplete", i + 1),
+                "give gj and polar_inertia on every section, or on none (no torsion modes)",
+            );
+            ok = false;
+        }
+    }
+    if ok && sections.iter().all(|s| s.0.mass == 0.0) {
+        sink.error(
+            sections[0].1.clone(),
+            Some(element),
+            "the blade has no mass",
+            "give the mass per length of the sections in kg/m",
+        );
+        ok = false;
+    }
+    ok.then(|| {
+        sections
+            .into_iter()
+            .map(|(section, span)| SpannedSection { section, span })
+            .collect()
+    })
+}
+
+/// Sections restricted to [root, tip], interpolated at both ends.
+fn cut_to_span(
+    sink: &mut Sink<'_>,
+    element: &str,
+    stations: &[SpannedSection],
+    root: f64,
+    tip: f64,
+    at: &Range<usize>,
+) -> Option<Vec<BladeSection>> {
+    let (first, last) = (&stations[0], &stations[stations.len() - 1]);
+    // Allow rounding of printed radii (1 um).
+    let slack = 1e-6 * tip.max(1.0);
+    if first.section.radius > root + slack || last.section.radius < tip - slack {
+        let span = if first.section.radius > root + slack {
+            first.span.clone()
+        } else if last.section.radius < tip - slack {
+            last.span.clone()
+        } else {
+            at.clone()
+        };
+        sink.error(
+            span,
+            Some(element),
+            format!(
+                "the sections cover r = {} to {} m but the blade runs from root = {root} m to tip = {tip} m",
+                first.section.radius, last.section.radius
+            ),
+            "give sections from the root to the tip (the first at r <= root, the last at r >= tip)",
+        );
+        return None;
+    }
+    let list: Vec<BladeSection> = stations.iter().map(|s| s.section).collect();
+    let mut out = vec![interpolate(&list, root)];
+    out.extend(
+        list.iter()
+            .filter(|s| s.radius > root + slack && s.radius < tip - slack)
+            .copied(),
+    );
+    out.push(interpolate(&list, tip));
+    out[0].radius = root;
+    let n = out.len();
+    out[n - 1].radius = tip;
+    Some(out)
+}
+
+/// Linear interpolation of every property at radius `r` (clamped to the table).
+pub fn interpolate(list: &[BladeSection], r: f64) -> BladeSection {
+    let k = list
+        .windows(2)
+        .position(|w| r <= w[1].radius)
+        .unwrap_or(list.len().saturating_sub(2));
+    let (a, b) = (list[k], list[(k + 1).min(list.len() - 1)]);
+    let t = if b.radius > a.radius {
+        ((r - a.radius) / (b.radius - a.radius)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let mix = |x: f64, y: f64| x + t * (y - x);
+    let opt = |x: Option<f64>, y: Option<f64>| Some(mix(x?, y?));
+    BladeSection {
+        radius: r,
+        mass: mix(a.mass, b.mass),
+        ei_lag: mix(a.ei_lag, b.ei_lag),
+        ei_flap: mix(a.ei_flap, b.ei_flap),
+        gj: opt(a.gj, b.gj),
+        polar_inertia: opt(a.polar_inertia, b.polar_inertia),
+        propeller_inertia: opt(a.propeller_inertia, b.propeller_inertia),
+    }
+}
