@@ -4,6 +4,8 @@
 //! Nothing here refers to the file any more except through [`Origin`],
 //! which analyses use only to name an element in a message.
 
+use crate::elements::rotor::RotorBeams;
+
 /// Index of a node in [`Model::nodes`].
 pub type NodeId = usize;
 
@@ -170,6 +172,8 @@ pub struct Rotor {
     pub pitch_link_stiffness: Option<f64>,
     /// Collective pitch angle, rad (propeller moment only).
     pub pitch: f64,
+    /// The blade's lag, flap and torsion beams, built from the above.
+    pub beams: RotorBeams,
     /// Tags such as `main rotor`, `tail rotor`.
     pub tags: Vec<String>,
     /// Where the rotor was defined.

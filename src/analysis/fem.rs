@@ -395,25 +395,8 @@ fn condensed_eigenvalues(
 /// recovers low eigenvalues to high relative accuracy from the dense
 /// solver's eigenvector: the error is quadratic in the vector's error.
 fn rayleigh_quotient(system: &ConstrainedSystem, theta: &[f64]) -> Option<f64> {
-    let strain: f64 = system
-        .springs
-        .iter()
-        .map(|r| {
-            let e: f64 = r.terms.iter().map(|&(d, c)| c * theta[d]).sum();
-            r.stiffness * e * e
-        })
-        .sum();
-    let mut kinetic: f64 = system
-        .lumped
-        .iter()
-        .zip(theta)
-        .map(|(j, t)| j * t * t)
-        .sum();
-    for b in &system.mass_blocks {
-        let (a, c) = (theta[b.dofs[0]], theta[b.dofs[1]]);
-        kinetic += b.diagonal * (a * a + c * c) + 2.0 * b.coupling * a * c;
-    }
-    let lambda = strain / kinetic;
+    let kinetic = system.kinetic_energy2(theta);
+    let lambda = system.strain_energy2(theta) / kinetic;
     (lambda.is_finite() && kinetic > 0.0).then_some(lambda)
 }
 
@@ -466,16 +449,7 @@ fn make_mode(model: &Model, system: &ConstrainedSystem, q: &[f64], rigid: bool) 
         }
     }
     // Kinetic-energy inertia theta^T M theta (coordinate independent).
-    let mut modal_inertia: f64 = system
-        .lumped
-        .iter()
-        .zip(&theta)
-        .map(|(j, t)| j * t * t)
-        .sum();
-    for b in &system.mass_blocks {
-        let (a, c) = (theta[b.dofs[0]], theta[b.dofs[1]]);
-        modal_inertia += b.diagonal * (a * a + c * c) + 2.0 * b.coupling * a * c;
-    }
+    let modal_inertia = system.kinetic_energy2(&theta);
     Mode {
         frequency_hz: omega / (2.0 * std::f64::consts::PI),
         rigid,

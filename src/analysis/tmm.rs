@@ -39,6 +39,7 @@ use super::modes::{
     SolverInfo,
 };
 use crate::assembly::reduced::{ReducedTree, NO_PARENT};
+use crate::elements::rotating_beam::{Bending, BladeBranch};
 use crate::elements::shaft::{clamped_modes_below, dynamic_mass, dynamic_stiffness};
 use crate::model::{Model, ShaftKind};
 
@@ -65,6 +66,8 @@ struct Sweep {
 /// The TMM solver over a reduced tree.
 pub struct Tmm<'a> {
     tree: &'a ReducedTree,
+    /// One lag-blade branch per rotor hub (`tree.hubs`), in the same order.
+    branches: Vec<BladeBranch<'a>>,
     evaluations: usize,
     /// Accumulate ln|det D| in sweeps (only the refinement needs it).
     with_determinant: bool,
@@ -73,8 +76,14 @@ pub struct Tmm<'a> {
 impl<'a> Tmm<'a> {
     /// Solver over `tree`.
     pub fn new(tree: &'a ReducedTree) -> Self {
+        let branches = tree
+            .hubs
+            .iter()
+            .map(|h| BladeBranch::new(&h.blade, Bending::Lag, h.speed, h.blade.frequency_scale()))
+            .collect();
         Tmm {
             tree,
+            branches,
             evaluations: 0,
             with_determinant: false,
         }
@@ -107,6 +116,14 @@ impl<'a> Tmm<'a> {
         let mut poles = 0;
         let mut negative = 0;
         let mut log_det = 0.0;
+        // Collective lag of each rotor: N s^2 D(w) on the hub's own pivot
+        // (D is O(w^2) at low frequency, so the Holzer form is kept), and one
+        // copy of the blade's held-hub frequencies in J0.
+        for (hub, branch) in t.hubs.iter().zip(self.branches.iter_mut()) {
+            let c = branch.hub_contribution(omega);
+            ws.pivot[hub.dof] += hub.factor * c.stiffness;
+            poles += c.poles;
+        }
         for i in 0..n {
             let p = t.parent[i];
             let own = ws.pivot[i];
@@ -211,7 +228,8 @@ impl<'a> Tmm<'a> {
             }
             Selection::Count(n) => {
                 let mut target = rigid + n;
-                if !self.tree.has_continuous() && target > self.free_dofs() {
+                let finite = !self.tree.has_continuous() && self.tree.hubs.is_empty();
+                if finite && target > self.free_dofs() {
                     warnings.push(format!(
                         "{n} elastic modes were requested but the lumped model has only {}",
                         self.free_dofs() - rigid
@@ -258,6 +276,9 @@ impl<'a> Tmm<'a> {
             }
             let j = t.inertia[i].max(f64::MIN_POSITIVE) + t.link[i].inertia;
             best = best.max((t.link[i].stiffness / j).sqrt());
+        }
+        for h in &t.hubs {
+            best = best.max(h.blade.frequency_scale());
         }
         if best.is_finite() && best > 0.0 {
             best
@@ -369,19 +390,36 @@ impl<'a> Tmm<'a> {
         self.sweep(omega, ws);
         let n = self.tree.len();
         let mut vectors = start_vectors(0x9e37_79b9_7f4a_7c15_u64 ^ omega.to_bits(), m, n);
+        let hub_mass = self.hub_masses(omega);
         for _ in 0..3 {
             for v in vectors.iter_mut() {
                 self.solve(ws, v);
             }
-            self.orthonormalise(omega, &mut vectors);
+            self.orthonormalise(omega, &hub_mass, &mut vectors);
         }
         vectors
     }
 
-    /// x^T M(omega) y with the exact dynamic mass of continuous links.
-    fn mass_product(&self, omega: f64, x: &[f64], y: &[f64]) -> f64 {
+    /// Reduced dynamic mass -d(N s^2 D)/dw^2 of each rotor's blades at `omega`, kg m^2.
+    fn hub_masses(&mut self, omega: f64) -> Vec<f64> {
+        self.tree
+            .hubs
+            .iter()
+            .zip(self.branches.iter_mut())
+            .map(|(h, b)| h.factor * b.hub_dynamic_mass(omega))
+            .collect()
+    }
+
+    /// x^T M(omega) y with the exact dynamic mass of continuous links and
+    /// of the blades (`hub_mass` from [`Self::hub_masses`]).
+    fn mass_product(&self, omega: f64, hub_mass: &[f64], x: &[f64], y: &[f64]) -> f64 {
         let t = self.tree;
-        let mut s = 0.0;
+        let mut s: f64 = t
+            .hubs
+            .iter()
+            .zip(hub_mass)
+            .map(|(h, m)| m * x[h.dof] * y[h.dof])
+            .sum();
         for i in 0..t.len() {
             s += t.inertia[i] * x[i] * y[i];
             let p = t.parent[i];
@@ -394,18 +432,18 @@ impl<'a> Tmm<'a> {
     }
 
     /// Modified Gram-Schmidt in the M(omega) inner product (twice, for stability).
-    fn orthonormalise(&self, omega: f64, vectors: &mut [Vec<f64>]) {
+    fn orthonormalise(&self, omega: f64, hub_mass: &[f64], vectors: &mut [Vec<f64>]) {
         for _ in 0..2 {
             for k in 0..vectors.len() {
                 let (done, rest) = vectors.split_at_mut(k);
                 let v = &mut rest[0];
                 for u in done.iter() {
-                    let c = self.mass_product(omega, u, v);
+                    let c = self.mass_product(omega, hub_mass, u, v);
                     for (vi, ui) in v.iter_mut().zip(u) {
                         *vi -= c * ui;
                     }
                 }
-                let norm = self.mass_product(omega, v, v).abs().sqrt();
+                let norm = self.mass_product(omega, hub_mass, v, v).abs().sqrt();
                 let norm = if norm > 0.0 && norm.is_finite() {
                     norm
                 } else {
@@ -438,7 +476,8 @@ pub fn modes(model: &Model, selection: Selection) -> Result<ModalResult, Analysi
     let mut modes = Vec::new();
     if tmm.rigid_modes() == 1 {
         let dofs = vec![1.0; tree.len()];
-        modes.push(make_mode(model, &tree, &tmm, 0.0, &dofs, true));
+        let hub_mass = tmm.hub_masses(0.0);
+        modes.push(make_mode(model, &tree, &tmm, &hub_mass, 0.0, &dofs, true));
     }
     for (omega, multiplicity) in roots {
         if !omega.is_finite() {
@@ -446,8 +485,9 @@ pub fn modes(model: &Model, selection: Selection) -> Result<ModalResult, Analysi
                 what: "a TMM natural frequency",
             });
         }
+        let hub_mass = tmm.hub_masses(omega);
         for v in tmm.shapes(omega, multiplicity, &mut ws) {
-            modes.push(make_mode(model, &tree, &tmm, omega, &v, false));
+            modes.push(make_mode(model, &tree, &tmm, &hub_mass, omega, &v, false));
         }
     }
     if modes.iter().any(|m| m.shape.iter().any(|x| !x.is_finite())) {
@@ -472,6 +512,7 @@ fn make_mode(
     model: &Model,
     tree: &ReducedTree,
     tmm: &Tmm<'_>,
+    hub_mass: &[f64],
     omega: f64,
     dofs: &[f64],
     rigid: bool,
@@ -483,7 +524,7 @@ fn make_mode(
         .collect();
     let scale = normalise(&mut shape);
     let scaled: Vec<f64> = dofs.iter().map(|x| x * scale).collect();
-    let modal_inertia = tmm.mass_product(omega, &scaled, &scaled);
+    let modal_inertia = tmm.mass_product(omega, hub_mass, &scaled, &scaled);
     let own: Vec<f64> = shape
         .iter()
         .zip(&model.speed_ratio)

@@ -11,8 +11,34 @@
 //! speed-ratio reduction of [`super::reduced`]: the two solvers meet only
 //! in the answers.
 
+use crate::elements::rotating_beam::assemble_collective;
 use crate::elements::shaft::linear_element;
 use crate::model::{Model, ShaftKind};
+
+/// Default number of cubic beam elements per blade: with h^4 convergence,
+/// 80 elements put the first lag modes of the benchmark blades within
+/// 1e-8 of the exact transfer-matrix values.
+pub const BLADE_ELEMENTS: usize = 80;
+
+/// The collective lag of one rotor in physical coordinates: N blades
+/// standing in for each other, coupled to the hub angle through the mass.
+#[derive(Clone, Debug)]
+pub struct BladeBlock {
+    /// Index into `model.rotors`.
+    pub rotor: usize,
+    /// Physical DOF of the hub node.
+    pub hub: usize,
+    /// Physical DOFs of the blade (deflections and slopes, hub excluded).
+    pub dofs: Vec<usize>,
+    /// N K_blade (bending, centrifugal, -Omega^2 M for lag).
+    pub stiffness: Vec<Vec<f64>>,
+    /// N M_blade.
+    pub mass: Vec<Vec<f64>>,
+    /// N int m (r0 + x) N_i: mass coupling of each blade DOF with the hub angle.
+    pub coupling: Vec<f64>,
+    /// Blade stations of the element mesh, m from the blade root.
+    pub stations: Vec<f64>,
+}
 
 /// One row of the incidence matrix: strain = sum coeff * theta[dof], stiffness k.
 #[derive(Clone, Copy, Debug)]
@@ -49,11 +75,19 @@ pub struct ConstrainedSystem {
     pub mass_blocks: Vec<MassBlock>,
     /// For each continuous shaft (by shaft index): its interior physical DOFs in order.
     pub interior: Vec<Vec<usize>>,
+    /// Rotors' blades (collective lag).
+    pub blades: Vec<BladeBlock>,
 }
 
 impl ConstrainedSystem {
-    /// Assemble with `elements[i]` linear elements for shaft i (ignored for lumped shafts).
+    /// Assemble with `elements[i]` linear elements for shaft i (ignored for
+    /// lumped shafts) and [`BLADE_ELEMENTS`] beam elements per blade.
     pub fn new(model: &Model, elements: &[usize]) -> Self {
+        Self::with_blade_elements(model, elements, BLADE_ELEMENTS)
+    }
+
+    /// [`Self::new`] with `blade_elements` beam elements per blade.
+    pub fn with_blade_elements(model: &Model, elements: &[usize], blade_elements: usize) -> Self {
         let n_nodes = model.nodes.len();
         let mut lumped: Vec<f64> = model.nodes.iter().map(|n| n.inertia).collect();
         let mut springs = Vec::new();
@@ -93,6 +127,29 @@ impl ConstrainedSystem {
                 }
             }
         }
+        let mut blades = Vec::new();
+        for (index, rotor) in model.rotors.iter().enumerate() {
+            let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
+            let nb = rotor.blades as f64;
+            let c = assemble_collective(&rotor.beams.lag, rotor.blades, 0.0, speed, blade_elements);
+            let hub_q = c.hub.unwrap_or(c.mass.len() - 1);
+            let dofs: Vec<usize> = (0..hub_q).map(|k| next + k).collect();
+            next += hub_q;
+            lumped.extend(std::iter::repeat_n(0.0, hub_q));
+            // Blade inertia about the axis (N I0) and the rigid inboard part.
+            lumped[rotor.hub] += c.mass[hub_q][hub_q] + nb * rotor.beams.inboard_inertia;
+            blades.push(BladeBlock {
+                rotor: index,
+                hub: rotor.hub,
+                dofs,
+                stiffness: (0..hub_q)
+                    .map(|i| c.stiffness[i][..hub_q].to_vec())
+                    .collect(),
+                mass: (0..hub_q).map(|i| c.mass[i][..hub_q].to_vec()).collect(),
+                coupling: (0..hub_q).map(|i| c.mass[i][hub_q]).collect(),
+                stations: c.nodes.clone(),
+            });
+        }
         for gear in &model.gears {
             if let Some(k) = gear.mesh_stiffness {
                 // Mesh deflection referred to the first wheel: theta_first - ratio theta_second.
@@ -116,6 +173,7 @@ impl ConstrainedSystem {
             lumped,
             mass_blocks,
             interior,
+            blades,
         }
     }
 
@@ -131,6 +189,17 @@ impl ConstrainedSystem {
             for &(qa, a) in &t {
                 for &(qb, b) in &t {
                     out.push((qa, qb, row.stiffness * a * b));
+                }
+            }
+        }
+        for b in &self.blades {
+            for (i, &di) in b.dofs.iter().enumerate() {
+                for (j, &dj) in b.dofs.iter().enumerate() {
+                    if let (Some((qi, ci)), Some((qj, cj))) =
+                        (self.physical_to_q[di], self.physical_to_q[dj])
+                    {
+                        out.push((qi, qj, b.stiffness[i][j] * ci * cj));
+                    }
                 }
             }
         }
@@ -159,8 +228,78 @@ impl ConstrainedSystem {
                 }
             }
         }
+        for b in &self.blades {
+            let hub = self.physical_to_q[b.hub];
+            for (i, &di) in b.dofs.iter().enumerate() {
+                let Some((qi, ci)) = self.physical_to_q[di] else {
+                    continue;
+                };
+                for (j, &dj) in b.dofs.iter().enumerate() {
+                    if let Some((qj, cj)) = self.physical_to_q[dj] {
+                        out.push((qi, qj, b.mass[i][j] * ci * cj));
+                    }
+                }
+                if let Some((qh, ch)) = hub {
+                    out.push((qi, qh, b.coupling[i] * ci * ch));
+                    out.push((qh, qi, b.coupling[i] * ci * ch));
+                }
+            }
+        }
         out
     }
+
+    /// Strain energy times two, theta^T K theta, from element strains (a sum
+    /// of squares for springs, the blades' quadratic forms added).
+    pub fn strain_energy2(&self, theta: &[f64]) -> f64 {
+        let mut e: f64 = self
+            .springs
+            .iter()
+            .map(|r| {
+                let s: f64 = r.terms.iter().map(|&(d, c)| c * theta[d]).sum();
+                r.stiffness * s * s
+            })
+            .sum();
+        for b in &self.blades {
+            e += quadratic(&b.stiffness, &b.dofs, theta);
+        }
+        e
+    }
+
+    /// theta^T M theta over physical angles (twice the kinetic energy per w^2).
+    pub fn kinetic_energy2(&self, theta: &[f64]) -> f64 {
+        let mut t: f64 = self.lumped.iter().zip(theta).map(|(j, x)| j * x * x).sum();
+        for b in &self.mass_blocks {
+            let (a, c) = (theta[b.dofs[0]], theta[b.dofs[1]]);
+            t += b.diagonal * (a * a + c * c) + 2.0 * b.coupling * a * c;
+        }
+        for b in &self.blades {
+            t += quadratic(&b.mass, &b.dofs, theta);
+            let h = theta[b.hub];
+            t += 2.0
+                * h
+                * b.dofs
+                    .iter()
+                    .zip(&b.coupling)
+                    .map(|(&d, c)| c * theta[d])
+                    .sum::<f64>();
+        }
+        t
+    }
+}
+
+/// x^T A x over the entries `dofs` of `theta`.
+fn quadratic(a: &[Vec<f64>], dofs: &[usize], theta: &[f64]) -> f64 {
+    dofs.iter()
+        .enumerate()
+        .map(|(i, &di)| {
+            theta[di]
+                * dofs
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &dj)| a[i][j] * theta[dj])
+                    .sum::<f64>()
+        })
+        .sum()
 }
 
 /// Solve the ideal-gear constraints group by group: theta_i = c_i q_group.

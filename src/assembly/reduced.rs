@@ -8,7 +8,24 @@
 //! footnotes to Table 2 and Fig. 3); a compliant mesh of stiffness k referred
 //! to its first wheel becomes a spring s_first^2 k.
 
+use crate::elements::rotating_beam::Blade;
 use crate::model::{Model, ShaftKind};
+
+/// The collective lag of a rotor's blades, attached to a tree degree of freedom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HubLink {
+    /// Index into `model.rotors`.
+    pub rotor: usize,
+    /// Degree of freedom of the hub.
+    pub dof: usize,
+    /// Blades times the squared speed ratio of the hub: the reduced
+    /// dynamic stiffness is `factor` times one blade's.
+    pub factor: f64,
+    /// The rotor's own speed, rad/s (it sets the centrifugal stiffening).
+    pub speed: f64,
+    /// The lag bending blade.
+    pub blade: Blade,
+}
 
 /// Which model element a link of the tree stands for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,6 +64,8 @@ pub struct ReducedTree {
     pub parent: Vec<usize>,
     /// Link to the parent (meaningless for the root).
     pub link: Vec<Link>,
+    /// Rotors' collective lag branches at their hubs.
+    pub hubs: Vec<HubLink>,
 }
 
 impl ReducedTree {
@@ -102,6 +121,12 @@ impl ReducedTree {
             let s = model.speed_ratio[i];
             inertia[super_of_node[i]] += s * s * node.inertia;
             fixed[super_of_node[i]] |= node.fixed;
+        }
+        for rotor in &model.rotors {
+            // The rigid inboard part of articulated blades turns with the hub.
+            let s = model.speed_ratio[rotor.hub];
+            inertia[super_of_node[rotor.hub]] +=
+                s * s * rotor.blades as f64 * rotor.beams.inboard_inertia;
         }
         // Links between groups.
         let mut adjacency: Vec<Vec<(usize, Link)>> = vec![Vec::new(); count];
@@ -173,8 +198,24 @@ impl ReducedTree {
             inertia: 0.0,
             element: ElementRef::Shaft(usize::MAX),
         };
+        let dof_of_node: Vec<usize> = super_of_node.iter().map(|&g| new_index[g]).collect();
+        let hubs = model
+            .rotors
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let s = model.speed_ratio[r.hub];
+                HubLink {
+                    rotor: i,
+                    dof: dof_of_node[r.hub],
+                    factor: r.blades as f64 * s * s,
+                    speed: (s * model.reference.speed).abs(),
+                    blade: r.beams.lag.clone(),
+                }
+            })
+            .collect();
         ReducedTree {
-            dof_of_node: super_of_node.iter().map(|&g| new_index[g]).collect(),
+            dof_of_node,
             inertia: order.iter().map(|&v| inertia[v]).collect(),
             fixed: order.iter().map(|&v| fixed[v]).collect(),
             parent: order
@@ -192,6 +233,7 @@ impl ReducedTree {
                 .iter()
                 .map(|&v| link_old[v].unwrap_or(placeholder))
                 .collect(),
+            hubs,
         }
     }
 }

@@ -4,4 +4,5 @@
 
 pub mod identification;
 pub mod rotating_beam;
+pub mod rotor;
 pub mod shaft;

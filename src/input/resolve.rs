@@ -5,6 +5,7 @@ use std::collections::HashMap;
 
 use super::document::{RawModel, RawName};
 use super::fields::closest;
+use crate::elements::rotor::{Attachment, RotorBeams};
 use crate::model::{Gear, Model, Node, NodeId, Reference, Rotor, Shaft};
 
 /// One connection of the graph, for the topology checks.
@@ -189,6 +190,25 @@ fn resolve_rotors(
             );
             continue;
         }
+        let attachment = Attachment {
+            root: r.root,
+            lag_hinge: r.lag_hinge,
+            flap_hinge: r.flap_hinge,
+            pitch_link_stiffness: r.pitch_link_stiffness,
+            pitch: r.pitch,
+        };
+        let beams = match RotorBeams::new(&r.sections, attachment) {
+            Ok(b) => b,
+            Err(e) => {
+                raw.error(
+                    &r.at,
+                    Some(element),
+                    format!("the blade cannot be built: {e}"),
+                    "check the sections and hinge offsets",
+                );
+                continue;
+            }
+        };
         rotors.push(Rotor {
             name: r.name.text.clone(),
             hub,
@@ -200,6 +220,7 @@ fn resolve_rotors(
             flap_hinge: r.flap_hinge,
             pitch_link_stiffness: r.pitch_link_stiffness,
             pitch: r.pitch,
+            beams,
             tags: r.tags.clone(),
             origin: raw.origin(&r.at),
         });

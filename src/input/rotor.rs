@@ -10,6 +10,7 @@ use super::document::RawName;
 use super::fields::{read_quantity, type_name, Fields, Sink};
 use super::rotor_table::read_section_table;
 use super::source::SourceFile;
+use crate::elements::rotor::section_at;
 use crate::model::{BladeSection, Hinge};
 use crate::units::Quantity;
 
@@ -560,40 +561,15 @@ fn cut_to_span(
         return None;
     }
     let list: Vec<BladeSection> = stations.iter().map(|s| s.section).collect();
-    let mut out = vec![interpolate(&list, root)];
+    let mut out = vec![section_at(&list, root)];
     out.extend(
         list.iter()
             .filter(|s| s.radius > root + slack && s.radius < tip - slack)
             .copied(),
     );
-    out.push(interpolate(&list, tip));
+    out.push(section_at(&list, tip));
     out[0].radius = root;
     let n = out.len();
     out[n - 1].radius = tip;
     Some(out)
-}
-
-/// Linear interpolation of every property at radius `r` (clamped to the table).
-pub fn interpolate(list: &[BladeSection], r: f64) -> BladeSection {
-    let k = list
-        .windows(2)
-        .position(|w| r <= w[1].radius)
-        .unwrap_or(list.len().saturating_sub(2));
-    let (a, b) = (list[k], list[(k + 1).min(list.len() - 1)]);
-    let t = if b.radius > a.radius {
-        ((r - a.radius) / (b.radius - a.radius)).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let mix = |x: f64, y: f64| x + t * (y - x);
-    let opt = |x: Option<f64>, y: Option<f64>| Some(mix(x?, y?));
-    BladeSection {
-        radius: r,
-        mass: mix(a.mass, b.mass),
-        ei_lag: mix(a.ei_lag, b.ei_lag),
-        ei_flap: mix(a.ei_flap, b.ei_flap),
-        gj: opt(a.gj, b.gj),
-        polar_inertia: opt(a.polar_inertia, b.polar_inertia),
-        propeller_inertia: opt(a.propeller_inertia, b.propeller_inertia),
-    }
 }

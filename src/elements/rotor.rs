@@ -1,0 +1,238 @@
+//! A rotor's blade turned into the beams the solvers read: the lag and flap
+//! bending blades of [`super::rotating_beam`], the rigid inboard part of an
+//! articulated blade, and the torsion beam with its propeller moment.
+//!
+//! An articulated blade is elastic outboard of its hinge; between `root` and
+//! the hinge it turns rigidly with the hub, so that part adds
+//! int m r^2 dr to the hub (per blade). Torsion starts where lag bending does.
+
+use super::rotating_beam::{Blade, BladeError, Root, Station};
+use crate::model::{BladeSection, Hinge};
+
+/// Sections from radius `start` to the tip (interpolated at `start`).
+fn sections_from(s: &[BladeSection], start: f64) -> Vec<BladeSection> {
+    let mut out = vec![section_at(s, start)];
+    out.extend(s.iter().filter(|x| x.radius > start).copied());
+    out
+}
+
+/// Linear interpolation of every property of the section table at `r`
+/// (clamped to the table's ends).
+pub fn section_at(s: &[BladeSection], r: f64) -> BladeSection {
+    let k = s
+        .windows(2)
+        .position(|w| r <= w[1].radius)
+        .unwrap_or(s.len() - 2);
+    let (a, b) = (s[k], s[k + 1]);
+    let t = ((r - a.radius) / (b.radius - a.radius)).clamp(0.0, 1.0);
+    let mix = |x: f64, y: f64| x + t * (y - x);
+    let opt = |x: Option<f64>, y: Option<f64>| Some(mix(x?, y?));
+    BladeSection {
+        radius: r,
+        mass: mix(a.mass, b.mass),
+        ei_lag: mix(a.ei_lag, b.ei_lag),
+        ei_flap: mix(a.ei_flap, b.ei_flap),
+        gj: opt(a.gj, b.gj),
+        polar_inertia: opt(a.polar_inertia, b.polar_inertia),
+        propeller_inertia: opt(a.propeller_inertia, b.propeller_inertia),
+    }
+}
+
+/// Where and how a blade is attached: the parts of a rotor description
+/// that decide its beams.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attachment {
+    /// Radius where the blade leaves the hub, m.
+    pub root: f64,
+    /// Lag hinge (`None`: hingeless in lag).
+    pub lag_hinge: Option<Hinge>,
+    /// Flap hinge (`None`: hingeless in flap).
+    pub flap_hinge: Option<Hinge>,
+    /// Pitch-link torsional spring, N m/rad (`None`: clamped in torsion).
+    pub pitch_link_stiffness: Option<f64>,
+    /// Collective pitch, rad.
+    pub pitch: f64,
+}
+
+/// The beams of one blade, built once when the model is validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RotorBeams {
+    /// In-plane bending, clamped at the root or hinged at the lag hinge.
+    pub lag: Blade,
+    /// Out-of-plane bending.
+    pub flap: Blade,
+    /// Torsion, when the sections carry GJ and polar inertia.
+    pub torsion: Option<TorsionBeam>,
+    /// Inertia about the rotor axis of the rigid part inboard of the lag
+    /// hinge, kg m^2 per blade (0 for a hingeless blade).
+    pub inboard_inertia: f64,
+}
+
+impl RotorBeams {
+    /// Beams of a blade with `sections` (root to tip) attached as `at`.
+    pub fn new(sections: &[BladeSection], at: Attachment) -> Result<Self, BladeError> {
+        let lag_start = at.lag_hinge.map_or(at.root, |h| h.radius.max(at.root));
+        let flap_start = at.flap_hinge.map_or(at.root, |h| h.radius.max(at.root));
+        let bending = |start: f64, hinge: Option<Hinge>, ei: fn(&BladeSection) -> f64| {
+            let stations: Vec<Station> = sections_from(sections, start)
+                .iter()
+                .map(|s| Station {
+                    radius: s.radius,
+                    mass: s.mass,
+                    stiffness: ei(s),
+                })
+                .collect();
+            let root = hinge.map_or(Root::Clamped, |h| Root::Hinged { spring: h.spring });
+            Blade::new(&stations, root)
+        };
+        Ok(RotorBeams {
+            lag: bending(lag_start, at.lag_hinge, |s| s.ei_lag)?,
+            flap: bending(flap_start, at.flap_hinge, |s| s.ei_flap)?,
+            torsion: torsion_beam(sections, lag_start, at),
+            inboard_inertia: inboard_inertia(sections, lag_start),
+        })
+    }
+}
+
+/// Inertia about the rotor axis of the blade inboard of `end`, kg m^2:
+/// exact for linear mass (Simpson on a cubic integrand).
+fn inboard_inertia(sections: &[BladeSection], end: f64) -> f64 {
+    let mut points: Vec<BladeSection> = sections
+        .iter()
+        .filter(|s| s.radius < end)
+        .copied()
+        .collect();
+    if points.is_empty() {
+        return 0.0;
+    }
+    points.push(section_at(sections, end));
+    points
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let mid = 0.5 * (a.radius + b.radius);
+            let mm = 0.5 * (a.mass + b.mass);
+            let f = |m: f64, r: f64| m * r * r;
+            (b.radius - a.radius) / 6.0
+                * (f(a.mass, a.radius) + 4.0 * f(mm, mid) + f(b.mass, b.radius))
+        })
+        .sum()
+}
+
+/// One blade in torsion: stations with GJ, polar inertia and the
+/// propeller-moment coefficient, the root restraint and the pitch angle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TorsionBeam {
+    /// Radii, m (increasing; from the torsion root to the tip).
+    pub radius: Vec<f64>,
+    /// GJ at each station, N m^2.
+    pub rigidity: Vec<f64>,
+    /// Polar mass moment per length, kg m.
+    pub inertia: Vec<f64>,
+    /// Flapwise minus lagwise section inertia per length, kg m.
+    pub propeller: Vec<f64>,
+    /// Pitch-link spring at the root, N m/rad (`None`: clamped).
+    pub root_spring: Option<f64>,
+    /// Collective pitch, rad.
+    pub pitch: f64,
+}
+
+/// The torsion beam from `start` outwards, if the sections carry torsion data.
+fn torsion_beam(sections: &[BladeSection], start: f64, at: Attachment) -> Option<TorsionBeam> {
+    let list = sections_from(sections, start);
+    let mut beam = TorsionBeam {
+        radius: Vec::new(),
+        rigidity: Vec::new(),
+        inertia: Vec::new(),
+        propeller: Vec::new(),
+        root_spring: at.pitch_link_stiffness,
+        pitch: at.pitch,
+    };
+    for s in &list {
+        beam.radius.push(s.radius);
+        beam.rigidity.push(s.gj?);
+        let ip = s.polar_inertia?;
+        beam.inertia.push(ip);
+        beam.propeller.push(s.propeller_inertia.unwrap_or(ip));
+    }
+    Some(beam)
+}
+
+/// Tridiagonal matrices of a torsion beam with `elements` linear elements:
+/// (K diagonal, K off-diagonal, M diagonal, M off-diagonal) over the free
+/// node rotations (the root node removed when clamped).
+///
+/// Energies per length: GJ theta'^2 / 2 + Omega^2 cos(2 pitch) c theta^2 / 2
+/// (the linearised propeller moment of seed 001 eq. 7, c = J_flap - J_lag)
+/// and I_p theta_t^2 / 2. Properties are linear along each element: the
+/// element integrals below are exact for linear GJ, c and I_p.
+pub fn torsion_matrices(
+    beam: &TorsionBeam,
+    omega_rot: f64,
+    elements: usize,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (r0, r1) = (beam.radius[0], beam.radius[beam.radius.len() - 1]);
+    let n = elements.max(1);
+    let nodes: Vec<f64> = (0..=n)
+        .map(|i| r0 + (r1 - r0) * i as f64 / n as f64)
+        .collect();
+    let value = |table: &[f64], r: f64| -> f64 {
+        let k = beam
+            .radius
+            .windows(2)
+            .position(|w| r <= w[1])
+            .unwrap_or(beam.radius.len() - 2);
+        let (a, b) = (beam.radius[k], beam.radius[k + 1]);
+        let t = if b > a {
+            ((r - a) / (b - a)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        table[k] + t * (table[k + 1] - table[k])
+    };
+    let shift = omega_rot * omega_rot * (2.0 * beam.pitch).cos();
+    let mut kd = vec![0.0; n + 1];
+    let mut ko = vec![0.0; n];
+    let mut md = vec![0.0; n + 1];
+    let mut mo = vec![0.0; n];
+    for e in 0..n {
+        let (a, b) = (nodes[e], nodes[e + 1]);
+        let h = b - a;
+        // Two-point Gauss is exact for the (linear x linear) products here
+        // only when each element lies in one station interval; split the
+        // element at interior stations for exactness.
+        let mut cuts = vec![a];
+        cuts.extend(beam.radius.iter().copied().filter(|&r| r > a && r < b));
+        cuts.push(b);
+        for w in cuts.windows(2) {
+            let (p, q) = (w[0], w[1]);
+            let g = 0.5 / 3f64.sqrt();
+            for x in [0.5 - g, 0.5 + g] {
+                let r = p + x * (q - p);
+                let wgt = 0.5 * (q - p);
+                let s = (r - a) / h;
+                let (n0, n1) = (1.0 - s, s);
+                let gj = value(&beam.rigidity, r);
+                let ip = value(&beam.inertia, r);
+                let c = shift * value(&beam.propeller, r);
+                let kin = wgt * gj / (h * h);
+                kd[e] += kin + wgt * c * n0 * n0;
+                kd[e + 1] += kin + wgt * c * n1 * n1;
+                ko[e] += -kin + wgt * c * n0 * n1;
+                md[e] += wgt * ip * n0 * n0;
+                md[e + 1] += wgt * ip * n1 * n1;
+                mo[e] += wgt * ip * n0 * n1;
+            }
+        }
+    }
+    match beam.root_spring {
+        Some(k) => kd[0] += k,
+        None => {
+            kd.remove(0);
+            md.remove(0);
+            ko.remove(0);
+            mo.remove(0);
+        }
+    }
+    (kd, ko, md, mo)
+}
