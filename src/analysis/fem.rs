@@ -18,7 +18,7 @@ use super::linalg::{
 };
 use super::modes::{
     lumped_torques, normalise, start_vectors, AnalysisError, Method, ModalParams, ModalResult,
-    Mode, Selection, SolverInfo,
+    Mode, ModeKind, Selection, SolverInfo,
 };
 use crate::assembly::constrained::ConstrainedSystem;
 use crate::elements::shaft::{elements_for, linear_element};
@@ -458,5 +458,11 @@ fn make_mode(model: &Model, system: &ConstrainedSystem, q: &[f64], rigid: bool) 
         shaft_torque,
         gear_torque,
         modal_inertia,
+        rotor_inertia: system
+            .blades
+            .iter()
+            .map(|b| system.blade_kinetic_energy2(b, &theta))
+            .collect(),
+        kind: ModeKind::default(),
     }
 }

@@ -5,14 +5,23 @@
 //! - [`fem`]: lumped finite elements, the independent cross-check;
 //! - [`reduction`]: every element's value at its own and at the reference speed.
 
+pub mod campbell;
+pub mod condense;
 pub mod fem;
 mod lanczos;
 mod linalg;
 pub mod modes;
 pub mod reduction;
+pub mod rotor;
+mod sturm;
+pub mod sweep;
 pub mod tmm;
+pub mod tracking;
 
-pub use modes::{AnalysisError, Method, ModalParams, ModalResult, Mode, Selection};
+pub use modes::{
+    AnalysisError, BladeMotion, Method, ModalParams, ModalResult, Mode, ModeKind, RotorSymmetry,
+    Selection,
+};
 
 use crate::model::Model;
 
@@ -22,8 +31,10 @@ pub fn modes(
     method: Method,
     params: &ModalParams,
 ) -> Result<ModalResult, AnalysisError> {
-    match method {
+    let mut result = match method {
         Method::Tmm => tmm::modes(model, params.selection),
         Method::Fem => fem::modes(model, params),
-    }
+    }?;
+    rotor::complete(model, method, params.selection, &mut result)?;
+    Ok(result)
 }

@@ -74,6 +74,66 @@ pub struct Mode {
     /// Generalised inertia phi^T M phi of the normalised shape, kg m^2
     /// (referred to the reference speed).
     pub modal_inertia: f64,
+    /// Part of `modal_inertia` that is each rotor's blades (by rotor index):
+    /// their total motion, rigid rotation with the hub included.
+    pub rotor_inertia: Vec<f64>,
+    /// What the mode is, for rotor models (filled in by [`super::rotor`]).
+    pub kind: ModeKind,
+}
+
+/// Which way the blades move in a mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BladeMotion {
+    /// In-plane bending.
+    Lag,
+    /// Out-of-plane bending.
+    Flap,
+    /// Torsion about the blade axis.
+    Torsion,
+}
+
+impl BladeMotion {
+    /// Lower-case name used in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            BladeMotion::Lag => "lag",
+            BladeMotion::Flap => "flap",
+            BladeMotion::Torsion => "torsion",
+        }
+    }
+}
+
+/// How the blades of a rotor move relative to each other.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RotorSymmetry {
+    /// All blades alike: the only pattern that loads the shaft.
+    Collective,
+    /// Any other pattern (progressive, regressive, differential): the root
+    /// loads cancel at the hub, the drive train does not take part.
+    Cyclic,
+}
+
+impl RotorSymmetry {
+    /// Lower-case name used in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            RotorSymmetry::Collective => "collective",
+            RotorSymmetry::Cyclic => "cyclic",
+        }
+    }
+}
+
+/// Classification of a mode.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ModeKind {
+    /// Rotor whose blades move (index into `model.rotors`), if any.
+    pub rotor: Option<usize>,
+    /// Blade motion, `None` for drive-train modes.
+    pub blade_motion: Option<BladeMotion>,
+    /// Blade pattern, `None` for drive-train modes.
+    pub symmetry: Option<RotorSymmetry>,
+    /// Name in the style of seed 001: L1, F2, T1, RD_L1, RD_TR, RD_E, DT3 ...
+    pub label: String,
 }
 
 /// What a solver did, for reports.
@@ -110,6 +170,9 @@ pub enum AnalysisError {
         "the frequency limit {0} Hz is not a positive finite number; give --max-frequency > 0"
     )]
     BadFrequencyLimit(f64),
+    /// A rotor speed ratio that is not a positive finite number.
+    #[error("speed ratio {0} is not a positive finite number; give speeds as ratios of the reference speed, e.g. --speed 0.75:1.10:0.005")]
+    BadSpeedRatio(f64),
     /// A node group has no inertia and no spring to anything with inertia.
     #[error("node `{node}` carries no inertia and is not held by any spring: the FEM mass matrix is singular; give it an inertia")]
     MasslessNode {

@@ -35,8 +35,8 @@
 //! (M = -dD/dw^2, exact for continuous shafts).
 
 use super::modes::{
-    lumped_torques, normalise, start_vectors, AnalysisError, Method, ModalResult, Mode, Selection,
-    SolverInfo,
+    lumped_torques, normalise, start_vectors, AnalysisError, Method, ModalResult, Mode, ModeKind,
+    Selection, SolverInfo,
 };
 use crate::assembly::reduced::{ReducedTree, NO_PARENT};
 use crate::elements::rotating_beam::{Bending, BladeBranch};
@@ -525,6 +525,10 @@ fn make_mode(
     let scale = normalise(&mut shape);
     let scaled: Vec<f64> = dofs.iter().map(|x| x * scale).collect();
     let modal_inertia = tmm.mass_product(omega, hub_mass, &scaled, &scaled);
+    let mut rotor_inertia = vec![0.0; model.rotors.len()];
+    for (h, m) in tree.hubs.iter().zip(hub_mass) {
+        rotor_inertia[h.rotor] = m * scaled[h.dof] * scaled[h.dof];
+    }
     let own: Vec<f64> = shape
         .iter()
         .zip(&model.speed_ratio)
@@ -551,5 +555,7 @@ fn make_mode(
         shaft_torque,
         gear_torque,
         modal_inertia,
+        rotor_inertia,
+        kind: ModeKind::default(),
     }
 }

@@ -38,6 +38,8 @@ pub struct BladeBlock {
     pub coupling: Vec<f64>,
     /// Blade stations of the element mesh, m from the blade root.
     pub stations: Vec<f64>,
+    /// N (I0 + I_inboard): the blades' inertia about the axis, lumped on the hub.
+    pub rigid_inertia: f64,
 }
 
 /// One row of the incidence matrix: strain = sum coeff * theta[dof], stiffness k.
@@ -137,7 +139,8 @@ impl ConstrainedSystem {
             next += hub_q;
             lumped.extend(std::iter::repeat_n(0.0, hub_q));
             // Blade inertia about the axis (N I0) and the rigid inboard part.
-            lumped[rotor.hub] += c.mass[hub_q][hub_q] + nb * rotor.beams.inboard_inertia;
+            let rigid_inertia = c.mass[hub_q][hub_q] + nb * rotor.beams.inboard_inertia;
+            lumped[rotor.hub] += rigid_inertia;
             blades.push(BladeBlock {
                 rotor: index,
                 hub: rotor.hub,
@@ -148,6 +151,7 @@ impl ConstrainedSystem {
                 mass: (0..hub_q).map(|i| c.mass[i][..hub_q].to_vec()).collect(),
                 coupling: (0..hub_q).map(|i| c.mass[i][hub_q]).collect(),
                 stations: c.nodes.clone(),
+                rigid_inertia,
             });
         }
         for gear in &model.gears {
@@ -273,17 +277,23 @@ impl ConstrainedSystem {
             t += b.diagonal * (a * a + c * c) + 2.0 * b.coupling * a * c;
         }
         for b in &self.blades {
-            t += quadratic(&b.mass, &b.dofs, theta);
-            let h = theta[b.hub];
-            t += 2.0
-                * h
-                * b.dofs
-                    .iter()
-                    .zip(&b.coupling)
-                    .map(|(&d, c)| c * theta[d])
-                    .sum::<f64>();
+            // The rigid part N I0 theta_h^2 is already in `lumped`.
+            t += self.blade_kinetic_energy2(b, theta) - b.rigid_inertia * theta[b.hub].powi(2);
         }
         t
+    }
+
+    /// The blades' share of [`Self::kinetic_energy2`]: their total motion
+    /// (deflection plus rigid rotation with the hub, inboard part included).
+    pub fn blade_kinetic_energy2(&self, b: &BladeBlock, theta: &[f64]) -> f64 {
+        let h = theta[b.hub];
+        let coupling: f64 = b
+            .dofs
+            .iter()
+            .zip(&b.coupling)
+            .map(|(&d, c)| c * theta[d])
+            .sum();
+        quadratic(&b.mass, &b.dofs, theta) + 2.0 * h * coupling + b.rigid_inertia * h * h
     }
 }
 

@@ -1,8 +1,12 @@
 //! Argument definitions and dispatch.
 
+mod campbell;
 mod check;
+mod fit;
 mod modes;
 mod output;
+mod ranges;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -20,6 +24,12 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Validate a model and show each element at its own and at the reference speed.
     Check(check::CheckArgs),
+    /// Fan plot: frequencies against rotor speed, crossings with n/rev.
+    Campbell(campbell::CampbellArgs),
+    /// Modes against one model value (inertia, stiffness, hinge spring, speed ...).
+    Sweep(sweep::SweepArgs),
+    /// Condensed drive train J_DT, k_DT reproducing RD_L1 and RD_L2 (seed 001 Table 4).
+    FitDrivetrain(fit::FitArgs),
 }
 
 /// Parse the command line and run it.
@@ -41,5 +51,8 @@ pub fn run() -> Result<(), output::CliError> {
     match cli.command {
         Command::Modes(a) => modes::run(&a),
         Command::Check(a) => check::run(&a),
+        Command::Campbell(a) => campbell::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
+        Command::FitDrivetrain(a) => fit::run(&a),
     }
 }

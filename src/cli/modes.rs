@@ -14,6 +14,15 @@ pub enum MethodArg {
     Fem,
 }
 
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Method {
+        match m {
+            MethodArg::Tmm => Method::Tmm,
+            MethodArg::Fem => Method::Fem,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Format {
     Table,
@@ -74,10 +83,7 @@ pub fn run(args: &ModesArgs) -> Result<(), CliError> {
         fem_elements: args.elements,
         fem_tolerance: args.tolerance,
     };
-    let method = match args.method {
-        MethodArg::Tmm => Method::Tmm,
-        MethodArg::Fem => Method::Fem,
-    };
+    let method: Method = args.method.into();
     let result = analysis::modes(&model, method, &params)?;
     let text = match args.format {
         Format::Table => report::to_table(&model, &result, args.shapes),

@@ -2,7 +2,10 @@
 //!
 //! Results are plain data ([`crate::analysis`]); everything here only renders them.
 
+pub mod campbell;
+pub mod chart;
 pub mod check;
 pub mod modes;
 pub mod number;
 pub mod plot;
+pub mod sweep;

@@ -3,7 +3,7 @@
 use serde_json::{json, Map, Value};
 
 use super::number::{sig, table};
-use crate::analysis::ModalResult;
+use crate::analysis::{ModalResult, Mode};
 use crate::model::Model;
 
 /// Index of the node holding the largest share of the mode's kinetic energy.
@@ -36,13 +36,15 @@ pub fn to_table(model: &Model, result: &ModalResult, with_shapes: bool) -> Strin
             let dom = dominant_node(model, &m.shape);
             vec![
                 (i + 1).to_string(),
+                m.kind.label.clone(),
+                describe_kind(model, m),
                 if m.rigid {
                     "0 (rigid)".to_string()
                 } else {
                     format!("{:.4}", m.frequency_hz)
                 },
                 format!("{:.4}", m.frequency_hz / per_rev),
-                if m.rigid {
+                if m.rigid || m.modal_inertia == 0.0 {
                     "-".to_string()
                 } else {
                     model.nodes[dom].name.clone()
@@ -54,13 +56,15 @@ pub fn to_table(model: &Model, result: &ModalResult, with_shapes: bool) -> Strin
     out.push_str(&table(
         &[
             "mode",
+            "label",
+            "blades",
             "frequency [Hz]",
             "per rev",
             "largest kinetic energy",
             "modal inertia [kg m^2]",
         ],
         &rows,
-        &[true, true, true, false, true],
+        &[true, false, false, true, true, false, true],
     ));
     if with_shapes {
         out.push_str("\nmode shapes, angle referred to the reference speed (max |.| = 1):\n");
@@ -85,6 +89,17 @@ pub fn to_table(model: &Model, result: &ModalResult, with_shapes: bool) -> Strin
         out.push_str(&format!("\nwarning: {w}\n"));
     }
     out
+}
+
+/// "collective lag (main rotor)", "-" for drive-train modes.
+fn describe_kind(model: &Model, m: &Mode) -> String {
+    match (m.kind.symmetry, m.kind.blade_motion, m.kind.rotor) {
+        (Some(s), Some(b), Some(r)) if model.rotors.len() > 1 => {
+            format!("{} {} ({})", s.name(), b.name(), model.rotors[r].name)
+        }
+        (Some(s), Some(b), _) => format!("{} {}", s.name(), b.name()),
+        _ => "-".to_string(),
+    }
 }
 
 fn node_map(model: &Model, values: &[f64]) -> Value {
@@ -121,6 +136,10 @@ pub fn to_json(model: &Model, result: &ModalResult) -> Value {
                 "shape_own_speed": node_map(model, &m.shape_own_speed),
                 "torque": Value::Object(torque),
                 "modal_inertia": m.modal_inertia,
+                "label": m.kind.label,
+                "blade_motion": m.kind.blade_motion.map(|b| b.name()),
+                "rotor_symmetry": m.kind.symmetry.map(|s| s.name()),
+                "rotor": m.kind.rotor.map(|r| model.rotors[r].name.clone()),
             })
         })
         .collect();
@@ -145,7 +164,9 @@ pub fn to_json(model: &Model, result: &ModalResult) -> Value {
 /// CSV: one row per mode, node shapes as columns.
 pub fn to_csv(model: &Model, result: &ModalResult) -> String {
     let per_rev = model.reference_frequency_hz();
-    let mut out = String::from("mode,frequency_hz,frequency_per_rev,rigid,modal_inertia");
+    let mut out = String::from(
+        "mode,frequency_hz,frequency_per_rev,rigid,modal_inertia,label,blade_motion,rotor_symmetry",
+    );
     for n in &model.nodes {
         out.push_str(&format!(",shape.{}", csv_field(&n.name)));
     }
@@ -158,6 +179,12 @@ pub fn to_csv(model: &Model, result: &ModalResult) -> String {
             m.frequency_hz / per_rev,
             m.rigid,
             m.modal_inertia
+        ));
+        out.push_str(&format!(
+            ",{},{},{}",
+            csv_field(&m.kind.label),
+            m.kind.blade_motion.map_or("", |b| b.name()),
+            m.kind.symmetry.map_or("", |s| s.name())
         ));
         for v in &m.shape {
             out.push_str(&format!(",{v:e}"));

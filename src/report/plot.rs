@@ -232,7 +232,7 @@ fn select_panels(
 }
 
 /// Register DejaVu Sans as `sans-serif` for text measurement, once per process.
-fn register_bundled_font() -> Result<(), PlotError> {
+pub(crate) fn register_bundled_font() -> Result<(), PlotError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         plotters::style::register_font(
@@ -249,7 +249,7 @@ fn register_bundled_font() -> Result<(), PlotError> {
     }
 }
 
-fn write_atomically(path: &Path, text: &str) -> Result<(), PlotError> {
+pub(crate) fn write_atomically(path: &Path, text: &str) -> Result<(), PlotError> {
     let fail = |source| PlotError::Io {
         path: path.to_path_buf(),
         source,
@@ -451,7 +451,7 @@ impl Layout {
 // ---------------------------------------------------------------------------
 // Drawing
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 /// Font sizes as plotters takes them; the SVG font-size is size / 1.24.
 const TITLE_SIZE: f64 = 24.0;
 const SUBTITLE_SIZE: f64 = 16.0;

@@ -1,0 +1,38 @@
+//! Rotor benchmarks of BENCHMARKS.md: the UH-60A coupled rotor-drivetrain
+//! model (elastic articulated blades) below 10/rev, and its 141-speed fan
+//! plot (speeds solved in parallel).
+//!
+//! Run with `cargo bench --bench rotor`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rotordrive::analysis::campbell::campbell;
+use rotordrive::analysis::{self, Method, ModalParams, Selection};
+
+fn bench(c: &mut Criterion) {
+    let path = format!("{}/models/uh60a_elastic.toml", env!("CARGO_MANIFEST_DIR"));
+    let model = rotordrive::input::load_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let ten_per_rev = Selection::MaxFrequency(10.0 * model.reference_frequency_hz());
+    for method in [Method::Tmm, Method::Fem] {
+        let params = ModalParams {
+            selection: ten_per_rev,
+            ..ModalParams::default()
+        };
+        c.bench_function(
+            &format!("uh60a_elastic modes below 10/rev ({})", method.name()),
+            |b| b.iter(|| analysis::modes(&model, method, &params).unwrap()),
+        );
+    }
+    // 141 speeds: 75 % to 110 % in steps of 0.25 % (the range of seed 002 Fig. 5).
+    let speeds: Vec<f64> = (0..141).map(|i| 0.75 + 0.0025 * i as f64).collect();
+    let harmonics: Vec<u32> = (1..=8).collect();
+    let limit = Selection::MaxFrequency(8.2 * model.reference_frequency_hz());
+    let mut group = c.benchmark_group("fan plot");
+    group.sample_size(10);
+    group.bench_function("uh60a_elastic 141 speeds below 8/rev (tmm, rayon)", |b| {
+        b.iter(|| campbell(&model, Method::Tmm, &speeds, limit, &harmonics).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,105 @@
+//! Campbell (fan) diagram: natural frequencies against rotor speed, modes
+//! followed by shape, and their crossings with the n/rev excitation lines.
+//!
+//! The rotor speed is varied as a ratio x of the model's reference speed;
+//! every node keeps its speed ratio, so the whole drive train scales with it
+//! (centrifugal stiffening of the blades follows their own speed). Speeds
+//! are solved in parallel (rayon), each by the chosen method.
+
+use rayon::prelude::*;
+
+use super::modes::{AnalysisError, Method, ModalParams, Selection};
+use super::tracking::{entries, track, Line};
+use crate::model::Model;
+
+/// One crossing of a mode with an n/rev line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Crossing {
+    /// Rotor speed ratio at the crossing (linear interpolation between steps).
+    pub speed_ratio: f64,
+    /// Frequency there, Hz (= n x f_ref).
+    pub frequency_hz: f64,
+    /// The harmonic n.
+    pub harmonic: u32,
+    /// Index into [`Campbell::lines`].
+    pub line: usize,
+}
+
+/// A fan plot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Campbell {
+    /// Speed ratios x (of the reference speed).
+    pub speed_ratio: Vec<f64>,
+    /// 1/rev at x = 1, Hz.
+    pub reference_frequency_hz: f64,
+    /// Tracked modes.
+    pub lines: Vec<Line>,
+    /// Harmonics considered.
+    pub harmonics: Vec<u32>,
+    /// Every crossing, by speed ratio.
+    pub crossings: Vec<Crossing>,
+}
+
+/// The fan plot of `model` over `speed_ratio` (each > 0), modes selected per
+/// speed by `selection`, crossings with the given harmonics.
+pub fn campbell(
+    model: &Model,
+    method: Method,
+    speed_ratio: &[f64],
+    selection: Selection,
+    harmonics: &[u32],
+) -> Result<Campbell, AnalysisError> {
+    if let Some(&bad) = speed_ratio.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+        return Err(AnalysisError::BadSpeedRatio(bad));
+    }
+    let params = ModalParams {
+        selection,
+        ..ModalParams::default()
+    };
+    let steps = speed_ratio
+        .par_iter()
+        .map(|&x| {
+            let mut m = model.clone();
+            m.reference.speed *= x;
+            super::modes(&m, method, &params).map(|r| entries(&m, &r))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let nominal = speed_ratio
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - 1.0).abs().total_cmp(&(b.1 - 1.0).abs()))
+        .map_or(0, |(i, _)| i);
+    let lines = track(&steps, nominal);
+    let f_ref = model.reference_frequency_hz();
+    let mut crossings = Vec::new();
+    for (l, line) in lines.iter().enumerate() {
+        for &n in harmonics {
+            for s in 1..speed_ratio.len() {
+                let (Some(f0), Some(f1)) = (line.frequency_hz[s - 1], line.frequency_hz[s]) else {
+                    continue;
+                };
+                let (x0, x1) = (speed_ratio[s - 1], speed_ratio[s]);
+                let g0 = f0 - n as f64 * x0 * f_ref;
+                let g1 = f1 - n as f64 * x1 * f_ref;
+                // A sign change, or an exact touch at the right end.
+                if (g0 < 0.0) != (g1 < 0.0) && g0 != 0.0 || g1 == 0.0 && g0 != 0.0 {
+                    let x = x0 + (x1 - x0) * g0 / (g0 - g1);
+                    crossings.push(Crossing {
+                        speed_ratio: x,
+                        frequency_hz: n as f64 * x * f_ref,
+                        harmonic: n,
+                        line: l,
+                    });
+                }
+            }
+        }
+    }
+    crossings.sort_by(|a, b| a.speed_ratio.total_cmp(&b.speed_ratio));
+    Ok(Campbell {
+        speed_ratio: speed_ratio.to_vec(),
+        reference_frequency_hz: f_ref,
+        lines,
+        harmonics: harmonics.to_vec(),
+        crossings,
+    })
+}

@@ -1,0 +1,235 @@
+//! Condensed drive train (seed 001 section 4.4, Table 4): the single inertia
+//! J_DT on a spring k_DT below the hub that reproduces the RD_L1 and RD_L2
+//! frequencies of the full model, beside the accumulated values.
+//!
+//! Accumulated values, referred to the hub's speed: J_DT^accu is the sum of
+//! the reduced inertias of every node except the hub (shaft inertia
+//! included); 1/k_DT^accu the sum of the reduced compliances on the path
+//! from the hub to the node with the largest reduced inertia (the engines in
+//! seed 001; ideal gears add none). The fit solves
+//! ln f_i(J, k) = ln f_i^full (i = 1, 2) by Newton's method in (ln J, ln k)
+//! with a central-difference Jacobian, starting from the accumulated values.
+
+use super::modes::{AnalysisError, Selection};
+use super::tmm;
+use crate::model::{Model, Node, Origin, Reference, Shaft, ShaftKind};
+
+/// Result of the fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CondensedFit {
+    /// Rotor index.
+    pub rotor: usize,
+    /// RD_L1, RD_L2 of the full model, Hz.
+    pub target_hz: [f64; 2],
+    /// Accumulated J_DT (kg m^2) and k_DT (N m/rad), at hub speed.
+    pub accumulated: (f64, f64),
+    /// RD_L1, RD_L2 of the condensed model with the accumulated values, Hz.
+    pub accumulated_hz: [f64; 2],
+    /// Fitted J_DT and k_DT.
+    pub fitted: (f64, f64),
+    /// RD_L1, RD_L2 with the fitted values, Hz.
+    pub fitted_hz: [f64; 2],
+    /// Newton iterations.
+    pub iterations: usize,
+}
+
+/// Why the fit failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// No such rotor, or the hub is held.
+    #[error("{0}")]
+    Setup(String),
+    /// A modal solve failed.
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
+    /// Newton did not converge.
+    #[error("the condensed-model fit did not converge in {iterations} iterations (residual {residual:.3e} in ln f); the two modes may not be reachable by one inertia on one spring")]
+    NoConvergence {
+        /// Iterations done.
+        iterations: usize,
+        /// Last residual norm.
+        residual: f64,
+    },
+}
+
+/// Fit the condensed drive train of rotor `rotor` of `model`.
+pub fn fit_condensed(model: &Model, rotor: usize) -> Result<CondensedFit, FitError> {
+    let r = model
+        .rotors
+        .get(rotor)
+        .ok_or_else(|| FitError::Setup(format!("the model has no rotor number {}", rotor + 1)))?;
+    if model.nodes[r.hub].fixed {
+        return Err(FitError::Setup(format!(
+            "the hub of rotor `{}` is held (fixed = true): there is no drive train to condense",
+            r.name
+        )));
+    }
+    let full = tmm::modes(model, Selection::Count(12))?;
+    let lag: Vec<f64> = full
+        .modes
+        .iter()
+        .filter(|m| !m.rigid)
+        .filter(|m| m.rotor_inertia[rotor] >= super::rotor::BLADE_SHARE * m.modal_inertia)
+        .map(|m| m.frequency_hz)
+        .collect();
+    if lag.len() < 2 {
+        return Err(FitError::Setup(format!(
+            "rotor `{}` has fewer than two coupled collective lag modes in the first 12 modes",
+            r.name
+        )));
+    }
+    let target = [lag[0], lag[1]];
+    let accumulated = accumulate(model, r.hub);
+    let eval = |j: f64, k: f64| -> Result<[f64; 2], FitError> {
+        let m = condensed(model, rotor, j, k);
+        let res = tmm::modes(&m, Selection::Count(2))?;
+        let f: Vec<f64> = res
+            .modes
+            .iter()
+            .filter(|m| !m.rigid)
+            .map(|m| m.frequency_hz)
+            .collect();
+        Ok([f[0], f[1]])
+    };
+    let accumulated_hz = eval(accumulated.0, accumulated.1)?;
+    let mut p = [accumulated.0.ln(), accumulated.1.ln()];
+    let residual = |f: [f64; 2]| [(f[0] / target[0]).ln(), (f[1] / target[1]).ln()];
+    let mut iterations = 0;
+    let mut res = residual(accumulated_hz);
+    while res[0].hypot(res[1]) > 1e-11 {
+        if iterations >= 60 {
+            return Err(FitError::NoConvergence {
+                iterations,
+                residual: res[0].hypot(res[1]),
+            });
+        }
+        iterations += 1;
+        let h = 1e-5;
+        let mut jac = [[0.0; 2]; 2];
+        for c in 0..2 {
+            let mut up = p;
+            let mut down = p;
+            up[c] += h;
+            down[c] -= h;
+            let fu = residual(eval(up[0].exp(), up[1].exp())?);
+            let fd = residual(eval(down[0].exp(), down[1].exp())?);
+            for row in 0..2 {
+                jac[row][c] = (fu[row] - fd[row]) / (2.0 * h);
+            }
+        }
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        if det == 0.0 || !det.is_finite() {
+            return Err(FitError::NoConvergence {
+                iterations,
+                residual: res[0].hypot(res[1]),
+            });
+        }
+        let step = [
+            (jac[1][1] * res[0] - jac[0][1] * res[1]) / det,
+            (-jac[1][0] * res[0] + jac[0][0] * res[1]) / det,
+        ];
+        // Damped: at most a factor e per iteration in either parameter.
+        let scale = 1.0_f64.min(1.0 / step[0].abs().max(step[1].abs()).max(1e-300));
+        p = [p[0] - scale * step[0], p[1] - scale * step[1]];
+        res = residual(eval(p[0].exp(), p[1].exp())?);
+    }
+    let fitted = (p[0].exp(), p[1].exp());
+    Ok(CondensedFit {
+        rotor,
+        target_hz: target,
+        accumulated,
+        accumulated_hz,
+        fitted,
+        fitted_hz: eval(fitted.0, fitted.1)?,
+        iterations,
+    })
+}
+
+/// Accumulated (J, k) below `hub`, referred to the hub's speed.
+fn accumulate(model: &Model, hub: usize) -> (f64, f64) {
+    let sh = model.speed_ratio[hub];
+    let reduce = |i: usize| (model.speed_ratio[i] / sh).powi(2);
+    let mut j: f64 = (0..model.nodes.len())
+        .filter(|&i| i != hub)
+        .map(|i| model.nodes[i].inertia * reduce(i))
+        .sum();
+    j += model
+        .shafts
+        .iter()
+        .map(|s| s.kind.distributed_inertia() * reduce(s.first))
+        .sum::<f64>();
+    j += model
+        .rotors
+        .iter()
+        .filter(|r| r.hub != hub)
+        .map(|r| {
+            let b = &r.beams.lag;
+            reduce(r.hub) * r.blades as f64 * (b.axis_inertia() + r.beams.inboard_inertia)
+        })
+        .sum::<f64>();
+    // Path hub -> heaviest node through shafts (compliance) and gears.
+    let heaviest = (0..model.nodes.len())
+        .filter(|&i| i != hub)
+        .max_by(|&a, &b| {
+            (model.nodes[a].inertia * reduce(a)).total_cmp(&(model.nodes[b].inertia * reduce(b)))
+        })
+        .unwrap_or(hub);
+    let n = model.nodes.len();
+    let mut edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+    for s in &model.shafts {
+        let c = 1.0 / (s.kind.stiffness() * reduce(s.first));
+        edges[s.first].push((s.second, c));
+        edges[s.second].push((s.first, c));
+    }
+    for g in &model.gears {
+        let c = g
+            .mesh_stiffness
+            .map_or(0.0, |k| 1.0 / (k * reduce(g.first)));
+        edges[g.first].push((g.second, c));
+        edges[g.second].push((g.first, c));
+    }
+    let mut compliance = vec![f64::NAN; n];
+    compliance[hub] = 0.0;
+    let mut stack = vec![hub];
+    while let Some(i) = stack.pop() {
+        for &(k, c) in &edges[i] {
+            if compliance[k].is_nan() {
+                compliance[k] = compliance[i] + c;
+                stack.push(k);
+            }
+        }
+    }
+    (j, 1.0 / compliance[heaviest])
+}
+
+/// Hub (with the rotor) on a spring k to one inertia J, all at hub speed.
+fn condensed(model: &Model, rotor: usize, j: f64, k: f64) -> Model {
+    let r = &model.rotors[rotor];
+    let hub = &model.nodes[r.hub];
+    let speed = (model.speed_ratio[r.hub] * model.reference.speed).abs();
+    let node = |name: &str, inertia: f64| Node {
+        name: name.to_string(),
+        inertia,
+        fixed: false,
+        tags: Vec::new(),
+        origin: Origin::default(),
+    };
+    let mut rotor_copy = r.clone();
+    rotor_copy.hub = 0;
+    Model {
+        name: format!("{} (condensed)", model.name),
+        reference: Reference { node: 0, speed },
+        nodes: vec![node(&hub.name, hub.inertia), node("J_DT", j)],
+        shafts: vec![Shaft {
+            name: "k_DT".to_string(),
+            first: 0,
+            second: 1,
+            kind: ShaftKind::Lumped { stiffness: k },
+            damping: 0.0,
+            origin: Origin::default(),
+        }],
+        gears: Vec::new(),
+        rotors: vec![rotor_copy],
+        speed_ratio: vec![1.0, 1.0],
+    }
+}

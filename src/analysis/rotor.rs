@@ -1,0 +1,340 @@
+//! The full spectrum of a model with rotors, and what each mode is.
+//!
+//! Only the collective pattern of a rotor's N blades (all blades alike)
+//! loads the shaft; the solvers couple it with the drive train (seed 001,
+//! Table 3). Every other pattern cancels at the hub, so each blade mode
+//! with the hub held is also a mode of the whole system:
+//!
+//! - lag: the N - 1 non-collective (cyclic) copies of every held-hub lag mode;
+//! - flap and torsion: all N copies (one collective, N - 1 cyclic), since the
+//!   torsional drive train does not take out-of-plane or pitch loads here
+//!   (no flap-lag-torsion coupling is modelled).
+//!
+//! Each family is computed by the same method as the coupled modes: the
+//! TMM uses the blade transfer matrices (exact to rounding), the FEM the
+//! cubic beam elements. Torsion uses linear elements with Sturm bisection
+//! and Richardson extrapolation in both.
+//!
+//! Classification of a coupled mode: its blades' share of the modal
+//! inertia (their total motion). Above [`BLADE_SHARE`] the mode is collective
+//! lag; it is labelled `RD_L<k>` when the blades carry more of it than any
+//! drive-train node (`L<k>` when the hub is held), otherwise `RD_<node>` after
+//! the node that does (`RD_E` for an `engine` tag, `RD_TR` for a tail rotor).
+
+use super::linalg::{symmetric_definite_eigenvalues, Dense};
+use super::modes::{
+    AnalysisError, BladeMotion, Method, ModalResult, Mode, ModeKind, RotorSymmetry, Selection,
+};
+use super::sturm::Tridiagonal;
+use crate::assembly::constrained::BLADE_ELEMENTS;
+use crate::elements::rotating_beam::{
+    assemble_blade, blade_frequencies, clamped_modes_below, Bending, Blade,
+};
+use crate::elements::rotor::{torsion_matrices, TorsionBeam};
+use crate::model::Model;
+
+/// Blade share of the modal inertia above which a coupled mode counts as
+/// collective lag (1 %: drive-train modes with the hub nearly at rest stay
+/// drive-train modes, every mode that turns the rotor is collective).
+pub const BLADE_SHARE: f64 = 0.01;
+
+/// Linear torsion elements of the coarse mesh; the fine one has twice as many.
+const TORSION_ELEMENTS: usize = 200;
+
+/// Add the blade families of every rotor to `result`, classify and label
+/// every mode, and sort by frequency.
+pub fn complete(
+    model: &Model,
+    method: Method,
+    selection: Selection,
+    result: &mut ModalResult,
+) -> Result<(), AnalysisError> {
+    classify_coupled(model, &mut result.modes);
+    if model.rotors.is_empty() {
+        return Ok(());
+    }
+    let limit = match selection {
+        Selection::MaxFrequency(f) => Some(2.0 * std::f64::consts::PI * f),
+        Selection::Count(_) => None,
+    };
+    let count = match selection {
+        Selection::Count(n) => n,
+        Selection::MaxFrequency(_) => 0,
+    };
+    let mut extra = Vec::new();
+    for (index, rotor) in model.rotors.iter().enumerate() {
+        let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
+        let n = rotor.blades;
+        let families = [
+            (BladeMotion::Lag, n - 1, 0),
+            (BladeMotion::Flap, n, 1),
+            (BladeMotion::Torsion, n, 1),
+        ];
+        for (motion, copies, collective_copies) in families {
+            if copies == 0 {
+                continue;
+            }
+            let omegas = match motion {
+                BladeMotion::Lag => {
+                    bending_family(method, &rotor.beams.lag, Bending::Lag, speed, limit, count)?
+                }
+                BladeMotion::Flap => bending_family(
+                    method,
+                    &rotor.beams.flap,
+                    Bending::Flap,
+                    speed,
+                    limit,
+                    count,
+                )?,
+                BladeMotion::Torsion => match &rotor.beams.torsion {
+                    Some(beam) => torsion_family(beam, speed, limit, count),
+                    None => Vec::new(),
+                },
+            };
+            for (k, omega) in omegas.iter().enumerate() {
+                if !omega.is_finite() {
+                    return Err(AnalysisError::NonFinite {
+                        what: "a blade natural frequency",
+                    });
+                }
+                if *omega == 0.0 {
+                    result.warnings.push(format!(
+                        "rotor `{}`: the {} hinge has no spring and the rotor does not turn: its rigid blade motion is a mechanism and is not listed",
+                        rotor.name,
+                        motion.name()
+                    ));
+                    continue;
+                }
+                let letter = match motion {
+                    BladeMotion::Lag => "L",
+                    BladeMotion::Flap => "F",
+                    BladeMotion::Torsion => "T",
+                };
+                for copy in 0..copies {
+                    let symmetry = if copy < collective_copies {
+                        RotorSymmetry::Collective
+                    } else {
+                        RotorSymmetry::Cyclic
+                    };
+                    extra.push(blade_mode(
+                        model,
+                        *omega,
+                        ModeKind {
+                            rotor: Some(index),
+                            blade_motion: Some(motion),
+                            symmetry: Some(symmetry),
+                            label: format!("{letter}{}", k + 1),
+                        },
+                    ));
+                }
+            }
+        }
+    }
+    result.modes.extend(extra);
+    // Stable: coupled modes stay ahead of blade modes at equal frequency.
+    result
+        .modes
+        .sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    if let Selection::Count(n) = selection {
+        let rigid = result.modes.iter().filter(|m| m.rigid).count();
+        result.modes.truncate(rigid + n);
+    }
+    Ok(())
+}
+
+/// Held-hub bending frequencies (rad/s) of one blade: every one below
+/// `limit`, or the first `count`.
+fn bending_family(
+    method: Method,
+    blade: &Blade,
+    bending: Bending,
+    speed: f64,
+    limit: Option<f64>,
+    count: usize,
+) -> Result<Vec<f64>, AnalysisError> {
+    match method {
+        Method::Tmm => {
+            let wanted = match limit {
+                Some(w) => clamped_modes_below(blade, bending, speed, w),
+                None => count,
+            };
+            Ok(blade_frequencies(blade, bending, speed, wanted))
+        }
+        Method::Fem => {
+            let m = assemble_blade(blade, bending, speed, BLADE_ELEMENTS);
+            let n = m.mass.len();
+            let triplets = |a: &[Vec<f64>]| -> Vec<(usize, usize, f64)> {
+                (0..n)
+                    .flat_map(|i| (0..n).map(move |j| (i, j)))
+                    .map(|(i, j)| (i, j, a[i][j]))
+                    .collect()
+            };
+            let k = Dense::from_triplets(n, &triplets(&m.stiffness));
+            let mm = Dense::from_triplets(n, &triplets(&m.mass));
+            let values = symmetric_definite_eigenvalues(&k, &mm)
+                .map_err(|_| AnalysisError::EigenSolver { dofs: n })?;
+            let omegas = values.iter().map(|l| l.max(0.0).sqrt());
+            Ok(match limit {
+                Some(w) => omegas.filter(|&o| o < w).collect(),
+                None => omegas.take(count).collect(),
+            })
+        }
+    }
+}
+
+/// Torsion frequencies (rad/s): Sturm bisection on two meshes and
+/// Richardson extrapolation (linear elements converge as h^2).
+fn torsion_family(beam: &TorsionBeam, speed: f64, limit: Option<f64>, count: usize) -> Vec<f64> {
+    let pencil = |n: usize| {
+        let (kd, ko, md, mo) = torsion_matrices(beam, speed, n);
+        Tridiagonal {
+            k_diagonal: kd,
+            k_off: ko,
+            m_diagonal: md,
+            m_off: mo,
+        }
+    };
+    let (coarse, fine) = (pencil(TORSION_ELEMENTS), pencil(2 * TORSION_ELEMENTS));
+    // FE eigenvalues lie above the exact ones: count on the fine mesh a
+    // little above the limit, then filter the extrapolated values.
+    let wanted = match limit {
+        Some(w) => fine.count_below((1.01 * w).powi(2)),
+        None => count,
+    };
+    let (a, b) = (coarse.lowest(wanted), fine.lowest(wanted));
+    a.iter()
+        .zip(&b)
+        .map(|(c, f)| ((4.0 * f - c) / 3.0).max(0.0).sqrt())
+        .filter(|&o| limit.is_none_or(|w| o < w))
+        .collect()
+}
+
+/// A mode in which only blades move (the rotor is named in `kind`).
+fn blade_mode(model: &Model, omega: f64, kind: ModeKind) -> Mode {
+    let n = model.nodes.len();
+    Mode {
+        frequency_hz: omega / (2.0 * std::f64::consts::PI),
+        rigid: false,
+        shape: vec![0.0; n],
+        shape_own_speed: vec![0.0; n],
+        shaft_torque: vec![[0.0, 0.0]; model.shafts.len()],
+        gear_torque: model
+            .gears
+            .iter()
+            .map(|g| g.mesh_stiffness.map(|_| 0.0))
+            .collect(),
+        modal_inertia: 0.0,
+        // The drive train is at rest: nothing of the modal inertia is referred to it.
+        rotor_inertia: vec![0.0; model.rotors.len()],
+        kind,
+    }
+}
+
+/// Label the modes the solver coupled with the drive train.
+fn classify_coupled(model: &Model, modes: &mut [Mode]) {
+    let mut lag_index = vec![0usize; model.rotors.len()];
+    let mut drive_train_index = 0;
+    let mut seen: Vec<String> = Vec::new();
+    for mode in modes.iter_mut() {
+        if mode.rigid {
+            mode.kind.label = "rigid".to_string();
+            continue;
+        }
+        let held_rotor = model.rotors.iter().position(|r| model.nodes[r.hub].fixed);
+        if let (Some(r), true) = (held_rotor, mode.modal_inertia == 0.0) {
+            // The TMM carries no blade DOFs: a coupled mode with the whole
+            // tree at rest is a held-hub collective blade mode (a J0 pole).
+            lag_index[r] += 1;
+            mode.kind = ModeKind {
+                rotor: Some(r),
+                blade_motion: Some(BladeMotion::Lag),
+                symmetry: Some(RotorSymmetry::Collective),
+                label: format!("L{}", lag_index[r]),
+            };
+            continue;
+        }
+        let total = mode.modal_inertia.abs().max(f64::MIN_POSITIVE);
+        let best_rotor = mode
+            .rotor_inertia
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, &v)| (i, v / total));
+        let (node, node_share) = dominant_node(model, mode, total);
+        mode.kind = match best_rotor {
+            Some((r, share)) if share >= BLADE_SHARE => {
+                let hub = model.rotors[r].hub;
+                let held = model.nodes[hub].fixed;
+                let label = if held || share >= node_share || node == hub {
+                    lag_index[r] += 1;
+                    let prefix = if held { "" } else { "RD_" };
+                    format!("{prefix}L{}", lag_index[r])
+                } else {
+                    unique(&mut seen, format!("RD_{}", node_code(model, node)))
+                };
+                ModeKind {
+                    rotor: Some(r),
+                    blade_motion: Some(BladeMotion::Lag),
+                    symmetry: Some(RotorSymmetry::Collective),
+                    label,
+                }
+            }
+            _ if !model.rotors.is_empty() => ModeKind {
+                label: unique(&mut seen, format!("RD_{}", node_code(model, node))),
+                ..ModeKind::default()
+            },
+            _ => {
+                drive_train_index += 1;
+                ModeKind {
+                    label: format!("DT{drive_train_index}"),
+                    ..ModeKind::default()
+                }
+            }
+        };
+    }
+}
+
+/// The node with the largest share of the modal inertia (reduced: J s^2 phi^2).
+fn dominant_node(model: &Model, mode: &Mode, total: f64) -> (usize, f64) {
+    model
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            let s = model.speed_ratio[i];
+            (i, n.inertia * s * s * mode.shape[i] * mode.shape[i] / total)
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((0, 0.0))
+}
+
+/// Short code of a node for labels: E (engine tag), TR (tail rotor tag or a
+/// name containing "tail"), else its name.
+fn node_code(model: &Model, node: usize) -> String {
+    let n = &model.nodes[node];
+    let tagged = |words: &[&str]| {
+        n.tags.iter().any(|t| {
+            let t = t.to_lowercase().replace(['_', '-'], " ");
+            words.iter().any(|w| t == *w)
+        })
+    };
+    if tagged(&["engine"]) {
+        "E".to_string()
+    } else if tagged(&["tail rotor", "tail"]) || n.name.to_lowercase().contains("tail") {
+        "TR".to_string()
+    } else {
+        n.name.clone()
+    }
+}
+
+/// `label`, or `label2`, `label3` ... if already used.
+fn unique(seen: &mut Vec<String>, label: String) -> String {
+    let mut out = label.clone();
+    let mut k = 1;
+    while seen.contains(&out) {
+        k += 1;
+        out = format!("{label}{k}");
+    }
+    seen.push(out.clone());
+    out
+}
