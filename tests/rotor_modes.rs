@@ -151,7 +151,7 @@ fn collective_lag_on_a_free_hub_matches_b5() {
                 blades,
                 Some(eta * blades as f64),
             ));
-            let r = solve(&m, method, Selection::Count(8));
+            let r = solve(&m, method, Selection::MaxFrequency(30.0 / 6.283));
             let coupled: Vec<f64> = r
                 .modes
                 .iter()

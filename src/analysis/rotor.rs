@@ -28,7 +28,7 @@ use super::modes::{
 use super::sturm::Tridiagonal;
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::{
-    assemble_blade, blade_frequencies, clamped_modes_below, Bending, Blade,
+    assemble_blade, blade_frequencies, clamped_modes_below, hub_dynamic_stiffness, Bending, Blade,
 };
 use crate::elements::rotor::{torsion_matrices, TorsionBeam};
 use crate::model::Model;
@@ -37,6 +37,11 @@ use crate::model::Model;
 /// collective lag (1 %: drive-train modes with the hub nearly at rest stay
 /// drive-train modes, every mode that turns the rotor is collective).
 pub const BLADE_SHARE: f64 = 0.01;
+
+/// Relative departure of the blades' effective inertia from their rigid
+/// inertia above which a collective mode is called a lag mode (`RD_L<k>`)
+/// rather than after its dominant drive-train node: 5 %.
+pub const DEFORMATION: f64 = 0.05;
 
 /// Linear torsion elements of the coarse mesh; the fine one has twice as many.
 const TORSION_ELEMENTS: usize = 200;
@@ -260,12 +265,12 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
             .enumerate()
             .max_by(|a, b| a.1.total_cmp(b.1))
             .map(|(i, &v)| (i, v / total));
-        let (node, node_share) = dominant_node(model, mode, total);
+        let (node, _) = dominant_node(model, mode, total);
         mode.kind = match best_rotor {
             Some((r, share)) if share >= BLADE_SHARE => {
                 let hub = model.rotors[r].hub;
                 let held = model.nodes[hub].fixed;
-                let label = if held || share >= node_share || node == hub {
+                let label = if held || blades_deform(model, mode, r) {
                     lag_index[r] += 1;
                     let prefix = if held { "" } else { "RD_" };
                     format!("{prefix}L{}", lag_index[r])
@@ -292,6 +297,21 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
             }
         };
     }
+}
+
+/// Whether the blades of rotor `r` deform in the mode rather than turn
+/// rigidly with the hub: their effective inertia at the mode's frequency,
+/// D(omega) / (-omega^2) from the blade's hub dynamic stiffness, departs from
+/// the rigid inertia int m r^2 by more than [`DEFORMATION`].
+fn blades_deform(model: &Model, mode: &Mode, r: usize) -> bool {
+    let rotor = &model.rotors[r];
+    let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
+    let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+    let w2 = omega * omega;
+    let inboard = rotor.beams.inboard_inertia;
+    let rigid = rotor.beams.lag.axis_inertia() + inboard;
+    let effective = (hub_dynamic_stiffness(&rotor.beams.lag, speed, omega) - w2 * inboard) / -w2;
+    !(effective / rigid - 1.0).abs().le(&DEFORMATION)
 }
 
 /// The node with the largest share of the modal inertia (reduced: J s^2 phi^2).
