@@ -163,3 +163,5 @@ impl Model {
         self.reference.speed / (2.0 * std::f64::consts::PI)
     }
 }
+
+pub mod drive_shaft;

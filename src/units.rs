@@ -38,6 +38,12 @@ pub enum Quantity {
     Frequency,
     /// A plain number (ratios, counts).
     Dimensionless,
+    /// Bending stiffness E I, N m^2.
+    BendingStiffness,
+    /// Mass per unit length, kg/m.
+    MassPerLength,
+    /// Translational (radial bearing) stiffness, N/m.
+    LinearStiffness,
 }
 
 impl Quantity {
@@ -57,6 +63,9 @@ impl Quantity {
             Quantity::MeshStiffnessPerWidth => "N/m^2",
             Quantity::Frequency => "Hz",
             Quantity::Dimensionless => "",
+            Quantity::BendingStiffness => "N m^2",
+            Quantity::MassPerLength => "kg/m",
+            Quantity::LinearStiffness => "N/m",
         }
     }
 
@@ -142,6 +151,28 @@ impl Quantity {
                 ("rpm", 1.0 / 60.0),
             ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
+            Quantity::BendingStiffness => &[
+                ("n m^2", 1.0),
+                ("kn m^2", 1.0e3),
+                ("n mm^2", 1.0e-6),
+                ("lbf in^2", 4.448_221_615_260_5 * 0.0254 * 0.0254),
+                ("lbf ft^2", 4.448_221_615_260_5 * 0.3048 * 0.3048),
+            ],
+            Quantity::MassPerLength => &[
+                ("kg/m", 1.0),
+                ("g/m", 1.0e-3),
+                ("g/mm", 1.0),
+                ("lb/ft", 0.453_592_37 / 0.3048),
+                ("lb/in", 0.453_592_37 / 0.0254),
+            ],
+            Quantity::LinearStiffness => &[
+                ("n/m", 1.0),
+                ("kn/m", 1.0e3),
+                ("mn/m", 1.0e6),
+                ("n/mm", 1.0e3),
+                ("kn/mm", 1.0e6),
+                ("lbf/in", 4.448_221_615_260_5 / 0.0254),
+            ],
         }
     }
 
@@ -194,6 +225,9 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::MeshStiffnessPerWidth => "specific mesh stiffness",
         Quantity::Frequency => "frequency",
         Quantity::Dimensionless => "plain number",
+        Quantity::BendingStiffness => "bending stiffness",
+        Quantity::MassPerLength => "mass per length",
+        Quantity::LinearStiffness => "radial stiffness",
     }
 }
 

@@ -3,8 +3,10 @@
 //! - [`modes`]: parameters, results and errors of modal analysis;
 //! - [`tmm`]: Transfer Matrix Method (Riccati form, Wittrick-Williams counting);
 //! - [`fem`]: lumped finite elements, the independent cross-check;
-//! - [`reduction`]: every element's value at its own and at the reference speed.
+//! - [`reduction`]: every element's value at its own and at the reference speed;
+//! - [`critical_speeds`]: bending critical speeds of bearing-supported drive shafts.
 
+pub mod critical_speeds;
 pub mod fem;
 mod lanczos;
 mod linalg;

@@ -15,6 +15,9 @@ pub enum CliError {
     /// The analysis failed.
     #[error("error: {0}")]
     Analysis(#[from] rotordrive::analysis::AnalysisError),
+    /// The critical-speed analysis failed.
+    #[error("error: {0}")]
+    CriticalSpeed(#[from] rotordrive::analysis::critical_speeds::CriticalSpeedError),
     /// An output could not be written.
     #[error("error: cannot write `{path}`: {source}")]
     Write {

@@ -2,6 +2,7 @@
 //!
 //! Elements know nothing of the model file or of the assembled system.
 
+pub mod bending;
 pub mod identification;
 pub mod rotating_beam;
 pub mod shaft;

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::drive_shaft::read_drive_shaft;
 use super::elements::{read_gear, read_node, read_shaft};
 use super::fields::{number_of, type_name, Fields, ParameterValue, Parameters, Sink};
 use super::source::{Diagnostic, SourceFile};
@@ -125,7 +126,7 @@ impl RawModel {
 }
 
 /// Keys allowed at the top of a model file.
-const TOP_KEYS: &[&str] = &[
+pub(super) const TOP_KEYS: &[&str] = &[
     "name",
     "description",
     "source",
@@ -136,6 +137,7 @@ const TOP_KEYS: &[&str] = &[
     "node",
     "shaft",
     "gear",
+    "drive_shaft",
 ];
 
 /// What an included file is read with.
@@ -255,6 +257,10 @@ fn read_file_into(
             raw.gears.push(g);
         }
     }
+    // Bending models of drive shafts: validated here, solved by `critical-speeds`.
+    for table in array_of_tables(&mut sink, &doc, "drive_shaft") {
+        let _ = read_drive_shaft(&mut sink, table, prefix);
+    }
     let includes: Vec<(String, String, Range<usize>)> = array_of_tables(&mut sink, &doc, "include")
         .into_iter()
         .filter_map(|t| read_include(&mut sink, t))
@@ -266,6 +272,7 @@ fn read_file_into(
         "node",
         "shaft",
         "gear",
+        "drive_shaft",
     ] {
         top_fields.raw(key);
     }
@@ -327,7 +334,7 @@ fn read_file_into(
 }
 
 /// The tables of an array-of-tables key (`[[node]]`), reporting misuse.
-fn array_of_tables<'t, 'i>(
+pub(super) fn array_of_tables<'t, 'i>(
     sink: &mut Sink<'_>,
     doc: &'t DeTable<'i>,
     key: &str,
@@ -366,7 +373,11 @@ fn array_of_tables<'t, 'i>(
     }
 }
 
-fn read_parameters(sink: &mut Sink<'_>, v: &Spanned<DeValue<'_>>, params: &mut Parameters) {
+pub(super) fn read_parameters(
+    sink: &mut Sink<'_>,
+    v: &Spanned<DeValue<'_>>,
+    params: &mut Parameters,
+) {
     let DeValue::Table(t) = v.get_ref() else {
         sink.error(
             v.span(),

@@ -6,6 +6,7 @@
 //! Every problem in every file is collected and reported at once.
 
 mod document;
+pub mod drive_shaft;
 mod elements;
 pub mod fields;
 mod resolve;
@@ -13,6 +14,7 @@ pub mod source;
 
 use std::path::Path;
 
+pub use drive_shaft::{load_drive_shafts, load_drive_shafts_str};
 pub use fields::{ParameterValue, Parameters};
 pub use source::{Diagnostic, SourceFile};
 
