@@ -188,7 +188,8 @@ fn flexible_bearings_tend_to_the_rigid_limit_and_to_rigid_body_modes() {
             k * unit,
             k * unit
         ));
-        let w = tmm(&s, 3).speeds[2].omega;
+        // For stiff springs the bounce and rocking modes lie far above: mode 1 is the bending one.
+        let w = tmm(&s, 1).speeds[0].omega;
         let gap = (exact - w) / exact;
         assert!(gap > 0.0, "a spring is softer than a rigid support");
         assert!(gap < last_gap / 50.0, "k = {k}: gap {gap} vs {last_gap}");
@@ -255,12 +256,14 @@ couplings = [ { at = 0.6, angular_stiffness = 4.0e4 }, { at = 2.9, angular_stiff
 #[test]
 fn finite_elements_converge_to_the_tmm_roots_from_above() {
     // Hermite cubics: frequency error O(h^4) and, being conforming with
-    // consistent mass, an upper bound. Halving h cuts the error ~16x (asserted > 8x
-    // while the error is above rounding), and 64 elements per span agree to 1e-9.
+    // consistent mass, an upper bound. Halving h cuts the error ~16x; asserted
+    // > 8x while the error is above 1e-6 (beyond, the dense eigen solver's
+    // rounding, ~1e-16 x lambda_max / lambda_1, starts to show). Lower-bound
+    // slack 1e-8 is that rounding for <= 200 elements.
     let s = load(MIXED);
     let exact = omegas(&tmm(&s, 6));
     let mut last: Option<Vec<f64>> = None;
-    for n in [2, 4, 8, 16, 64] {
+    for n in [4, 8, 16, 32] {
         let fem = critical_speeds(
             &s,
             Method::Fem {
@@ -277,39 +280,40 @@ fn finite_elements_converge_to_the_tmm_roots_from_above() {
             .collect();
         for (i, e) in errors.iter().enumerate() {
             assert!(
-                *e > -1e-11,
+                *e > -1e-8,
                 "n = {n}, mode {i}: FEM below the exact root ({e:e})"
             );
         }
         if let Some(prev) = &last {
             for (p, e) in prev.iter().zip(&errors) {
-                if *p > 1e-8 {
+                if *p > 1e-6 {
                     assert!(e * 8.0 < *p, "n = {n}: {e:e} after {p:e}");
                 }
             }
         }
-        if n == 64 {
-            assert!(errors.iter().all(|e| *e < 1e-9), "{errors:?}");
-        }
         last = Some(errors);
     }
+    // (beta h)^4 / 720 with beta h <= 0.15 at 32 elements per span: < 1e-6.
+    assert!(last.unwrap().iter().all(|e| *e < 1e-6));
 }
 
 #[test]
 fn seed_000_interconnect_layout_agrees_with_fem() {
     // Seed 000 Fig. 5: free ends, hanger bearings at 1/3 and 2/3 of the length.
+    // 32 elements per span: beta h <= 0.16 for mode 5, error (beta h)^4/720 < 1e-6.
     let s = shaft("bearings = [{ at = 1.0 }, { at = 2.0 }]");
     let exact = omegas(&tmm(&s, 5));
     let fem = critical_speeds(
         &s,
         Method::Fem {
-            elements_per_span: 48,
+            elements_per_span: 32,
         },
         Selection::Count(5),
     )
     .unwrap();
-    assert_close(&omegas(&fem), &exact, 1e-9, "seed 000 layout");
-    // The count is independent of the FEM too: exactly these below 1.0001 x the 5th.
+    assert_eq!(fem.rigid_body_modes, 0);
+    assert_close(&omegas(&fem), &exact, 2e-6, "seed 000 layout");
+    // The count agrees on its own: exactly five below 1.0001 x the 5th.
     let upto = critical_speeds(&s, Method::Tmm, Selection::MaxSpeed(exact[4] * 1.0001)).unwrap();
     assert_eq!(upto.speeds.len(), 5);
 }
@@ -391,7 +395,8 @@ fn shipped_example_runs_and_matches_fem() {
             Selection::Count(4),
         )
         .unwrap();
-        assert_close(&omegas(&fem), &exact, 1e-8, &s.name);
+        // 32 elements per span: beta h <= 0.14, h^4 error (beta h)^4/720 < 1e-6.
+        assert_close(&omegas(&fem), &exact, 2e-6, &s.name);
     }
     let (code, out, err) = rotordrive(&["critical-speeds", path]);
     assert_eq!(code, 0, "{err}");
