@@ -161,19 +161,19 @@ fn two_equal_spans_on_rigid_bearings_are_pinned_pinned_and_clamped_pinned_spans(
 }
 
 #[test]
-fn three_equal_spans_fill_the_band_between_pinned_and_clamped_pinned() {
-    // N equal spans with pinned ends: the lowest mode is each span pinned-pinned
-    // with alternating sign (beta l = pi exactly), and the first N modes lie in
-    // [pi, 3.92660231] (Miles 1956, continuous beams on equally spaced supports).
+fn three_equal_spans_fill_the_first_pass_band() {
+    // Beams on equally spaced rigid supports (Mead, J. Sound Vib. 11 (1970)
+    // 181-197): the k-th pass band runs from the span's pinned-pinned
+    // (beta l = k pi) to its clamped-clamped frequency (4.73004074 for k = 1).
+    // With pinned ends and N = 3 spans, the band holds N modes; its lower
+    // edge is a mode (every span pinned-pinned, alternating sign), exactly pi,
+    // and so is the lower edge of the second band, exactly 2 pi.
     let s = shaft("bearings = [{ at = 0.0 }, { at = 1.0 }, { at = 2.0 }, { at = 3.0 }]");
     let r = omegas(&tmm(&s, 4));
     let l = 1.0;
     assert!(((r[0] - omega_of(PI, l)) / r[0]).abs() < 1e-11);
-    assert!(r[2] < omega_of(3.926_602_31, l) && r[1] > omega_of(PI, l));
-    assert!(
-        r[3] > omega_of(3.926_602_31, l),
-        "the second band starts above"
-    );
+    assert!(r[1] > omega_of(PI, l) * (1.0 + 1e-6) && r[2] < omega_of(4.730_040_74, l));
+    assert!(((r[3] - omega_of(2.0 * PI, l)) / r[3]).abs() < 1e-11);
 }
 
 #[test]
@@ -218,17 +218,36 @@ fn identical_decoupled_spans_give_each_root_twice() {
     assert_close(&r, &[a, a, b, b], 1e-8, "double roots");
 }
 
+/// The first root of tan x = tanh x (pinned-clamped span), by bisection to
+/// full precision: the table's 9 digits would limit the tests to 1e-9.
+fn pinned_clamped_root() -> f64 {
+    let f = |x: f64| x.tan() - x.tanh();
+    let (mut lo, mut hi) = (3.8, 4.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo).signum() == f(mid).signum() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    assert!((lo - 3.926_602_31).abs() < 1e-8, "Blevins Table 8-1");
+    lo
+}
+
 #[test]
 fn nearly_equal_spans_give_two_close_roots() {
-    // Spans 1.5 and 1.5 (1 + 1e-7): two clamped-pinned roots 2e-7 apart, each within 1e-9.
+    // Spans 1.5 and 1.5 (1 + 1e-7) behind a clamped bearing: two pinned-clamped
+    // roots 2e-7 apart, each found to 1e-11 (the check width of the count is 1e-10).
     let l2 = 1.5 * (1.0 + 1e-7);
     let text = format!(
         "[[drive_shaft]]\nname = \"t\"\nsegments = [{{ length = 1.5, ei = {EI}, mass_per_length = {M} }}, {{ length = {l2}, ei = {EI}, mass_per_length = {M} }}]\nbearings = [{{ at = 0.0 }}, {{ at = 1.5, clamped = true }}, {{ at = {} }}]\n",
         1.5 + l2
     );
     let r = omegas(&tmm(&load(&text), 2));
-    let want = [omega_of(3.926_602_31, l2), omega_of(3.926_602_31, 1.5)];
-    assert_close(&r, &want, 1e-9, "close roots");
+    let x = pinned_clamped_root();
+    let want = [omega_of(x, l2), omega_of(x, 1.5)];
+    assert_close(&r, &want, 1e-10, "close roots");
 }
 
 /// A shaft with everything: three sections, flexible and rigid bearings,
