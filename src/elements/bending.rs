@@ -305,10 +305,11 @@ mod tests {
                 det = -det;
             }
             det *= m[c][c];
-            for r in c + 1..4 {
-                let f = m[r][c] / m[c][c];
-                for k in c..4 {
-                    m[r][k] -= f * m[c][k];
+            let pivot = m[c];
+            for row in m.iter_mut().skip(c + 1) {
+                let f = row[c] / pivot[c];
+                for (x, p) in row.iter_mut().zip(&pivot).skip(c) {
+                    *x -= f * p;
                 }
             }
         }

@@ -239,10 +239,11 @@ fn rank(mut rows: Vec<Vec<f64>>, n: usize) -> usize {
             continue;
         }
         rows.swap(p, rank);
-        for r in rank + 1..rows.len() {
-            let f = rows[r][c] / rows[rank][c];
-            for k in c..n {
-                rows[r][k] -= f * rows[rank][k];
+        let pivot = rows[rank].clone();
+        for row in rows.iter_mut().skip(rank + 1) {
+            let f = row[c] / pivot[c];
+            for (x, p) in row.iter_mut().zip(&pivot).skip(c) {
+                *x -= f * p;
             }
         }
         rank += 1;
