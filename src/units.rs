@@ -44,6 +44,8 @@ pub enum Quantity {
     InertiaPerLength,
     /// A plain number (ratios, counts).
     Dimensionless,
+    /// Translational (radial bearing) stiffness, N/m.
+    LinearStiffness,
 }
 
 impl Quantity {
@@ -66,6 +68,7 @@ impl Quantity {
             Quantity::Rigidity => "N m^2",
             Quantity::InertiaPerLength => "kg m",
             Quantity::Dimensionless => "",
+            Quantity::LinearStiffness => "N/m",
         }
     }
 
@@ -152,6 +155,7 @@ impl Quantity {
             ],
             Quantity::MassPerLength => &[
                 ("kg/m", 1.0),
+                ("g/m", 1.0e-3),
                 ("g/mm", 1.0),
                 ("lb/ft", 0.453_592_37 / 0.3048),
                 ("lb/in", 0.453_592_37 / 0.0254),
@@ -173,6 +177,14 @@ impl Quantity {
                 ("lb in^2/in", 0.453_592_37 * 0.0254),
             ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
+            Quantity::LinearStiffness => &[
+                ("n/m", 1.0),
+                ("kn/m", 1.0e3),
+                ("mn/m", 1.0e6),
+                ("n/mm", 1.0e3),
+                ("kn/mm", 1.0e6),
+                ("lbf/in", 4.448_221_615_260_5 / 0.0254),
+            ],
         }
     }
 
@@ -228,6 +240,7 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::Rigidity => "bending or torsional rigidity",
         Quantity::InertiaPerLength => "inertia per length",
         Quantity::Dimensionless => "plain number",
+        Quantity::LinearStiffness => "radial stiffness",
     }
 }
 

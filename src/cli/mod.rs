@@ -3,6 +3,7 @@
 mod campbell;
 mod check;
 mod fit;
+mod critical_speeds;
 mod modes;
 mod output;
 mod ranges;
@@ -30,6 +31,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Condensed drive train J_DT, k_DT reproducing RD_L1 and RD_L2 (seed 001 Table 4).
     FitDrivetrain(fit::FitArgs),
+    /// Bending critical speeds of bearing-supported drive shafts ([[drive_shaft]] blocks).
+    CriticalSpeeds(critical_speeds::CriticalSpeedsArgs),
 }
 
 /// Parse the command line and run it.
@@ -54,5 +57,6 @@ pub fn run() -> Result<(), output::CliError> {
         Command::Campbell(a) => campbell::run(&a),
         Command::Sweep(a) => sweep::run(&a),
         Command::FitDrivetrain(a) => fit::run(&a),
+        Command::CriticalSpeeds(a) => critical_speeds::run(&a),
     }
 }

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::drive_shaft::read_drive_shaft;
 use super::elements::{read_gear, read_node, read_shaft};
 use super::fields::{number_of, type_name, Fields, ParameterValue, Parameters, Sink};
 use super::rotor::{read_rotor, RawRotor};
@@ -128,7 +129,7 @@ impl RawModel {
 }
 
 /// Keys allowed at the top of a model file.
-const TOP_KEYS: &[&str] = &[
+pub(super) const TOP_KEYS: &[&str] = &[
     "name",
     "description",
     "source",
@@ -140,6 +141,7 @@ const TOP_KEYS: &[&str] = &[
     "shaft",
     "gear",
     "rotor",
+    "drive_shaft",
 ];
 
 /// What an included file is read with.
@@ -264,6 +266,10 @@ fn read_file_into(
             raw.rotors.push(r);
         }
     }
+    // Bending models of drive shafts: validated here, solved by `critical-speeds`.
+    for table in array_of_tables(&mut sink, &doc, "drive_shaft") {
+        let _ = read_drive_shaft(&mut sink, table, prefix);
+    }
     let includes: Vec<(String, String, Range<usize>)> = array_of_tables(&mut sink, &doc, "include")
         .into_iter()
         .filter_map(|t| read_include(&mut sink, t))
@@ -276,6 +282,7 @@ fn read_file_into(
         "shaft",
         "gear",
         "rotor",
+        "drive_shaft",
     ] {
         top_fields.raw(key);
     }
@@ -337,7 +344,7 @@ fn read_file_into(
 }
 
 /// The tables of an array-of-tables key (`[[node]]`), reporting misuse.
-fn array_of_tables<'t, 'i>(
+pub(super) fn array_of_tables<'t, 'i>(
     sink: &mut Sink<'_>,
     doc: &'t DeTable<'i>,
     key: &str,
@@ -376,7 +383,11 @@ fn array_of_tables<'t, 'i>(
     }
 }
 
-fn read_parameters(sink: &mut Sink<'_>, v: &Spanned<DeValue<'_>>, params: &mut Parameters) {
+pub(super) fn read_parameters(
+    sink: &mut Sink<'_>,
+    v: &Spanned<DeValue<'_>>,
+    params: &mut Parameters,
+) {
     let DeValue::Table(t) = v.get_ref() else {
         sink.error(
             v.span(),

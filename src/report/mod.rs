@@ -5,6 +5,7 @@
 pub mod campbell;
 pub mod chart;
 pub mod check;
+pub mod critical_speeds;
 pub mod modes;
 pub mod number;
 pub mod plot;
