@@ -37,6 +37,7 @@ pub mod analysis;
 pub mod assembly;
 pub mod control;
 pub mod elements;
+pub mod engine;
 pub mod input;
 pub mod model;
 pub mod report;

@@ -38,6 +38,20 @@ pub enum Quantity {
     Frequency,
     /// A plain number (ratios, counts).
     Dimensionless,
+    /// Absolute temperature, K.
+    Temperature,
+    /// Absolute pressure, Pa.
+    Pressure,
+    /// Mass flow rate, kg/s.
+    MassFlow,
+    /// Power, W.
+    Power,
+    /// Volume, m^3.
+    Volume,
+    /// Energy per unit mass (heating value), J/kg.
+    SpecificEnergy,
+    /// Time, s.
+    Time,
 }
 
 impl Quantity {
@@ -57,6 +71,13 @@ impl Quantity {
             Quantity::MeshStiffnessPerWidth => "N/m^2",
             Quantity::Frequency => "Hz",
             Quantity::Dimensionless => "",
+            Quantity::Temperature => "K",
+            Quantity::Pressure => "Pa",
+            Quantity::MassFlow => "kg/s",
+            Quantity::Power => "W",
+            Quantity::Volume => "m^3",
+            Quantity::SpecificEnergy => "J/kg",
+            Quantity::Time => "s",
         }
     }
 
@@ -142,6 +163,46 @@ impl Quantity {
                 ("rpm", 1.0 / 60.0),
             ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
+            // Absolute temperatures only: an offset scale (degC) is refused, not guessed.
+            Quantity::Temperature => &[("k", 1.0), ("degr", 5.0 / 9.0), ("r", 5.0 / 9.0)],
+            Quantity::Pressure => &[
+                ("pa", 1.0),
+                ("kpa", 1.0e3),
+                ("mpa", 1.0e6),
+                ("bar", 1.0e5),
+                ("atm", 101_325.0),
+                ("psi", 6_894.757_293_168),
+            ],
+            Quantity::MassFlow => &[
+                ("kg/s", 1.0),
+                ("kg/h", 1.0 / 3600.0),
+                ("lb/s", 0.453_592_37),
+                ("lbm/s", 0.453_592_37),
+                ("lb/h", 0.453_592_37 / 3600.0),
+                ("lbm/h", 0.453_592_37 / 3600.0),
+            ],
+            Quantity::Power => &[
+                ("w", 1.0),
+                ("kw", 1.0e3),
+                ("mw", 1.0e6),
+                ("hp", 745.699_871_582_270_2),
+                ("shp", 745.699_871_582_270_2),
+            ],
+            Quantity::Volume => &[
+                ("m^3", 1.0),
+                ("l", 1.0e-3),
+                ("dm^3", 1.0e-3),
+                ("cm^3", 1.0e-6),
+                ("in^3", 0.0254 * 0.0254 * 0.0254),
+                ("ft^3", 0.3048 * 0.3048 * 0.3048),
+            ],
+            Quantity::SpecificEnergy => &[
+                ("j/kg", 1.0),
+                ("kj/kg", 1.0e3),
+                ("mj/kg", 1.0e6),
+                ("btu/lb", 2_326.0),
+            ],
+            Quantity::Time => &[("s", 1.0), ("ms", 1.0e-3), ("min", 60.0), ("h", 3600.0)],
         }
     }
 
@@ -194,6 +255,13 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::MeshStiffnessPerWidth => "specific mesh stiffness",
         Quantity::Frequency => "frequency",
         Quantity::Dimensionless => "plain number",
+        Quantity::Temperature => "absolute temperature",
+        Quantity::Pressure => "absolute pressure",
+        Quantity::MassFlow => "mass flow",
+        Quantity::Power => "power",
+        Quantity::Volume => "volume",
+        Quantity::SpecificEnergy => "specific energy",
+        Quantity::Time => "time",
     }
 }
 

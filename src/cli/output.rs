@@ -23,6 +23,9 @@ pub enum CliError {
         /// Underlying error.
         source: std::io::Error,
     },
+    /// The engine data could not be read or the engine could not be run.
+    #[error("{0}")]
+    Engine(String),
     /// A plot could not be drawn.
     #[error("error: {0}")]
     Plot(String),

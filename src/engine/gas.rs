@@ -1,0 +1,221 @@
+//! Thermodynamic properties of air and of kerosene combustion products as
+//! functions of temperature and fuel-air ratio.
+//!
+//! Seed 003 uses the method of Cumpsty and Marquis; the same kind of fit,
+//! published with its coefficients, is Walsh & Fletcher, *Gas Turbine
+//! Performance*, 2nd ed. (Blackwell, 2004), section 3 / Formulae F3.23 and
+//! F3.24 (valid 200-2000 K, fuel-air ratio 0-0.05, kerosene or diesel):
+//!
+//! ```text
+//! cp(T, f) = sum_{i=0..8} A_i Tz^i + f/(1+f) * sum_{i=0..7} B_i Tz^i    [kJ/(kg K)],  Tz = T/1000 K
+//! ```
+//!
+//! Enthalpy and the entropy function `phi(T) = integral cp/T dT` are the
+//! exact integrals of this polynomial (derived here, not transcribed), taken
+//! from the reference temperature [`T_REF`] so that the fit's integration
+//! constants drop out. Pressure does not enter (seed 003: negligible at gas
+//! turbine pressures). The gas constant is that of air for every mixture
+//! (lean kerosene products have a molar mass within 0.2 % of air's).
+
+/// Specific gas constant of air, J/(kg K) (Walsh & Fletcher, F3.25 with f = 0).
+pub const GAS_CONSTANT: f64 = 287.05;
+/// Reference temperature of sensible enthalpy and of the fuel's heating value, K.
+pub const T_REF: f64 = 288.15;
+/// Lowest temperature of the fit, K.
+pub const T_MIN: f64 = 200.0;
+/// Highest temperature of the fit, K.
+pub const T_MAX: f64 = 2000.0;
+
+/// Walsh & Fletcher F3.23, dry air, kJ/(kg K) per power of Tz.
+const A: [f64; 9] = [
+    0.992313, 0.236688, -1.852148, 6.083152, -8.893933, 7.097112, -3.234725, 0.794571, -0.081873,
+];
+/// Walsh & Fletcher F3.24, kerosene products correction, kJ/(kg K) per power of Tz.
+const B: [f64; 8] = [
+    -0.718874, 8.747481, -15.863157, 17.254096, -10.233795, 3.081778, -0.361112, -0.003919,
+];
+
+/// A gas of given fuel-air ratio: the factor of the products correction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gas {
+    /// f/(1+f).
+    weight: f64,
+}
+
+impl Gas {
+    /// Air (f = 0).
+    pub const AIR: Gas = Gas { weight: 0.0 };
+
+    /// Products of burning kerosene at fuel-air ratio `far` (mass of fuel per mass of air).
+    pub fn products(far: f64) -> Gas {
+        Gas {
+            weight: far / (1.0 + far),
+        }
+    }
+
+    /// Specific heat at constant pressure, J/(kg K).
+    pub fn cp(&self, t: f64) -> f64 {
+        let z = t / 1000.0;
+        let mut air = 0.0;
+        for a in A.iter().rev() {
+            air = air * z + a;
+        }
+        let mut fuel = 0.0;
+        for b in B.iter().rev() {
+            fuel = fuel * z + b;
+        }
+        1000.0 * (air + self.weight * fuel)
+    }
+
+    /// Sensible enthalpy h(T) - h(T_REF), J/kg.
+    pub fn enthalpy(&self, t: f64) -> f64 {
+        self.h_raw(t) - self.h_raw(T_REF)
+    }
+
+    /// Entropy function phi(T) - phi(T_REF) = integral of cp/T from T_REF, J/(kg K).
+    pub fn entropy_function(&self, t: f64) -> f64 {
+        self.phi_raw(t) - self.phi_raw(T_REF)
+    }
+
+    /// Sensible internal energy u = h - R (T - T_REF), J/kg.
+    pub fn internal_energy(&self, t: f64) -> f64 {
+        self.enthalpy(t) - GAS_CONSTANT * (t - T_REF)
+    }
+
+    /// Temperature with the given sensible enthalpy (Newton on cp), K.
+    pub fn temperature_from_enthalpy(&self, h: f64, guess: f64) -> f64 {
+        let mut t = guess.clamp(T_MIN, T_MAX);
+        for _ in 0..30 {
+            let dt = (self.enthalpy(t) - h) / self.cp(t);
+            t -= dt;
+            if dt.abs() < 1e-10 * t {
+                break;
+            }
+        }
+        t
+    }
+
+    /// Temperature with the given entropy function (Newton on cp/T), K.
+    pub fn temperature_from_entropy(&self, phi: f64, guess: f64) -> f64 {
+        let mut t = guess.clamp(T_MIN, T_MAX);
+        for _ in 0..30 {
+            let dt = (self.entropy_function(t) - phi) * t / self.cp(t);
+            t -= dt;
+            if dt.abs() < 1e-10 * t {
+                break;
+            }
+        }
+        t
+    }
+
+    /// Temperature after an isentropic change of pressure by `ratio` (out/in) from `t_in`, K.
+    pub fn isentropic_temperature(&self, t_in: f64, ratio: f64) -> f64 {
+        let phi = self.entropy_function(t_in) + GAS_CONSTANT * ratio.ln();
+        let gamma = 1.4;
+        let guess = t_in * ratio.powf((gamma - 1.0) / gamma);
+        self.temperature_from_entropy(phi, guess)
+    }
+
+    /// h without the reference offset: integral of the polynomial, J/kg.
+    fn h_raw(&self, t: f64) -> f64 {
+        let z = t / 1000.0;
+        let mut air = 0.0;
+        for (i, a) in A.iter().enumerate().rev() {
+            air = air * z + a / (i as f64 + 1.0);
+        }
+        let mut fuel = 0.0;
+        for (i, b) in B.iter().enumerate().rev() {
+            fuel = fuel * z + b / (i as f64 + 1.0);
+        }
+        1.0e6 * z * (air + self.weight * fuel)
+    }
+
+    /// phi without the reference offset: A0 ln z + sum A_i z^i / i, J/(kg K).
+    fn phi_raw(&self, t: f64) -> f64 {
+        let z = t / 1000.0;
+        let mut air = 0.0;
+        for (i, a) in A.iter().enumerate().skip(1).rev() {
+            air = air * z + a / i as f64;
+        }
+        let mut fuel = 0.0;
+        for (i, b) in B.iter().enumerate().skip(1).rev() {
+            fuel = fuel * z + b / i as f64;
+        }
+        let log = z.ln();
+        1000.0 * (A[0] * log + z * air + self.weight * (B[0] * log + z * fuel))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Composite Simpson rule, a second method for the integrals.
+    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let h = (b - a) / n as f64;
+        let mut s = f(a) + f(b);
+        for i in 1..n {
+            s += f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        s * h / 3.0
+    }
+
+    #[test]
+    fn air_cp_matches_the_ideal_gas_table() {
+        // Cengel & Boles, Thermodynamics, Table A-2(b), air as an ideal gas:
+        // 300 K 1.005, 500 K 1.029, 800 K 1.099, 1000 K 1.142 kJ/(kg K), given to
+        // 3-4 digits; the W&F fit is stated to 0.3 %, so 0.4 % covers both.
+        for (t, cp) in [
+            (300.0, 1005.0),
+            (500.0, 1029.0),
+            (800.0, 1099.0),
+            (1000.0, 1142.0),
+        ] {
+            let got = Gas::AIR.cp(t);
+            assert!((got - cp).abs() < 0.004 * cp, "cp({t}) = {got}, table {cp}");
+        }
+    }
+
+    #[test]
+    fn enthalpy_and_entropy_function_are_the_integrals_of_cp() {
+        // Simpson with 2000 panels on a degree-9 polynomial: error ~1e-12 relative.
+        for gas in [Gas::AIR, Gas::products(0.02), Gas::products(0.05)] {
+            for t in [250.0, 700.0, 1479.0, 1900.0] {
+                let h = simpson(|x| gas.cp(x), T_REF, t, 2000);
+                let phi = simpson(|x| gas.cp(x) / x, T_REF, t, 2000);
+                assert!((gas.enthalpy(t) - h).abs() < 1e-9 * h.abs().max(1.0));
+                assert!((gas.entropy_function(t) - phi).abs() < 1e-9 * phi.abs().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn inversions_return_the_temperature() {
+        let gas = Gas::products(0.021);
+        for t in [300.0, 900.0, 1800.0] {
+            assert!((gas.temperature_from_enthalpy(gas.enthalpy(t), 1000.0) - t).abs() < 1e-8);
+            let phi = gas.entropy_function(t);
+            assert!((gas.temperature_from_entropy(phi, 600.0) - t).abs() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn constant_cp_limit_gives_the_classical_isentropic_law() {
+        // Over 300 -> 310 K cp is constant to 0.03 %: T2/T1 = PR^(R/cp) to ~1e-5.
+        let t = Gas::AIR.isentropic_temperature(300.0, 1.1);
+        let cp = Gas::AIR.cp(305.0);
+        let classical = 300.0 * 1.1_f64.powf(GAS_CONSTANT / cp);
+        assert!(
+            (t - classical).abs() < 1e-5 * classical,
+            "{t} vs {classical}"
+        );
+    }
+
+    #[test]
+    fn products_are_heavier_in_cp_than_air() {
+        // W&F Chart 3.8: combustion products have a higher cp at every temperature.
+        for t in [400.0, 1000.0, 1600.0] {
+            assert!(Gas::products(0.03).cp(t) > Gas::AIR.cp(t));
+        }
+    }
+}
