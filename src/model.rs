@@ -116,6 +116,17 @@ pub struct Gear {
     pub origin: Origin,
 }
 
+/// An engine driving a node: its power turbine's shaft is that node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EngineMount {
+    /// Engine name (the node's name unless given).
+    pub name: String,
+    /// The node the power turbine drives (through its freewheel).
+    pub node: NodeId,
+    /// Engine data file (read by `engine::load_engine_file`).
+    pub file: std::path::PathBuf,
+}
+
 /// The node whose speed all reduced quantities refer to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reference {
@@ -140,6 +151,8 @@ pub struct Model {
     pub gears: Vec<Gear>,
     /// Speed of each node divided by the reference speed (signed).
     pub speed_ratio: Vec<f64>,
+    /// Engines (`[[engine]]`), each driving one node.
+    pub engines: Vec<EngineMount>,
 }
 
 impl Model {

@@ -26,6 +26,10 @@ pub const T_MIN: f64 = 200.0;
 /// Highest temperature of the fit, K.
 pub const T_MAX: f64 = 2000.0;
 
+/// Raw h(T_REF) and phi(T_REF) of air (checked against the polynomial in a test).
+const AIR_H_REF: f64 = 288546.38218843646;
+const AIR_PHI_REF: f64 = -1207.6859188389083;
+
 /// Walsh & Fletcher F3.23, dry air, kJ/(kg K) per power of Tz.
 const A: [f64; 9] = [
     0.992313, 0.236688, -1.852148, 6.083152, -8.893933, 7.097112, -3.234725, 0.794571, -0.081873,
@@ -40,17 +44,29 @@ const B: [f64; 8] = [
 pub struct Gas {
     /// f/(1+f).
     weight: f64,
+    /// Raw enthalpy and entropy function at T_REF (cached: every property call needs them).
+    h_ref: f64,
+    phi_ref: f64,
 }
 
 impl Gas {
     /// Air (f = 0).
-    pub const AIR: Gas = Gas { weight: 0.0 };
+    pub const AIR: Gas = Gas {
+        weight: 0.0,
+        h_ref: AIR_H_REF,
+        phi_ref: AIR_PHI_REF,
+    };
 
     /// Products of burning kerosene at fuel-air ratio `far` (mass of fuel per mass of air).
     pub fn products(far: f64) -> Gas {
-        Gas {
+        let mut gas = Gas {
             weight: far / (1.0 + far),
-        }
+            h_ref: 0.0,
+            phi_ref: 0.0,
+        };
+        gas.h_ref = gas.h_raw(T_REF);
+        gas.phi_ref = gas.phi_raw(T_REF);
+        gas
     }
 
     /// Specific heat at constant pressure, J/(kg K).
@@ -69,12 +85,12 @@ impl Gas {
 
     /// Sensible enthalpy h(T) - h(T_REF), J/kg.
     pub fn enthalpy(&self, t: f64) -> f64 {
-        self.h_raw(t) - self.h_raw(T_REF)
+        self.h_raw(t) - self.h_ref
     }
 
     /// Entropy function phi(T) - phi(T_REF) = integral of cp/T from T_REF, J/(kg K).
     pub fn entropy_function(&self, t: f64) -> f64 {
-        self.phi_raw(t) - self.phi_raw(T_REF)
+        self.phi_raw(t) - self.phi_ref
     }
 
     /// Sensible internal energy u = h - R (T - T_REF), J/kg.
@@ -111,8 +127,8 @@ impl Gas {
     /// Temperature after an isentropic change of pressure by `ratio` (out/in) from `t_in`, K.
     pub fn isentropic_temperature(&self, t_in: f64, ratio: f64) -> f64 {
         let phi = self.entropy_function(t_in) + GAS_CONSTANT * ratio.ln();
-        let gamma = 1.4;
-        let guess = t_in * ratio.powf((gamma - 1.0) / gamma);
+        // Start from the constant-cp law with cp at the inlet: Newton then needs 2-3 steps.
+        let guess = t_in * ratio.powf(GAS_CONSTANT / self.cp(t_in));
         self.temperature_from_entropy(phi, guess)
     }
 
@@ -187,6 +203,13 @@ mod tests {
                 assert!((gas.entropy_function(t) - phi).abs() < 1e-9 * phi.abs().max(1.0));
             }
         }
+    }
+
+    #[test]
+    fn cached_reference_values_are_the_polynomial_values() {
+        let fresh = Gas::products(0.0);
+        assert!((fresh.h_ref - Gas::AIR.h_ref).abs() < 1e-9);
+        assert!((fresh.phi_ref - Gas::AIR.phi_ref).abs() < 1e-12);
     }
 
     #[test]

@@ -8,6 +8,18 @@ pub fn rk4_step<const N: usize, E>(
     x: &[f64; N],
     h: f64,
 ) -> Result<[f64; N], E> {
+    let k1 = f(t, x)?;
+    rk4_step_from(f, t, x, h, &k1)
+}
+
+/// One RK4 step when the first stage `k1 = f(t, x)` is already known.
+pub fn rk4_step_from<const N: usize, E>(
+    f: &mut impl FnMut(f64, &[f64; N]) -> Result<[f64; N], E>,
+    t: f64,
+    x: &[f64; N],
+    h: f64,
+    k1: &[f64; N],
+) -> Result<[f64; N], E> {
     let add = |x: &[f64; N], k: &[f64; N], s: f64| {
         let mut y = *x;
         for i in 0..N {
@@ -15,8 +27,7 @@ pub fn rk4_step<const N: usize, E>(
         }
         y
     };
-    let k1 = f(t, x)?;
-    let k2 = f(t + 0.5 * h, &add(x, &k1, 0.5 * h))?;
+    let k2 = f(t + 0.5 * h, &add(x, k1, 0.5 * h))?;
     let k3 = f(t + 0.5 * h, &add(x, &k2, 0.5 * h))?;
     let k4 = f(t + h, &add(x, &k3, h))?;
     let mut y = *x;

@@ -31,3 +31,15 @@ pub mod transient;
 pub use data::{load_engine_file, EngineData};
 pub use error::EngineError;
 pub use model::{DesignPoint, Engine, EngineInput, EngineState, Evaluation, Stations};
+
+/// The engines of a drive-train model (`[[engine]]` blocks), read and sized,
+/// with the node each one drives.
+pub fn mounted(
+    model: &crate::model::Model,
+) -> Result<Vec<(crate::model::EngineMount, Engine)>, EngineError> {
+    model
+        .engines
+        .iter()
+        .map(|m| Ok((m.clone(), Engine::new(load_engine_file(&m.file)?)?)))
+        .collect()
+}

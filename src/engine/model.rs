@@ -179,6 +179,9 @@ pub struct Engine {
     pt_pr_scale: f64,
     pt_eff_scale: f64,
     hpt_capacity: f64,
+    /// P45/P4 at design: both turbines near choked keep it nearly constant,
+    /// so it starts the interturbine pressure iteration.
+    interturbine_ratio: f64,
     gg_friction: f64,
     pt_friction: f64,
     exhaust_pressure: f64,
@@ -317,6 +320,7 @@ impl Engine {
             pt_pr_scale,
             pt_eff_scale,
             hpt_capacity: w4 * t4.sqrt() / p4,
+            interturbine_ratio: p45 / p4,
             gg_friction,
             pt_friction,
             exhaust_pressure: p5,
@@ -401,7 +405,7 @@ impl Engine {
             let flow = tp.flow * self.pt_flow_scale * p45 / t45.sqrt();
             (flow - w4, t45, h45, tp)
         };
-        let p45 = solve_pressure(|p| pt_point(p).0, self.exhaust_pressure, p4, 1e-13 * w4).ok_or_else(|| EngineError::OffMap {
+        let p45 = solve_pressure(|p| pt_point(p).0, self.exhaust_pressure, p4, p4 * self.interturbine_ratio, 1e-13 * w4).ok_or_else(|| EngineError::OffMap {
             component: "power turbine",
             detail: format!("no pressure between the turbines passes the gas flow {w4:.4} kg/s (P4 {:.0} Pa, T4 {t4:.1} K, N_p {:.1} %)", p4, 100.0 * np_frac),
         })?;
@@ -468,10 +472,31 @@ impl Engine {
     }
 }
 
-/// Root of an increasing residual on (lo, hi) by the Illinois method in ln p,
-/// to |residual| <= tol.
-fn solve_pressure(f: impl Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Option<f64> {
-    let (mut a, mut b) = ((lo * (1.0 + 1e-9)).ln(), hi.ln());
+/// Root of an increasing residual on (lo, hi), in ln p, to |residual| <= tol:
+/// secant steps from `guess` (a few suffice near the design ratio), and the
+/// bracketed Illinois method if they leave the interval or stall.
+fn solve_pressure(f: impl Fn(f64) -> f64, lo: f64, hi: f64, guess: f64, tol: f64) -> Option<f64> {
+    let (la, lb) = ((lo * (1.0 + 1e-9)).ln(), hi.ln());
+    if guess > lo && guess < hi {
+        let (mut x0, mut x1) = (guess.ln(), guess.ln() + 1e-4);
+        let (mut f0, mut f1) = (f(x0.exp()), f(x1.exp()));
+        for _ in 0..12 {
+            if f1.abs() <= tol {
+                return Some(x1.exp());
+            }
+            if f1 == f0 {
+                break;
+            }
+            let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+            if !(x2 > la && x2 < lb) {
+                break;
+            }
+            (x0, f0) = (x1, f1);
+            x1 = x2;
+            f1 = f(x1.exp());
+        }
+    }
+    let (mut a, mut b) = (la, lb);
     let (mut fa, mut fb) = (f(a.exp()), f(b.exp()));
     if !(fa < 0.0 && fb > 0.0) {
         return None;

@@ -4,6 +4,7 @@
 //! and the steady operating line.
 
 use super::error::EngineError;
+use super::maps::OffMap;
 use super::model::{Engine, EngineInput, EngineState, Evaluation};
 use crate::control::{dense, matrix::Matrix};
 
@@ -168,16 +169,27 @@ pub fn operating_point(engine: &Engine, wf: f64, np: f64) -> Result<OperatingPoi
     let steps = ((wf - wf_d).abs() / (0.05 * wf_d)).ceil().max(1.0) as usize;
     let np_d = engine.design.power_turbine_speed;
     let mut z = [1.0, 1.0, 1.0];
-    let mut last = None;
+    let mut last: Option<Evaluation> = None;
     for k in 1..=steps {
         let w = wf_d + (wf - wf_d) * k as f64 / steps as f64;
         let n = np_d + (np - np_d) * k as f64 / steps as f64;
-        let (zk, e) = newton(engine, z, w, n)?;
+        let (zk, e) = newton(engine, z, w, n).map_err(|err| {
+            let reached = last.map_or(String::from("the design point"), |e| format!("{:.5} kg/s", e.stations.fuel_air_ratio * e.stations.air_flow));
+            EngineError::NoSteadyState(format!("fuel flow {wf:.5} kg/s: the match fails at {w:.5} kg/s, last converged at {reached} ({err}); give a fuel flow nearer the design flow {wf_d:.5} kg/s"))
+        })?;
         if e.stations.fuel_air_ratio < lean {
-            return Err(EngineError::FlameOut {
-                fuel_flow: wf,
-                limit: lean * e.stations.air_flow,
-                far_limit: lean,
+            return Err(EngineError::FlameOut { fuel_flow: wf, limit: lean * e.stations.air_flow, far_limit: lean });
+        }
+        // A steady engine cannot run beyond surge or outside its speed lines.
+        if let Some(off) = e.stations.compressor_off_map {
+            let what = match off {
+                OffMap::Surge => "beyond the surge line",
+                OffMap::Choke => "beyond the choke line",
+                _ => "outside the map's speed lines",
+            };
+            return Err(EngineError::OffMap {
+                component: "compressor",
+                detail: format!("steady points for fuel flow {wf:.5} kg/s: from {w:.5} kg/s on the operating line lies {what} (beta {:.3}, map speed {:.3}); give a fuel flow between that and the design flow {wf_d:.5} kg/s", e.stations.compressor_beta, e.stations.compressor_map_speed),
             });
         }
         z = zk;

@@ -7,7 +7,7 @@
 
 use super::control::{FuelSchedule, Governor, Limiter, Measurement};
 use super::error::EngineError;
-use super::integrate::rk4_step;
+use super::integrate::rk4_step_from;
 use super::maps::OffMap;
 use super::model::{Engine, EngineInput, EngineState, Evaluation};
 use super::steady::{operating_line, operating_point_at_power};
@@ -403,7 +403,17 @@ pub fn simulate(engine: &Engine, params: &TransientParams) -> Result<TransientRe
                 (e.power_turbine_torque - q_load) / inertia,
             ])
         };
-        match rk4_step(&mut rhs, t, &x, params.dt) {
+        // The first stage is the evaluation the control already measured.
+        let r = here.rates;
+        let tau = engine.data.governor.actuator_time_constant;
+        let k1 = [
+            r[0],
+            r[1],
+            r[2],
+            (command.max(0.0) - x[3]) / tau,
+            (here.power_turbine_torque - load_torque(engine, demand, x[4])) / inertia,
+        ];
+        match rk4_step_from(&mut rhs, t, &x, params.dt, &k1) {
             Ok(next) => x = next,
             Err(e) => {
                 stopped = Some(format!("at t = {t:.3} s: {e}"));

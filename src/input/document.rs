@@ -71,6 +71,17 @@ pub struct RawGear {
     pub damping: f64,
 }
 
+/// An `[[engine]]` block: an engine data file driving a node.
+#[derive(Clone, Debug)]
+pub struct RawEngine {
+    /// Engine name (defaults to the node's name).
+    pub name: Option<String>,
+    /// The node its power turbine drives.
+    pub node: RawName,
+    /// Engine data file, relative to the current directory (joined to the model file's folder).
+    pub file: PathBuf,
+}
+
 /// The `[reference]` block.
 #[derive(Clone, Debug)]
 pub struct RawReference {
@@ -95,6 +106,8 @@ pub struct RawModel {
     pub shafts: Vec<RawShaft>,
     /// Gears.
     pub gears: Vec<RawGear>,
+    /// Engines.
+    pub engines: Vec<RawEngine>,
     /// Problems found while reading.
     pub diags: Vec<Diagnostic>,
 }
@@ -136,6 +149,7 @@ const TOP_KEYS: &[&str] = &[
     "node",
     "shaft",
     "gear",
+    "engine",
 ];
 
 /// What an included file is read with.
@@ -255,6 +269,11 @@ fn read_file_into(
             raw.gears.push(g);
         }
     }
+    for table in array_of_tables(&mut sink, &doc, "engine") {
+        if let Some(e) = read_engine(&mut sink, table, file, prefix, Path::new(path)) {
+            raw.engines.push(e);
+        }
+    }
     let includes: Vec<(String, String, Range<usize>)> = array_of_tables(&mut sink, &doc, "include")
         .into_iter()
         .filter_map(|t| read_include(&mut sink, t))
@@ -266,6 +285,7 @@ fn read_file_into(
         "node",
         "shaft",
         "gear",
+        "engine",
     ] {
         top_fields.raw(key);
     }
@@ -463,4 +483,43 @@ fn read_include(
     f.finish(sink, &["file", "prefix", "note", "source"]);
     let (file, fspan) = file?;
     Some((file, prefix, fspan))
+}
+
+fn read_engine(
+    sink: &mut Sink<'_>,
+    (t, span): (&DeTable<'_>, Range<usize>),
+    file: usize,
+    prefix: &str,
+    model_path: &Path,
+) -> Option<RawEngine> {
+    let mut f = Fields::new(t, span, "[[engine]]");
+    let name = f.string(sink, "name").map(|n| format!("{prefix}{}", n.0));
+    let node = f.string(sink, "node");
+    if node.is_none() && !f.has("node") {
+        f.missing(
+            sink,
+            "node",
+            "add node = \"<node driven by the power turbine>\"",
+        );
+    }
+    let data = f.string(sink, "file");
+    if data.is_none() && !f.has("file") {
+        f.missing(
+            sink,
+            "file",
+            "add file = \"<engine data file, relative to this file>\"",
+        );
+    }
+    f.finish(sink, &["name", "node", "file", "source", "note"]);
+    let (node, node_span) = node?;
+    let base = model_path.parent().unwrap_or(Path::new(""));
+    Some(RawEngine {
+        name,
+        node: RawName {
+            text: format!("{prefix}{node}"),
+            file,
+            span: node_span,
+        },
+        file: base.join(data?.0),
+    })
 }

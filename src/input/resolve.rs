@@ -113,6 +113,26 @@ pub fn resolve(raw: &mut RawModel) -> Option<Model> {
         );
     }
 
+    let mut engines = Vec::new();
+    for e in raw.engines.clone() {
+        match index.get(&e.node.text) {
+            Some(&node) => engines.push(crate::model::EngineMount {
+                name: e.name.clone().unwrap_or_else(|| e.node.text.clone()),
+                node,
+                file: e.file.clone(),
+            }),
+            None => {
+                let hint = suggest(&e.node.text, &names);
+                raw.error(
+                    &e.node,
+                    Some("[[engine]]".to_string()),
+                    format!("unknown node `{}`", e.node.text),
+                    format!("{hint}name the [[node]] the power turbine drives"),
+                );
+            }
+        }
+    }
+
     // With an unresolved end, connectivity cannot be judged: skip those errors.
     let complete = edges.len() == raw_shafts.len() + raw_gears.len();
     let speed_ratio = check_tree(
@@ -137,6 +157,7 @@ pub fn resolve(raw: &mut RawModel) -> Option<Model> {
         shafts,
         gears,
         speed_ratio: speed_ratio?,
+        engines,
     })
 }
 

@@ -1,0 +1,132 @@
+//! `rotordrive engine` end to end, in the contract of issue 7.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn rotordrive(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_rotordrive"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const T700: &str = "models/engines/t700.toml";
+
+#[test]
+fn design_point_json_matches_seed_003_within_one_percent() {
+    let (code, out, err) = rotordrive(&["engine", T700, "--design-point", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    // Seed 003: 1343 kW, pressure ratio 17.5, N_g 44 700 rpm, N_p 20 900 rpm.
+    for (key, expected) in [
+        ("power_kw", 1343.0),
+        ("pressure_ratio", 17.5),
+        ("gas_generator_rpm", 44_700.0),
+        ("power_turbine_rpm", 20_900.0),
+    ] {
+        let got = v[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{key} missing in {out}"));
+        assert!((got - expected).abs() < 0.01 * expected, "{key} = {got}");
+    }
+    assert!(v["mass_balance"].as_f64().unwrap().abs() < 1e-9);
+    assert!(v["energy_balance"].as_f64().unwrap().abs() < 1e-9);
+}
+
+#[test]
+fn steady_fuel_flows_give_an_operating_line() {
+    let (code, out, err) = rotordrive(&[
+        "engine",
+        T700,
+        "--steady",
+        "--fuel-flow",
+        "0.05,0.07,0.09",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let p: Vec<f64> = v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["power_kw"].as_f64().unwrap())
+        .collect();
+    assert_eq!(p.len(), 3);
+    assert!(p[0] < p[1] && p[1] < p[2]);
+    let (code, out, _) = rotordrive(&["engine", T700, "--steady"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("SFC"));
+}
+
+#[test]
+fn governed_load_step_writes_a_csv_file() {
+    let path =
+        std::env::temp_dir().join(format!("rotordrive-engine-step-{}.csv", std::process::id()));
+    let p = path.to_string_lossy().into_owned();
+    let (code, _, err) = rotordrive(&[
+        "engine",
+        T700,
+        "--transient",
+        "--duration",
+        "3",
+        "--load-step",
+        "0.5,0.8",
+        "-o",
+        &p,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("response: peak speed deviation"), "{err}");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("time_s,power_turbine_rpm,gas_generator_rpm,fuel_flow_kg_s"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 301);
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+    let _ = std::fs::remove_file(&path);
+}
+
+#[test]
+fn bad_engine_input_exits_2_with_a_message() {
+    let (code, _, err) = rotordrive(&["engine", "models/engines/missing.toml", "--design-point"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read engine file"), "{err}");
+    let (code, out, err) = rotordrive(&["engine", T700, "--steady", "--fuel-flow", "0.5"]);
+    assert_eq!(code, 2, "{out}");
+    assert!(err.contains("error:"), "{err}");
+    let (code, _, err) = rotordrive(&["engine", T700, "--transient", "--dt", "0.5"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("step"), "{err}");
+}
+
+#[test]
+fn linear_model_json_has_stable_eigenvalues() {
+    let (code, out, err) = rotordrive(&["engine", T700, "--linearize", "--load", "0.8"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["a"].as_array().unwrap().len(), 5);
+    for ev in v["eigenvalues"].as_array().unwrap() {
+        assert!(ev["re"].as_f64().unwrap() < 0.0);
+    }
+}
+
+#[test]
+fn a_model_with_engines_still_loads_and_names_them() {
+    let m = rotordrive::input::load_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/uh60a.toml"))
+        .unwrap();
+    assert_eq!(m.engines.len(), 2);
+    let mounted = rotordrive::engine::mounted(&m).unwrap();
+    assert_eq!(m.nodes[mounted[0].0.node].name, "engine_1");
+    let bad = rotordrive::input::load_str("m.toml", "[reference]\nnode = \"a\"\nspeed = 1.0\n[[node]]\nname = \"a\"\ninertia = 1.0\n[[engine]]\nnode = \"b\"\nfile = \"x.toml\"\n");
+    assert!(bad.unwrap_err().to_string().contains("unknown node `b`"));
+}
