@@ -42,7 +42,7 @@ pub struct EngineArgs {
     #[arg(long, value_delimiter = ',', value_name = "KG_S")]
     pub fuel_flow: Vec<f64>,
     /// Transient: load demand before and after the step, fractions of design power.
-    #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [0.5, 0.8], value_name = "FROM,TO")]
+    #[arg(long, value_delimiter = ',', default_values_t = [0.5, 0.8], value_name = "FROM,TO")]
     pub load_step: Vec<f64>,
     /// Transient: time of the step, s.
     #[arg(long, default_value_t = 1.0)]
@@ -264,9 +264,15 @@ fn steady_text(engine: &Engine, args: &EngineArgs) -> Result<String, CliError> {
 }
 
 fn transient_text(engine: &Engine, args: &EngineArgs) -> Result<String, CliError> {
+    let [before, after] = args.load_step[..] else {
+        return Err(CliError::Usage(format!(
+            "error: --load-step takes two fractions FROM,TO of design power, got {:?}",
+            args.load_step
+        )));
+    };
     let load = LoadStep {
-        before: args.load_step[0],
-        after: args.load_step[1],
+        before,
+        after,
         at: args.step_time,
     };
     let fueling = match args.fuel_step {

@@ -178,7 +178,11 @@ pub fn operating_point(engine: &Engine, wf: f64, np: f64) -> Result<OperatingPoi
             EngineError::NoSteadyState(format!("fuel flow {wf:.5} kg/s: the match fails at {w:.5} kg/s, last converged at {reached} ({err}); give a fuel flow nearer the design flow {wf_d:.5} kg/s"))
         })?;
         if e.stations.fuel_air_ratio < lean {
-            return Err(EngineError::FlameOut { fuel_flow: wf, limit: lean * e.stations.air_flow, far_limit: lean });
+            return Err(EngineError::FlameOut {
+                fuel_flow: wf,
+                limit: lean * e.stations.air_flow,
+                far_limit: lean,
+            });
         }
         // A steady engine cannot run beyond surge or outside its speed lines.
         if let Some(off) = e.stations.compressor_off_map {
