@@ -221,13 +221,19 @@ impl Governor {
         if wf < lo {
             (wf, active) = (lo, Limiter::Deceleration);
         }
-        // Tracking anti-windup: while another loop sets the fuel, the
-        // integral follows it, so the governor takes over without a bump.
-        self.integral = if active == Limiter::Governor {
-            integral
-        } else {
-            (wf - ff) / self.design_fuel - self.kp * error
-        };
+        // Clamping anti-windup: while a limit holds the fuel below (above) the
+        // governor's demand, the integral stops rising (falling), so the fuel
+        // rides the limit schedule as N_g and P3 change and the governor takes
+        // over when its demand comes back inside the limits.
+        let holds_down = matches!(
+            active,
+            Limiter::Acceleration | Limiter::Temperature | Limiter::GasGeneratorSpeed
+        );
+        let frozen =
+            (holds_down && error > 0.0) || (active == Limiter::Deceleration && error < 0.0);
+        if !frozen {
+            self.integral = integral;
+        }
         self.command = wf;
         self.active = active;
         wf

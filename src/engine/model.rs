@@ -28,6 +28,8 @@
 //! an input, so that whoever owns the shaft (the engine alone, or the drive
 //! train through a freewheel) integrates it.
 
+use std::cell::Cell;
+
 use super::data::EngineData;
 use super::error::EngineError;
 use super::gas::{Gas, GAS_CONSTANT};
@@ -179,9 +181,10 @@ pub struct Engine {
     pt_pr_scale: f64,
     pt_eff_scale: f64,
     hpt_capacity: f64,
-    /// P45/P4 at design: both turbines near choked keep it nearly constant,
-    /// so it starts the interturbine pressure iteration.
-    interturbine_ratio: f64,
+    /// P45/P4 of the last evaluation (the design value at first): both
+    /// turbines near choked keep it nearly constant, and consecutive calls of
+    /// an integrator are close, so it starts the next iteration.
+    last_interturbine_ratio: Cell<f64>,
     gg_friction: f64,
     pt_friction: f64,
     exhaust_pressure: f64,
@@ -320,7 +323,7 @@ impl Engine {
             pt_pr_scale,
             pt_eff_scale,
             hpt_capacity: w4 * t4.sqrt() / p4,
-            interturbine_ratio: p45 / p4,
+            last_interturbine_ratio: Cell::new(p45 / p4),
             gg_friction,
             pt_friction,
             exhaust_pressure: p5,
@@ -405,10 +408,11 @@ impl Engine {
             let flow = tp.flow * self.pt_flow_scale * p45 / t45.sqrt();
             (flow - w4, t45, h45, tp)
         };
-        let p45 = solve_pressure(|p| pt_point(p).0, self.exhaust_pressure, p4, p4 * self.interturbine_ratio, 1e-13 * w4).ok_or_else(|| EngineError::OffMap {
+        let p45 = solve_pressure(|p| pt_point(p).0, self.exhaust_pressure, p4, p4 * self.last_interturbine_ratio.get(), 1e-13 * w4).ok_or_else(|| EngineError::OffMap {
             component: "power turbine",
             detail: format!("no pressure between the turbines passes the gas flow {w4:.4} kg/s (P4 {:.0} Pa, T4 {t4:.1} K, N_p {:.1} %)", p4, 100.0 * np_frac),
         })?;
+        self.last_interturbine_ratio.set(p45 / p4);
         let (_, t45, h45, tp) = pt_point(p45);
         let pr_pt = p45 / self.exhaust_pressure;
         let eta_pt = (tp.efficiency * self.pt_eff_scale).clamp(0.05, 1.0);
@@ -478,7 +482,7 @@ impl Engine {
 fn solve_pressure(f: impl Fn(f64) -> f64, lo: f64, hi: f64, guess: f64, tol: f64) -> Option<f64> {
     let (la, lb) = ((lo * (1.0 + 1e-9)).ln(), hi.ln());
     if guess > lo && guess < hi {
-        let (mut x0, mut x1) = (guess.ln(), guess.ln() + 1e-4);
+        let (mut x0, mut x1) = (guess.ln(), guess.ln() + 1e-5);
         let (mut f0, mut f1) = (f(x0.exp()), f(x1.exp()));
         for _ in 0..12 {
             if f1.abs() <= tol {
