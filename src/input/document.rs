@@ -9,6 +9,7 @@ use toml::Spanned;
 
 use super::elements::{read_gear, read_node, read_shaft};
 use super::fields::{number_of, type_name, Fields, ParameterValue, Parameters, Sink};
+use super::rotor::{read_rotor, RawRotor};
 use super::source::{Diagnostic, SourceFile};
 use crate::model::{Origin, ShaftKind};
 use crate::units::Quantity;
@@ -108,6 +109,8 @@ pub struct RawModel {
     pub gears: Vec<RawGear>,
     /// Engines.
     pub engines: Vec<RawEngine>,
+    /// Rotors.
+    pub rotors: Vec<RawRotor>,
     /// Problems found while reading.
     pub diags: Vec<Diagnostic>,
 }
@@ -150,6 +153,7 @@ const TOP_KEYS: &[&str] = &[
     "shaft",
     "gear",
     "engine",
+    "rotor",
 ];
 
 /// What an included file is read with.
@@ -274,6 +278,11 @@ fn read_file_into(
             raw.engines.push(e);
         }
     }
+    for table in array_of_tables(&mut sink, &doc, "rotor") {
+        if let Some(r) = read_rotor(&mut sink, table, file, prefix, read_file) {
+            raw.rotors.push(r);
+        }
+    }
     let includes: Vec<(String, String, Range<usize>)> = array_of_tables(&mut sink, &doc, "include")
         .into_iter()
         .filter_map(|t| read_include(&mut sink, t))
@@ -286,6 +295,7 @@ fn read_file_into(
         "shaft",
         "gear",
         "engine",
+        "rotor",
     ] {
         top_fields.raw(key);
     }
