@@ -372,8 +372,8 @@ fn linear_model_predicts_a_small_fuel_step() {
         x = rotordrive::engine::integrate::rk4_step(&mut f, 0.0, &x, h).unwrap();
         let mut g = |_t: f64, y: &[f64; 5]| -> Result<[f64; 5], ()> {
             let mut out = [0.0; 5];
-            for i in 0..5 {
-                out[i] = (0..5).map(|j| lin.a[i][j] * y[j]).sum::<f64>() + lin.b[i][0] * du;
+            for (o, (a, b)) in out.iter_mut().zip(lin.a.iter().zip(&lin.b)) {
+                *o = a.iter().zip(y).map(|(aij, yj)| aij * yj).sum::<f64>() + b[0] * du;
             }
             Ok(out)
         };

@@ -122,9 +122,8 @@ impl CompressorMap {
                 "rescale the beta column so that the first point of each speed line is 0 and the last 1",
             ));
         }
-        for (i, s) in self.speeds.iter().enumerate() {
-            for j in 0..self.betas.len() {
-                let at = lines[i][j];
+        for (i, (s, line)) in self.speeds.iter().zip(lines).enumerate() {
+            for (j, &at) in line.iter().enumerate() {
                 let (pr, w, eta) = (
                     self.pressure_ratio[i][j],
                     self.flow[i][j],
