@@ -4,13 +4,15 @@
 //!
 //! Accumulated values, referred to the hub's speed: J_DT^accu is the sum of
 //! the reduced inertias of every node except the hub (shaft inertia
-//! included); 1/k_DT^accu the sum of the reduced compliances on the path
-//! from the hub to the node with the largest reduced inertia (the engines in
-//! seed 001; ideal gears add none). The fit solves
+//! included); k_DT^accu the static stiffness at the hub with the engines
+//! held (seed 001: "all flexible elements in the load path between the rotor
+//! hub and the engines' low pressure stages"), parallel branches combined. The fit solves
 //! ln f_i(J, k) = ln f_i^full (i = 1, 2) by Newton's method in (ln J, ln k)
 //! with a central-difference Jacobian, starting from the accumulated values.
 
+use super::linalg::solve_spd;
 use super::modes::{AnalysisError, Selection};
+use crate::assembly::constrained::ConstrainedSystem;
 use super::tmm;
 use crate::model::{Model, Node, Origin, Reference, Shaft, ShaftKind};
 
@@ -167,39 +169,51 @@ fn accumulate(model: &Model, hub: usize) -> (f64, f64) {
             reduce(r.hub) * r.blades as f64 * (b.axis_inertia() + r.beams.inboard_inertia)
         })
         .sum::<f64>();
-    // Path hub -> heaviest node through shafts (compliance) and gears.
-    let heaviest = (0..model.nodes.len())
-        .filter(|&i| i != hub)
-        .max_by(|&a, &b| {
-            (model.nodes[a].inertia * reduce(a)).total_cmp(&(model.nodes[b].inertia * reduce(b)))
-        })
-        .unwrap_or(hub);
-    let n = model.nodes.len();
-    let mut edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
-    for s in &model.shafts {
-        let c = 1.0 / (s.kind.stiffness() * reduce(s.first));
-        edges[s.first].push((s.second, c));
-        edges[s.second].push((s.first, c));
+    (j, static_stiffness(model, hub))
+}
+
+/// Static stiffness at the hub with the engines held (nodes tagged `engine`;
+/// without any, the node of largest reduced inertia): a unit torque on the
+/// hub, K theta = e_hub on the drive train without blades, k = 1/theta_hub.
+/// Parallel branches (two engines) combine as they do in the structure.
+fn static_stiffness(model: &Model, hub: usize) -> f64 {
+    let sh = model.speed_ratio[hub];
+    let mut m = model.clone();
+    m.rotors.clear();
+    let engines: Vec<usize> = (0..m.nodes.len())
+        .filter(|&i| i != hub && m.nodes[i].tags.iter().any(|t| t.eq_ignore_ascii_case("engine")))
+        .collect();
+    let held = if engines.is_empty() {
+        (0..m.nodes.len())
+            .filter(|&i| i != hub)
+            .max_by(|&a, &b| {
+                let ja = m.nodes[a].inertia * (m.speed_ratio[a] / sh).powi(2);
+                let jb = m.nodes[b].inertia * (m.speed_ratio[b] / sh).powi(2);
+                ja.total_cmp(&jb)
+            })
+            .into_iter()
+            .collect()
+    } else {
+        engines
+    };
+    for &i in &held {
+        m.nodes[i].fixed = true;
     }
-    for g in &model.gears {
-        let c = g
-            .mesh_stiffness
-            .map_or(0.0, |k| 1.0 / (k * reduce(g.first)));
-        edges[g.first].push((g.second, c));
-        edges[g.second].push((g.first, c));
+    let system = ConstrainedSystem::new(&m, &vec![1; m.shafts.len()]);
+    let Some((q, c)) = system.physical_to_q[hub] else {
+        return f64::INFINITY;
+    };
+    let n = system.n;
+    let mut k = vec![vec![0.0; n]; n];
+    for (a, b, v) in system.stiffness_triplets() {
+        k[a][b] += v;
     }
-    let mut compliance = vec![f64::NAN; n];
-    compliance[hub] = 0.0;
-    let mut stack = vec![hub];
-    while let Some(i) = stack.pop() {
-        for &(k, c) in &edges[i] {
-            if compliance[k].is_nan() {
-                compliance[k] = compliance[i] + c;
-                stack.push(k);
-            }
-        }
+    let mut rhs = vec![0.0; n];
+    rhs[q] = c;
+    match solve_spd(&k, &[rhs]) {
+        Ok(x) => 1.0 / (c * x[0][q]),
+        Err(_) => f64::NAN,
     }
-    (j, 1.0 / compliance[heaviest])
 }
 
 /// Hub (with the rotor) on a spring k to one inertia J, all at hub speed.
@@ -230,6 +244,7 @@ fn condensed(model: &Model, rotor: usize, j: f64, k: f64) -> Model {
         }],
         gears: Vec::new(),
         rotors: vec![rotor_copy],
+        engines: Vec::new(),
         speed_ratio: vec![1.0, 1.0],
     }
 }

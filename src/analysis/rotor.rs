@@ -311,7 +311,8 @@ fn blades_deform(model: &Model, mode: &Mode, r: usize) -> bool {
     let inboard = rotor.beams.inboard_inertia;
     let rigid = rotor.beams.lag.axis_inertia() + inboard;
     let effective = (hub_dynamic_stiffness(&rotor.beams.lag, speed, omega) - w2 * inboard) / -w2;
-    !(effective / rigid - 1.0).abs().le(&DEFORMATION)
+    let departure = (effective / rigid - 1.0).abs();
+    departure > DEFORMATION || departure.is_nan()
 }
 
 /// The node with the largest share of the modal inertia (reduced: J s^2 phi^2).

@@ -137,7 +137,7 @@ impl ConstrainedSystem {
             let hub_q = c.hub.unwrap_or(c.mass.len() - 1);
             let dofs: Vec<usize> = (0..hub_q).map(|k| next + k).collect();
             next += hub_q;
-            lumped.extend(std::iter::repeat_n(0.0, hub_q));
+            lumped.resize(lumped.len() + hub_q, 0.0);
             // Blade inertia about the axis (N I0) and the rigid inboard part.
             let rigid_inertia = c.mass[hub_q][hub_q] + nb * rotor.beams.inboard_inertia;
             lumped[rotor.hub] += rigid_inertia;

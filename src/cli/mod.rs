@@ -4,6 +4,7 @@ mod campbell;
 mod check;
 mod fit;
 mod critical_speeds;
+mod engine;
 mod modes;
 mod output;
 mod ranges;
@@ -33,6 +34,8 @@ enum Command {
     FitDrivetrain(fit::FitArgs),
     /// Bending critical speeds of bearing-supported drive shafts ([[drive_shaft]] blocks).
     CriticalSpeeds(critical_speeds::CriticalSpeedsArgs),
+    /// Turboshaft engine: design point, steady operating line, governed transient, linear model.
+    Engine(engine::EngineArgs),
 }
 
 /// Parse the command line and run it.
@@ -58,5 +61,6 @@ pub fn run() -> Result<(), output::CliError> {
         Command::Sweep(a) => sweep::run(&a),
         Command::FitDrivetrain(a) => fit::run(&a),
         Command::CriticalSpeeds(a) => critical_speeds::run(&a),
+        Command::Engine(a) => engine::run(&a),
     }
 }

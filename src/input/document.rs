@@ -73,6 +73,17 @@ pub struct RawGear {
     pub damping: f64,
 }
 
+/// An `[[engine]]` block: an engine data file driving a node.
+#[derive(Clone, Debug)]
+pub struct RawEngine {
+    /// Engine name (defaults to the node's name).
+    pub name: Option<String>,
+    /// The node its power turbine drives.
+    pub node: RawName,
+    /// Engine data file, relative to the current directory (joined to the model file's folder).
+    pub file: PathBuf,
+}
+
 /// The `[reference]` block.
 #[derive(Clone, Debug)]
 pub struct RawReference {
@@ -97,6 +108,8 @@ pub struct RawModel {
     pub shafts: Vec<RawShaft>,
     /// Gears.
     pub gears: Vec<RawGear>,
+    /// Engines.
+    pub engines: Vec<RawEngine>,
     /// Rotors.
     pub rotors: Vec<RawRotor>,
     /// Problems found while reading.
@@ -140,6 +153,7 @@ pub(super) const TOP_KEYS: &[&str] = &[
     "node",
     "shaft",
     "gear",
+    "engine",
     "rotor",
     "drive_shaft",
 ];
@@ -261,6 +275,11 @@ fn read_file_into(
             raw.gears.push(g);
         }
     }
+    for table in array_of_tables(&mut sink, &doc, "engine") {
+        if let Some(e) = read_engine(&mut sink, table, file, prefix, Path::new(path)) {
+            raw.engines.push(e);
+        }
+    }
     for table in array_of_tables(&mut sink, &doc, "rotor") {
         if let Some(r) = read_rotor(&mut sink, table, file, prefix, read_file) {
             raw.rotors.push(r);
@@ -281,6 +300,7 @@ fn read_file_into(
         "node",
         "shaft",
         "gear",
+        "engine",
         "rotor",
         "drive_shaft",
     ] {
@@ -484,4 +504,43 @@ fn read_include(
     f.finish(sink, &["file", "prefix", "note", "source"]);
     let (file, fspan) = file?;
     Some((file, prefix, fspan))
+}
+
+fn read_engine(
+    sink: &mut Sink<'_>,
+    (t, span): (&DeTable<'_>, Range<usize>),
+    file: usize,
+    prefix: &str,
+    model_path: &Path,
+) -> Option<RawEngine> {
+    let mut f = Fields::new(t, span, "[[engine]]");
+    let name = f.string(sink, "name").map(|n| format!("{prefix}{}", n.0));
+    let node = f.string(sink, "node");
+    if node.is_none() && !f.has("node") {
+        f.missing(
+            sink,
+            "node",
+            "add node = \"<node driven by the power turbine>\"",
+        );
+    }
+    let data = f.string(sink, "file");
+    if data.is_none() && !f.has("file") {
+        f.missing(
+            sink,
+            "file",
+            "add file = \"<engine data file, relative to this file>\"",
+        );
+    }
+    f.finish(sink, &["name", "node", "file", "source", "note"]);
+    let (node, node_span) = node?;
+    let base = model_path.parent().unwrap_or(Path::new(""));
+    Some(RawEngine {
+        name,
+        node: RawName {
+            text: format!("{prefix}{node}"),
+            file,
+            span: node_span,
+        },
+        file: base.join(data?.0),
+    })
 }

@@ -435,7 +435,7 @@ fn check_stations(
         let bad = |sink: &mut Sink<'_>, what: String, help: &str| {
             sink.error(span.clone(), Some(element), what, help.to_string());
         };
-        if i > 0 && !(s.radius > sections[i - 1].0.radius) {
+        if i > 0 && (s.radius <= sections[i - 1].0.radius || s.radius.is_nan()) {
             bad(
                 sink,
                 format!(
