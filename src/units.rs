@@ -38,6 +38,10 @@ pub enum Quantity {
     Frequency,
     /// A plain number (ratios, counts).
     Dimensionless,
+    /// Time, s.
+    Time,
+    /// Torque, N m.
+    Torque,
 }
 
 impl Quantity {
@@ -57,6 +61,8 @@ impl Quantity {
             Quantity::MeshStiffnessPerWidth => "N/m^2",
             Quantity::Frequency => "Hz",
             Quantity::Dimensionless => "",
+            Quantity::Time => "s",
+            Quantity::Torque => "N m",
         }
     }
 
@@ -142,6 +148,16 @@ impl Quantity {
                 ("rpm", 1.0 / 60.0),
             ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
+            Quantity::Time => &[("s", 1.0), ("ms", 1.0e-3), ("us", 1.0e-6), ("min", 60.0)],
+            Quantity::Torque => &[
+                ("n m", 1.0),
+                ("kn m", 1.0e3),
+                ("knm", 1.0e3),
+                ("ft lbf", LBF_FT),
+                ("lbf ft", LBF_FT),
+                ("in lbf", 4.448_221_615_260_5 * 0.0254),
+                ("lbf in", 4.448_221_615_260_5 * 0.0254),
+            ],
         }
     }
 
@@ -194,6 +210,8 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::MeshStiffnessPerWidth => "specific mesh stiffness",
         Quantity::Frequency => "frequency",
         Quantity::Dimensionless => "plain number",
+        Quantity::Time => "time",
+        Quantity::Torque => "torque",
     }
 }
 
@@ -300,6 +318,15 @@ mod tests {
         }
         assert!((parse_quantity("79.3 GPa", Quantity::Modulus).unwrap() - 79.3e9).abs() < 1.0);
         assert!((parse_quantity("12.5 ft", Quantity::Length).unwrap() - 3.81).abs() < 1e-12);
+    }
+
+    #[test]
+    fn times_and_torques() {
+        // 1 ms = 1e-3 s; 1 ft lbf = 0.3048 m x 4.4482216152605 N (exact definitions).
+        assert_eq!(parse_quantity("2.5 ms", Quantity::Time).unwrap(), 2.5e-3);
+        let t = parse_quantity("10 ft lbf", Quantity::Torque).unwrap();
+        assert!((t - 13.558_179_483_314_004).abs() < 1e-12);
+        assert_eq!(parse_quantity("3 kN m", Quantity::Torque).unwrap(), 3.0e3);
     }
 
     #[test]

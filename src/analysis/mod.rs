@@ -7,7 +7,7 @@
 
 pub mod fem;
 mod lanczos;
-mod linalg;
+pub(crate) mod linalg;
 pub mod modes;
 pub mod reduction;
 pub mod tmm;

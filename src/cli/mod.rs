@@ -1,8 +1,11 @@
 //! Argument definitions and dispatch.
 
 mod check;
+mod filter;
 mod modes;
 mod output;
+mod simulate;
+mod spectrum;
 
 use clap::{Parser, Subcommand};
 
@@ -20,6 +23,12 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Validate a model and show each element at its own and at the reference speed.
     Check(check::CheckArgs),
+    /// Time-domain simulation of a scenario (TOML naming a model file); writes a CSV.
+    Simulate(simulate::SimulateArgs),
+    /// One-sided amplitude spectrum of a CSV column, with its peaks.
+    Spectrum(spectrum::SpectrumArgs),
+    /// Butterworth filtering of a CSV column (low-pass, high-pass, band-stop, band-pass).
+    Filter(filter::FilterArgs),
 }
 
 /// Parse the command line and run it.
@@ -41,5 +50,8 @@ pub fn run() -> Result<(), output::CliError> {
     match cli.command {
         Command::Modes(a) => modes::run(&a),
         Command::Check(a) => check::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
+        Command::Spectrum(a) => spectrum::run(&a),
+        Command::Filter(a) => filter::run(&a),
     }
 }

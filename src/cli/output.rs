@@ -26,6 +26,31 @@ pub enum CliError {
     /// A plot could not be drawn.
     #[error("error: {0}")]
     Plot(String),
+    /// A signal could not be analysed or filtered.
+    #[error("error: {0}")]
+    Signal(#[from] rotordrive::signal::SignalError),
+    /// A CSV input could not be read.
+    #[error("error: {0}")]
+    Table(#[from] rotordrive::signal::TableError),
+    /// An input file could not be read.
+    #[error("error: cannot read `{path}`: {source}")]
+    Read {
+        /// Input path.
+        path: String,
+        /// Underlying error.
+        source: std::io::Error,
+    },
+    /// A scenario could not be loaded or simulated.
+    #[error("{0}")]
+    Simulate(#[from] rotordrive::simulate::SimulateError),
+}
+
+/// Read a whole input file, naming it on failure.
+pub fn read_input(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|source| CliError::Read {
+        path: path.display().to_string(),
+        source,
+    })
 }
 
 /// Write `text` to `path` atomically (temporary file, then rename), or to stdout for `None`.

@@ -232,7 +232,7 @@ fn select_panels(
 }
 
 /// Register DejaVu Sans as `sans-serif` for text measurement, once per process.
-fn register_bundled_font() -> Result<(), PlotError> {
+pub(crate) fn register_bundled_font() -> Result<(), PlotError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         plotters::style::register_font(
@@ -249,7 +249,7 @@ fn register_bundled_font() -> Result<(), PlotError> {
     }
 }
 
-fn write_atomically(path: &Path, text: &str) -> Result<(), PlotError> {
+pub(crate) fn write_atomically(path: &Path, text: &str) -> Result<(), PlotError> {
     let fail = |source| PlotError::Io {
         path: path.to_path_buf(),
         source,
@@ -475,7 +475,7 @@ const ZERO_COLOUR: RGBColor = RGBColor(110, 110, 110);
 const GRID_COLOUR: RGBColor = RGBColor(228, 228, 228);
 const TEXT_COLOUR: RGBColor = RGBColor(20, 20, 20);
 
-fn font(size: f64) -> FontDesc<'static> {
+pub(crate) fn font(size: f64) -> FontDesc<'static> {
     FontDesc::new(FontFamily::Name(FONT), size, FontStyle::Normal)
 }
 

@@ -11,7 +11,8 @@
 //!   order labels ([`nearest_order`]);
 //! - [`butterworth`]: Butterworth design as second-order sections ([`butter`]), the
 //!   response of `scipy.signal.butter(..., output="sos", fs=fs)`;
-//! - [`filtfilt`]: [`sosfilt`] and zero-phase [`sosfiltfilt`] as scipy's.
+//! - [`filtfilt`]: [`sosfilt`] and zero-phase [`sosfiltfilt`] as scipy's;
+//! - [`table`]: named numeric columns of a CSV time history ([`Table`]).
 //!
 //! Every failure is a [`SignalError`] carrying the offending index or value.
 //!
@@ -24,6 +25,7 @@ pub mod filtfilt;
 pub mod peaks;
 pub mod series;
 pub mod spectrum;
+pub mod table;
 pub mod window;
 
 #[cfg(test)]
@@ -35,4 +37,5 @@ pub use filtfilt::{filtfilt_padlen, sosfilt, sosfilt_with_state, sosfilt_zi, sos
 pub use peaks::{find_peaks, nearest_order, OrderLabel, Peak, PeakInterpolation, PeakOptions};
 pub use series::{check_finite, select_time_range, uniform_step, DEFAULT_STEP_TOLERANCE};
 pub use spectrum::{amplitude_spectrum, amplitude_spectrum_of_series, Spectrum};
+pub use table::{to_csv, Table, TableError};
 pub use window::{coherent_gain, Window};

@@ -1,0 +1,73 @@
+//! `rotordrive simulate SCENARIO [--output FILE.csv] [--plot FILE.svg]`.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+
+use clap::Args;
+use rotordrive::signal::to_csv;
+use rotordrive::simulate;
+
+use super::output::{emit, CliError};
+
+/// Arguments of `simulate`.
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// Scenario file (TOML) naming the model file.
+    pub scenario: PathBuf,
+    /// Write the CSV here instead of standard output.
+    #[arg(long, short)]
+    pub output: Option<PathBuf>,
+    /// Also plot the output columns to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// No progress bar even on a terminal.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Run the scenario and write its CSV.
+pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    let (model, scenario) = simulate::load_scenario(&args.scenario)?;
+    let prepared = simulate::prepare(&model, &scenario)?;
+    for w in prepared.warnings() {
+        eprintln!("warning: {w}");
+    }
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let mut last = -1i64;
+    let mut progress = |fraction: f64| {
+        if !show {
+            return;
+        }
+        let pct = (fraction * 100.0).floor() as i64;
+        if pct != last {
+            last = pct;
+            let filled = (pct / 2) as usize;
+            let mut err = std::io::stderr().lock();
+            let _ = write!(err, "\r[{:<50}] {pct:>3} %", "#".repeat(filled));
+            let _ = err.flush();
+        }
+    };
+    let result = prepared.run(&mut progress);
+    if show {
+        eprintln!();
+    }
+    let result = result?;
+    let names: Vec<&str> = result.names.iter().map(String::as_str).collect();
+    let columns: Vec<&[f64]> = result.columns.iter().map(Vec::as_slice).collect();
+    let text = to_csv(&names, &columns);
+    if let Some(plot) = &args.plot {
+        let title = format!("{}: {}", model.name, args.scenario.display());
+        rotordrive::report::history::time_histories(plot, &title, &result.names, &result.columns)
+            .map_err(|e| CliError::Plot(e.to_string()))?;
+    }
+    emit(args.output.as_deref(), &text)?;
+    for ev in &result.events {
+        eprintln!(
+            "freewheel on shaft `{}` {} at t = {} s",
+            model.shafts[ev.shaft].name,
+            if ev.engaged { "engaged" } else { "released" },
+            ev.time
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,491 @@
+//! Time stepping: the generalized-alpha step on the system of [`super::system`], with
+//! prescribed speeds as constraints (Lagrange multipliers), freewheel events located
+//! inside the step, and the output samples.
+
+use crate::model::Model;
+
+use super::alpha::AlphaParams;
+use super::dense::{Lu, Matrix};
+use super::scenario::{Scenario, TorqueLaw};
+use super::system::{Matrices, Owner, System};
+use super::SimulateError;
+
+/// State at one time: velocities, strains and their rates.
+#[derive(Clone, Debug)]
+pub struct State {
+    /// Time, s.
+    pub t: f64,
+    /// Generalized velocities.
+    pub v: Vec<f64>,
+    /// Row strains (angles for the angle rows).
+    pub s: Vec<f64>,
+    /// Rates of v (the method's acceleration variable).
+    pub vd: Vec<f64>,
+    /// Rates of s.
+    pub sd: Vec<f64>,
+    /// Constraint multipliers of the last solve (minus the driving torque per unit c).
+    pub lambda: Vec<f64>,
+}
+
+/// A freewheel that engaged or released.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClutchEvent {
+    /// Time located inside the step, s.
+    pub time: f64,
+    /// Shaft index.
+    pub shaft: usize,
+    /// True when it engaged, false when it released.
+    pub engaged: bool,
+}
+
+/// One prescribed speed in generalized coordinates.
+#[derive(Clone, Debug)]
+pub struct Constraint {
+    /// Physical DOF (node) driven.
+    pub dof: usize,
+    /// Its coordinate.
+    pub q: usize,
+    /// Index into `scenario.speeds`.
+    pub speed: usize,
+}
+
+/// One freewheel: its row and state.
+#[derive(Clone, Debug)]
+pub struct Clutch {
+    /// Shaft index.
+    pub shaft: usize,
+    /// Row (first element of the shaft).
+    pub row: usize,
+    /// Largest twist seen, for the release tolerance.
+    pub twist_scale: f64,
+}
+
+struct Factored {
+    h: f64,
+    mats: Matrices,
+    lu: Lu,
+}
+
+/// The integrator for one scenario.
+pub struct Integrator<'a> {
+    /// The model.
+    pub model: &'a Model,
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// The assembled system.
+    pub system: System,
+    /// Method parameters.
+    pub params: AlphaParams,
+    /// Prescribed speeds.
+    pub constraints: Vec<Constraint>,
+    /// Freewheels.
+    pub clutches: Vec<Clutch>,
+    /// Row activity (false: open clutch).
+    pub active: Vec<bool>,
+    /// Located events.
+    pub events: Vec<ClutchEvent>,
+    /// Number of factorizations of the iteration matrix.
+    pub factorizations: usize,
+    cache: Option<Factored>,
+}
+
+impl<'a> Integrator<'a> {
+    /// Set up (no checks beyond the structure; see [`super::prepare`]).
+    pub fn new(
+        model: &'a Model,
+        scenario: &'a Scenario,
+        system: System,
+        constraints: Vec<Constraint>,
+        clutches: Vec<Clutch>,
+    ) -> Self {
+        let active = vec![true; system.rows.len()];
+        Integrator {
+            model,
+            scenario,
+            params: AlphaParams::new(scenario.settings.rho_inf),
+            system,
+            constraints,
+            clutches,
+            active,
+            events: Vec::new(),
+            factorizations: 0,
+            cache: None,
+        }
+    }
+
+    /// Generalized external force T^T tau at `t` (harmonic phases from `state`, which is
+    /// at `state.t <= t`, extrapolated with its speeds).
+    fn forcing(
+        &self,
+        t: f64,
+        state: &State,
+        coefficients: &[super::system::Coefficient],
+    ) -> Vec<f64> {
+        let mut b = vec![0.0; self.system.n];
+        for src in &self.scenario.torques {
+            if t < src.start || src.duration.is_some_and(|d| t >= src.start + d) {
+                continue;
+            }
+            let tau = match &src.law {
+                TorqueLaw::Constant(v) => *v,
+                TorqueLaw::Table(p) => p.value(t),
+                TorqueLaw::Harmonic {
+                    amplitude,
+                    order,
+                    of,
+                    phase,
+                } => amplitude * (order * self.angle_at(*of, t, state) + phase).cos(),
+                TorqueLaw::Sine {
+                    amplitude,
+                    frequency,
+                    phase,
+                } => amplitude * (2.0 * std::f64::consts::PI * frequency * t + phase).cos(),
+            };
+            if let Some((q, c, _)) = coefficients[src.node] {
+                b[q] += c * tau;
+            }
+        }
+        b
+    }
+
+    /// Angle of a node at `t >= state.t`: exact for a prescribed node, else extrapolated.
+    fn angle_at(&self, node: usize, t: f64, state: &State) -> f64 {
+        if let Some(c) = self.constraints.iter().find(|c| c.dof == node) {
+            return self.scenario.speeds[c.speed].profile.integral(t);
+        }
+        let row = self.angle_row(node);
+        state.s[row] + (t - state.t) * state.sd[row]
+    }
+
+    /// Row index of a node's angle.
+    pub fn angle_row(&self, node: usize) -> usize {
+        self.system.rows.len() - self.model.nodes.len() + node
+    }
+
+    /// The (n + constraints) saddle matrix [[H, C^T], [C, 0]] factorized at step h.
+    fn factor(&mut self, t: f64, h: f64) -> Result<(), SimulateError> {
+        let p = self.params;
+        let t_a = t + p.alpha_f * h;
+        let mats = self.system.matrices(t_a, &self.active);
+        let coeff_end = self.system.coefficients(t + h);
+        let n = self.system.n;
+        let nc = self.constraints.len();
+        let beta = p.alpha_f * p.gamma * h;
+        let mut a = Matrix::zeros(n + nc);
+        for i in 0..n {
+            for j in 0..n {
+                let hij = p.alpha_m * mats.mass.get(i, j)
+                    + beta * mats.damping.get(i, j)
+                    + beta * beta / p.alpha_m * mats.stiffness.get(i, j);
+                a.add(i, j, hij);
+            }
+        }
+        for (k, c) in self.constraints.iter().enumerate() {
+            let coeff = coeff_end[c.dof].map_or(0.0, |x| x.1);
+            a.add(n + k, c.q, coeff);
+            a.add(c.q, n + k, coeff);
+        }
+        let lu = Lu::new(&a).map_err(|e| SimulateError::Failed {
+            time: t,
+            message: format!(
+                "the iteration matrix is singular at coordinate {} (a part of the drive train \
+                 without inertia or constraint)",
+                e.column
+            ),
+        })?;
+        self.factorizations += 1;
+        self.cache = Some(Factored { h, mats, lu });
+        Ok(())
+    }
+
+    /// One step of length h from `st`.
+    pub fn step(&mut self, st: &State, h: f64) -> Result<State, SimulateError> {
+        let p = self.params;
+        let t1 = st.t + h;
+        let stale = match &self.cache {
+            None => true,
+            Some(f) => f.h != h || self.system.varies_between(st.t, t1),
+        };
+        if stale {
+            self.factor(st.t, h)?;
+        }
+        let Some(f) = self.cache.as_ref() else {
+            return Err(SimulateError::Failed {
+                time: st.t,
+                message: "no factorization".into(),
+            });
+        };
+        let n = self.system.n;
+        let (am, af, g) = (p.alpha_m, p.alpha_f, p.gamma);
+        let beta = af * g * h;
+        let t_a = st.t + af * h;
+        let v_hat: Vec<f64> = (0..n).map(|i| st.v[i] + h * (1.0 - g) * st.vd[i]).collect();
+        let v_p: Vec<f64> = (0..n)
+            .map(|i| st.v[i] + af * h * (1.0 - g) * st.vd[i])
+            .collect();
+        let rows = &self.system.rows;
+        let mut rhs = self.forcing(t_a, st, &f.mats.coefficients);
+        // - (1 - am) M v'_n - (D + G) v_p
+        f.mats.mass.mul_add(-(1.0 - am), &st.vd, &mut rhs);
+        f.mats.damping.mul_add(-1.0, &v_p, &mut rhs);
+        // - B^T K [s_p + beta/am (B v_p - (1 - am) s'_n)]
+        let mut bvp = vec![0.0; rows.len()];
+        for (k, terms) in f.mats.rows_q.iter().enumerate() {
+            let w: f64 = terms
+                .iter()
+                .filter(|x| x.0 != usize::MAX)
+                .map(|&(q, c)| c * v_p[q])
+                .sum();
+            bvp[k] = w;
+            let kk = if self.active[k] {
+                rows[k].stiffness
+            } else {
+                0.0
+            };
+            if kk == 0.0 {
+                continue;
+            }
+            let s_p = st.s[k] + af * h * (1.0 - g) * st.sd[k];
+            let z = kk * (s_p + beta / am * (w - (1.0 - am) * st.sd[k]));
+            for &(q, c) in terms.iter().filter(|x| x.0 != usize::MAX) {
+                rhs[q] -= c * z;
+            }
+        }
+        let coeff_end = if self.system.varies_between(st.t, t1) {
+            self.system.coefficients(t1)
+        } else {
+            f.mats.coefficients.clone()
+        };
+        for c in &self.constraints {
+            let target = self.scenario.speeds[c.speed].profile.value(t1);
+            let coeff = coeff_end[c.dof].map_or(1.0, |x| x.1);
+            // c v_{n+1} = target with v_{n+1} = v_hat + gamma h a.
+            rhs.push((target - coeff * v_hat[c.q]) / (g * h));
+        }
+        f.lu.solve(&mut rhs);
+        let a = &rhs[..n];
+        let mut next = State {
+            t: t1,
+            v: (0..n).map(|i| v_hat[i] + g * h * a[i]).collect(),
+            s: vec![0.0; rows.len()],
+            vd: a.to_vec(),
+            sd: vec![0.0; rows.len()],
+            lambda: rhs[n..].to_vec(),
+        };
+        for (k, terms) in f.mats.rows_q.iter().enumerate() {
+            let ba: f64 = terms
+                .iter()
+                .filter(|x| x.0 != usize::MAX)
+                .map(|&(q, c)| c * a[q])
+                .sum();
+            let a_s = (bvp[k] + beta * ba - (1.0 - am) * st.sd[k]) / am;
+            next.sd[k] = a_s;
+            next.s[k] = st.s[k] + h * (1.0 - g) * st.sd[k] + g * h * a_s;
+        }
+        Ok(next)
+    }
+
+    /// Rates consistent with the equations at `st.t` (start, and after a clutch switch).
+    pub fn consistent_rates(&mut self, st: &mut State) -> Result<(), SimulateError> {
+        let t = st.t;
+        let mats = self.system.matrices(t, &self.active);
+        let n = self.system.n;
+        let nc = self.constraints.len();
+        let mut a = Matrix::zeros(n + nc);
+        for i in 0..n {
+            for j in 0..n {
+                a.add(i, j, mats.mass.get(i, j));
+            }
+        }
+        let mut rhs = self.forcing(t, st, &mats.coefficients);
+        mats.damping.mul_add(-1.0, &st.v, &mut rhs);
+        for (k, terms) in mats.rows_q.iter().enumerate() {
+            let live = terms.iter().filter(|x| x.0 != usize::MAX);
+            let u: f64 = live.clone().map(|&(q, c)| c * st.v[q]).sum();
+            st.sd[k] = u;
+            let kk = if self.active[k] {
+                self.system.rows[k].stiffness
+            } else {
+                0.0
+            };
+            for &(q, c) in live {
+                rhs[q] -= c * kk * st.s[k];
+            }
+        }
+        for (k, c) in self.constraints.iter().enumerate() {
+            let (coeff, rate) = mats.coefficients[c.dof].map_or((1.0, 0.0), |x| (x.1, x.2));
+            a.add(n + k, c.q, coeff);
+            a.add(c.q, n + k, coeff);
+            let g_rate = self.scenario.speeds[c.speed].profile.rate(t);
+            rhs.push(g_rate - rate * st.v[c.q]);
+        }
+        let lu = Lu::new(&a).map_err(|e| {
+            SimulateError::setup(
+                format!(
+                    "the mass matrix is singular at coordinate {}: {} has no inertia and is not \
+                     geared to a node with inertia",
+                    e.column,
+                    self.nodes_of_q(e.column)
+                ),
+                "give the node an inertia (it may be small), or join it to a neighbour by an ideal gear",
+            )
+        })?;
+        lu.solve(&mut rhs);
+        st.vd = rhs[..n].to_vec();
+        st.lambda = rhs[n..].to_vec();
+        self.cache = None;
+        Ok(())
+    }
+
+    /// Names of the nodes sharing coordinate q (for messages).
+    pub fn nodes_of_q(&self, q: usize) -> String {
+        let names: Vec<String> = (0..self.model.nodes.len())
+            .filter(|&i| self.system.q_of(i) == Some(q))
+            .map(|i| format!("node `{}`", self.model.nodes[i].name))
+            .collect();
+        if names.is_empty() {
+            "an interior point of a continuous shaft".into()
+        } else {
+            names.join(", ")
+        }
+    }
+
+    /// Relative speed across a clutch row (first minus second), whether open or closed.
+    fn slip_speed(&self, clutch: &Clutch, st: &State, use_rates: bool) -> f64 {
+        let coeff = self.system.coefficients(st.t);
+        let x = if use_rates { &st.vd } else { &st.v };
+        self.system.rows[clutch.row]
+            .terms
+            .iter()
+            .map(|&(dof, c)| coeff[dof].map_or(0.0, |(q, cq, _)| c * cq * x[q]))
+            .sum()
+    }
+
+    /// Advance from `st` to `st.t + h`, locating and applying clutch events inside.
+    pub fn advance(&mut self, st: State, h: f64) -> Result<State, SimulateError> {
+        let t_end = st.t + h;
+        let mut cur = st;
+        for _ in 0..32 {
+            let left = t_end - cur.t;
+            if left <= 1e-12 * h {
+                return Ok(cur);
+            }
+            let trial = self.step(&cur, left)?;
+            match self.first_event(&cur, &trial) {
+                None => return Ok(trial),
+                Some((theta, index)) => {
+                    let mut at = if theta * left > 1e-12 * h {
+                        self.step(&cur, theta * left)?
+                    } else {
+                        cur.clone()
+                    };
+                    self.switch(index, &mut at)?;
+                    cur = at;
+                }
+            }
+        }
+        Err(SimulateError::Failed {
+            time: cur.t,
+            message: "a freewheel switched more than 32 times in one step (chatter)".into(),
+        })
+    }
+
+    /// Earliest clutch event in (st, trial]: (fraction of the step, clutch index).
+    fn first_event(&self, st: &State, trial: &State) -> Option<(f64, usize)> {
+        let mut best: Option<(f64, usize)> = None;
+        let h = trial.t - st.t;
+        for (i, c) in self.clutches.iter().enumerate() {
+            let (y0, d0, y1, d1, tol) = if self.active[c.row] {
+                // Closed: releases when the twist would turn negative.
+                let tol = 1e-9 * c.twist_scale + 1e-15;
+                (
+                    st.s[c.row],
+                    st.sd[c.row],
+                    trial.s[c.row],
+                    trial.sd[c.row],
+                    tol,
+                )
+            } else {
+                // Open: engages when the first node catches up with the second.
+                let y0 = -self.slip_speed(c, st, false);
+                let y1 = -self.slip_speed(c, trial, false);
+                let scale = 1e-12 * (1.0 + st.v.iter().fold(0.0_f64, |m, x| m.max(x.abs())));
+                (
+                    y0,
+                    -self.slip_speed(c, st, true),
+                    y1,
+                    -self.slip_speed(c, trial, true),
+                    scale,
+                )
+            };
+            if y1 < -tol && y0 >= -tol {
+                let theta = hermite_root(y0.max(0.0), d0 * h, y1, d1 * h);
+                if best.map_or(true, |b| theta < b.0) {
+                    best = Some((theta, i));
+                }
+            }
+        }
+        best
+    }
+
+    /// Open or close clutch `index` at state `st` and restart the rates.
+    fn switch(&mut self, index: usize, st: &mut State) -> Result<(), SimulateError> {
+        let row = self.clutches[index].row;
+        let engage = !self.active[row];
+        self.active[row] = engage;
+        st.s[row] = 0.0;
+        self.events.push(ClutchEvent {
+            time: st.t,
+            shaft: self.clutches[index].shaft,
+            engaged: engage,
+        });
+        self.consistent_rates(st)?;
+        if !engage {
+            st.sd[row] = 0.0;
+        }
+        Ok(())
+    }
+
+    /// Record twist scales for the release tolerance.
+    pub fn observe(&mut self, st: &State) {
+        for c in &mut self.clutches {
+            c.twist_scale = c.twist_scale.max(st.s[c.row].abs());
+        }
+    }
+
+    /// Torque in row k at state st: K s + C s'.
+    pub fn row_torque(&self, k: usize, st: &State) -> f64 {
+        if !self.active[k] {
+            return 0.0;
+        }
+        let r = &self.system.rows[k];
+        r.stiffness * st.s[k] + r.damping * st.sd[k]
+    }
+
+    /// The first row of an owner.
+    pub fn row_of(&self, owner: Owner) -> Option<usize> {
+        self.system.rows.iter().position(|r| r.owner == owner)
+    }
+}
+
+/// Root in [0, 1] of the cubic Hermite through (0, y0, d0) and (1, y1, d1), y0 >= 0 > y1
+/// (derivatives per unit of the interval), by bisection.
+pub fn hermite_root(y0: f64, d0: f64, y1: f64, d1: f64) -> f64 {
+    let p = |x: f64| {
+        let (x2, x3) = (x * x, x * x * x);
+        (2.0 * x3 - 3.0 * x2 + 1.0) * y0
+            + (x3 - 2.0 * x2 + x) * d0
+            + (-2.0 * x3 + 3.0 * x2) * y1
+            + (x3 - x2) * d1
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if p(mid) >= 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
