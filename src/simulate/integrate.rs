@@ -62,6 +62,8 @@ pub struct Clutch {
 
 struct Factored {
     h: f64,
+    /// Built while a schedule changed the matrices: not reusable.
+    varying: bool,
     mats: Matrices,
     lu: Lu,
 }
@@ -194,7 +196,13 @@ impl<'a> Integrator<'a> {
             ),
         })?;
         self.factorizations += 1;
-        self.cache = Some(Factored { h, mats, lu });
+        let varying = self.system.varies_between(t, t + h);
+        self.cache = Some(Factored {
+            h,
+            varying,
+            mats,
+            lu,
+        });
         Ok(())
     }
 
@@ -204,7 +212,7 @@ impl<'a> Integrator<'a> {
         let t1 = st.t + h;
         let stale = match &self.cache {
             None => true,
-            Some(f) => f.h != h || self.system.varies_between(st.t, t1),
+            Some(f) => f.varying || f.h != h || self.system.varies_between(st.t, t1),
         };
         if stale {
             self.factor(st.t, h)?;
@@ -361,17 +369,24 @@ impl<'a> Integrator<'a> {
             .sum()
     }
 
-    /// Advance from `st` to `st.t + h`, locating and applying clutch events inside.
+    /// Advance from `st` to `st.t + h`, stopping at torque discontinuities (starts and
+    /// ends of steps and pulses, table corners) and at clutch events located inside.
     pub fn advance(&mut self, st: State, h: f64) -> Result<State, SimulateError> {
         let t_end = st.t + h;
         let mut cur = st;
         for _ in 0..32 {
-            let left = t_end - cur.t;
-            if left <= 1e-12 * h {
+            if t_end - cur.t <= 1e-12 * h {
                 return Ok(cur);
             }
+            let target = self.next_breakpoint(cur.t, t_end, h).unwrap_or(t_end);
+            let left = target - cur.t;
             let trial = self.step(&cur, left)?;
             match self.first_event(&cur, &trial) {
+                None if target < t_end => {
+                    // A torque jumps here: restart the rates with the torque after the jump.
+                    cur = trial;
+                    self.consistent_rates(&mut cur)?;
+                }
                 None => return Ok(trial),
                 Some((theta, index)) => {
                     let mut at = if theta * left > 1e-12 * h {
@@ -386,8 +401,29 @@ impl<'a> Integrator<'a> {
         }
         Err(SimulateError::Failed {
             time: cur.t,
-            message: "a freewheel switched more than 32 times in one step (chatter)".into(),
+            message: "more than 32 torque jumps or freewheel switches in one step (chatter)".into(),
         })
+    }
+
+    /// The earliest time in (t0, t1) where an external torque is discontinuous or kinked.
+    fn next_breakpoint(&self, t0: f64, t1: f64, h: f64) -> Option<f64> {
+        let margin = 1e-9 * h;
+        let mut best: Option<f64> = None;
+        let mut consider = |x: f64| {
+            if x > t0 + margin && x < t1 - margin && best.map_or(true, |b| x < b) {
+                best = Some(x);
+            }
+        };
+        for src in &self.scenario.torques {
+            consider(src.start);
+            if let Some(d) = src.duration {
+                consider(src.start + d);
+            }
+            if let TorqueLaw::Table(super::profile::Profile::Table(points)) = &src.law {
+                points.iter().for_each(|p| consider(p.0));
+            }
+        }
+        best
     }
 
     /// Earliest clutch event in (st, trial]: (fraction of the step, clutch index).

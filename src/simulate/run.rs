@@ -65,6 +65,16 @@ pub fn prepare<'a>(
     model: &'a Model,
     scenario: &'a Scenario,
 ) -> Result<Prepared<'a>, SimulateError> {
+    if let Some(r) = model.rotors.first() {
+        return Err(SimulateError::setup(
+            format!(
+                "rotor `{}` ({}) has elastic blades, which the time-domain system does not hold yet",
+                r.name, r.origin
+            ),
+            "simulate the rigid-blade equivalent (a lag spring and a blade inertia, as in \
+             models/uh60a.toml), or run `rotordrive modes` for the elastic-blade model",
+        ));
+    }
     let set = &scenario.settings;
     // Shaft discretisation resolves the Nyquist frequency of the output step.
     let h_int = set.step;
