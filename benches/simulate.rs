@@ -5,7 +5,10 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rotordrive::simulate::{load_scenario, prepare};
 
 fn bench(c: &mut Criterion) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/scenarios/uh60a_4rev.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/scenarios/uh60a_4rev.toml"
+    );
     let (model, scenario) = load_scenario(path).unwrap();
     let mut group = c.benchmark_group("simulate_uh60a_20s_1ms");
     group.sample_size(10);

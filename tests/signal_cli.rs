@@ -42,8 +42,16 @@ fn spectrum_json_reads_amplitudes_resolution_and_orders() {
     let file = write_signal();
     for window in ["hann", "none"] {
         let (code, out, err) = rotordrive(&[
-            "spectrum", &file, "--column", "x", "--window", window, "--format", "json",
-            "--rotor-speed", "10 Hz",
+            "spectrum",
+            &file,
+            "--column",
+            "x",
+            "--window",
+            window,
+            "--format",
+            "json",
+            "--rotor-speed",
+            "10 Hz",
         ]);
         assert_eq!(code, 0, "{err}");
         let v: Value = serde_json::from_str(&out).unwrap();
@@ -74,7 +82,10 @@ fn spectrum_json_reads_amplitudes_resolution_and_orders() {
     // Table format names the peaks.
     let (code, out, _) = rotordrive(&["spectrum", &file, "--column", "x"]);
     assert_eq!(code, 0);
-    assert!(out.contains("frequency [Hz]") && out.contains("50"), "{out}");
+    assert!(
+        out.contains("frequency [Hz]") && out.contains("50"),
+        "{out}"
+    );
 }
 
 /// |H(f)|^2 of a digital Butterworth low-pass of order n (bilinear transform, prewarped):
@@ -101,8 +112,17 @@ fn zero_phase_lowpass_scales_each_tone_by_the_squared_magnitude_without_delay() 
     std::fs::write(&input, s).unwrap();
     let out = temp("filtered.csv");
     let (code, _, err) = rotordrive(&[
-        "filter", &input, "--column", "x", "--lowpass", "100", "--order", "4", "--zero-phase",
-        "--output", &out,
+        "filter",
+        &input,
+        "--column",
+        "x",
+        "--lowpass",
+        "100",
+        "--order",
+        "4",
+        "--zero-phase",
+        "--output",
+        &out,
     ]);
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&out).unwrap();
@@ -115,7 +135,11 @@ fn zero_phase_lowpass_scales_each_tone_by_the_squared_magnitude_without_delay() 
         if (500..1500).contains(&i) {
             let t = f[0];
             let expect = g20 * (2.0 * PI * 20.0 * t).sin() + g300 * (2.0 * PI * 300.0 * t).sin();
-            assert!((f[2] - expect).abs() < 1e-4, "sample {i}: {} vs {expect}", f[2]);
+            assert!(
+                (f[2] - expect).abs() < 1e-4,
+                "sample {i}: {} vs {expect}",
+                f[2]
+            );
         }
     }
 }
@@ -128,7 +152,14 @@ fn bad_signal_inputs_exit_with_code_2_and_name_the_fix() {
     assert!(err.contains("did you mean `x`"), "{err}");
     let out = temp("never.csv");
     let (code, _, err) = rotordrive(&[
-        "filter", &file, "--column", "x", "--lowpass", "600", "--output", &out,
+        "filter",
+        &file,
+        "--column",
+        "x",
+        "--lowpass",
+        "600",
+        "--output",
+        &out,
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(!std::path::Path::new(&out).exists());

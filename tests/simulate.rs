@@ -38,7 +38,8 @@ fn run(scenario: &str) -> SimResult {
 }
 
 fn col<'a>(r: &'a SimResult, name: &str) -> &'a [f64] {
-    r.column(name).unwrap_or_else(|| panic!("no column {name}: {:?}", r.names))
+    r.column(name)
+        .unwrap_or_else(|| panic!("no column {name}: {:?}", r.names))
 }
 
 #[test]
@@ -63,7 +64,12 @@ fn step_torque_twist_and_shaft_torque_follow_the_closed_form() {
         // error below 1e-5, i.e. a phase error below omega t 1e-5 = 3.2e-3 rad at 2 s:
         // at most 80 x 3.2e-3 = 0.25 N m; 0.4 N m leaves room for the amplitude decay.
         let exact = 100.0 * J2 / (J1 + J2) * (1.0 - (omega * t[i]).cos());
-        assert!((torque[i] - exact).abs() < 0.4, "t = {}: {} vs {exact}", t[i], torque[i]);
+        assert!(
+            (torque[i] - exact).abs() < 0.4,
+            "t = {}: {} vs {exact}",
+            t[i],
+            torque[i]
+        );
         // The twist of the angles is the shaft strain (same linear scheme): torque / k, up
         // to the rounding of angles that grow to 40 rad (1e-12 relative of the angle).
         assert!(((ae[i] - ar[i]) * K - torque[i]).abs() < 1e-12 * K * (1.0 + ae[i].abs()));
@@ -164,10 +170,18 @@ fn prescribed_half_cosine_is_reproduced_exactly_at_the_constrained_node() {
     let mid = 2500;
     let decel = (27.0 - to) * PI / 6.0;
     let torque = col(&r, "mast.torque");
-    assert!((torque[mid] - J1 * decel).abs() < 0.05 * J1 * decel, "{}", torque[mid]);
+    assert!(
+        (torque[mid] - J1 * decel).abs() < 0.05 * J1 * decel,
+        "{}",
+        torque[mid]
+    );
     // The drive torque holds the whole train: -(J1 + J2) decel at mid-transition.
     let drive = col(&r, "rotor.drive_torque");
-    assert!((drive[mid] + (J1 + J2) * decel).abs() < 0.05 * (J1 + J2) * decel, "{}", drive[mid]);
+    assert!(
+        (drive[mid] + (J1 + J2) * decel).abs() < 0.05 * (J1 + J2) * decel,
+        "{}",
+        drive[mid]
+    );
 }
 
 #[test]
@@ -191,7 +205,11 @@ fn freewheel_engages_when_the_engine_catches_up_and_releases_when_the_rotor_over
     assert!(!r.events.is_empty());
     let first = &r.events[0];
     assert!(first.engaged);
-    assert!((first.time - 0.27).abs() < 1e-9, "engaged at {}", first.time);
+    assert!(
+        (first.time - 0.27).abs() < 1e-9,
+        "engaged at {}",
+        first.time
+    );
     let t = col(&r, "time");
     let (we, wr) = (col(&r, "engine.speed"), col(&r, "rotor.speed"));
     let torque = col(&r, "mast.torque");
@@ -253,13 +271,16 @@ ratio = 3.0
     "#;
     let run_at = |step: f64| {
         let text = scenario.replace("step = 1.0e-3", &format!("step = {step}"));
-        let (m, sc) = load_scenario_text("d/s.toml", &text, &mut |_| Ok(model.to_string())).unwrap();
+        let (m, sc) =
+            load_scenario_text("d/s.toml", &text, &mut |_| Ok(model.to_string())).unwrap();
         prepare(&m, &sc).unwrap().run(&mut |_| {}).unwrap()
     };
     let energy_error = |r: &SimResult| {
         let (wi, wo) = (col(r, "in.speed"), col(r, "out.speed"));
         let e = |i: usize| 0.5 * 2.0 * wi[i] * wi[i] + 0.5 * 5.0 * wo[i] * wo[i];
-        (0..wi.len()).map(|i| (e(i) / e(0) - 1.0).abs()).fold(0.0, f64::max)
+        (0..wi.len())
+            .map(|i| (e(i) / e(0) - 1.0).abs())
+            .fold(0.0, f64::max)
     };
     let r = run_at(1.0e-3);
     let (wi, wo) = (col(&r, "in.speed"), col(&r, "out.speed"));
@@ -273,6 +294,10 @@ ratio = 3.0
     // Closed form at the end: energy E0 = (J_in r^2 + J_out) w_out^2 / 2 with r = 1.5.
     let w_end = (2.0 * e0 / (2.0 * 1.5 * 1.5 + 5.0)).sqrt();
     let last = wo.len() - 1;
-    assert!((wo[last] - w_end).abs() < 1e-4 * w_end, "{} vs {w_end}", wo[last]);
+    assert!(
+        (wo[last] - w_end).abs() < 1e-4 * w_end,
+        "{} vs {w_end}",
+        wo[last]
+    );
     assert!((wi[last] - 1.5 * wo[last]).abs() < 1e-9 * wi[last]);
 }

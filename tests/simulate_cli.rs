@@ -98,7 +98,10 @@ fn the_contract_scenario_writes_the_named_columns() {
     // (22.5 Hz; compared for 0.1 s, where the period error is < 1e-5 x 14 rad).
     let w = (2.0e4_f64 / 1.0).sqrt();
     for r in &rows[..100] {
-        assert!((r[5] - 100.0 * (1.0 - (w * r[0]).cos())).abs() < 0.05, "{r:?}");
+        assert!(
+            (r[5] - 100.0 * (1.0 - (w * r[0]).cos())).abs() < 0.05,
+            "{r:?}"
+        );
     }
     // Stdout, same CSV.
     let (code, stdout, _) = rotordrive(&["simulate", &scenario]);
@@ -131,7 +134,11 @@ fn bad_scenarios_are_refused_before_anything_runs() {
     refused(
         "unknown_node",
         &base("[[torque]]\nnode = \"engin\"\nvalue = 1.0\n", "1e-3"),
-        &["unknown node `engin`", "did you mean `engine`", "scenario.toml:6"],
+        &[
+            "unknown node `engin`",
+            "did you mean `engine`",
+            "scenario.toml:6",
+        ],
     );
     refused(
         "conflict",
@@ -142,13 +149,25 @@ fn bad_scenarios_are_refused_before_anything_runs() {
         ),
         &["node `rotor` is prescribed twice", "conflict"],
     );
-    refused("zero_step", &base("", "0.0"), &["`step` must be positive", "scenario.toml:4"]);
-    refused("negative_step", &base("", "-1e-3"), &["`step` must be positive"]);
+    refused(
+        "zero_step",
+        &base("", "0.0"),
+        &["`step` must be positive", "scenario.toml:4"],
+    );
+    refused(
+        "negative_step",
+        &base("", "-1e-3"),
+        &["`step` must be positive"],
+    );
     // 25.2 Hz mode, period 0.0397 s: an output step of 0.05 s cannot resolve it.
     refused(
         "coarse_step",
         &base("", "0.05"),
-        &["cannot resolve the fastest retained mode", "25.16", "retain_below"],
+        &[
+            "cannot resolve the fastest retained mode",
+            "25.16",
+            "retain_below",
+        ],
     );
     refused(
         "typo_key",
@@ -162,7 +181,10 @@ fn bad_scenarios_are_refused_before_anything_runs() {
     );
     refused(
         "bad_profile",
-        &base("[[speed]]\nnode = \"rotor\"\nprofile = \"half-cosin\"\n", "1e-3"),
+        &base(
+            "[[speed]]\nnode = \"rotor\"\nprofile = \"half-cosin\"\n",
+            "1e-3",
+        ),
         &["unknown profile", "did you mean `half-cosine`"],
     );
 }
