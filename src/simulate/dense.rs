@@ -82,7 +82,7 @@ impl Lu {
             let (p, big) = (k..n)
                 .map(|i| (i, lu[i * n + k].abs()))
                 .fold((k, -1.0), |b, c| if c.1 > b.1 { c } else { b });
-            if !(big > 1e-13 * scale[k]) || big == 0.0 {
+            if big.is_nan() || big <= 1e-13 * scale[k] || big == 0.0 {
                 return Err(Singular { column: k });
             }
             pivot[k] = p;

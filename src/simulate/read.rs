@@ -326,7 +326,7 @@ impl Reader<'_, '_> {
         }
         if let Some(v) = f.raw("substeps") {
             match number_of(v.get_ref()) {
-                Some(x) if x >= 1.0 && x <= 10_000.0 && x.fract() == 0.0 => {
+                Some(x) if (1.0..=10_000.0).contains(&x) && x.fract() == 0.0 => {
                     s.substeps = Some(x as usize)
                 }
                 _ => self.error(
