@@ -11,7 +11,7 @@ pub mod condense;
 pub mod critical_speeds;
 pub mod fem;
 mod lanczos;
-mod linalg;
+pub(crate) mod linalg;
 pub mod modes;
 pub mod reduction;
 pub mod rotor;

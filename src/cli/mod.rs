@@ -2,12 +2,15 @@
 
 mod campbell;
 mod check;
-mod fit;
 mod critical_speeds;
 mod engine;
+mod filter;
+mod fit;
 mod modes;
 mod output;
 mod ranges;
+mod simulate;
+mod spectrum;
 mod sweep;
 
 use clap::{Parser, Subcommand};
@@ -36,6 +39,12 @@ enum Command {
     CriticalSpeeds(critical_speeds::CriticalSpeedsArgs),
     /// Turboshaft engine: design point, steady operating line, governed transient, linear model.
     Engine(engine::EngineArgs),
+    /// Time-domain simulation of a scenario (TOML naming a model file); writes a CSV.
+    Simulate(simulate::SimulateArgs),
+    /// One-sided amplitude spectrum of a CSV column, with its peaks.
+    Spectrum(spectrum::SpectrumArgs),
+    /// Butterworth filtering of a CSV column (low-pass, high-pass, band-stop, band-pass).
+    Filter(filter::FilterArgs),
 }
 
 /// Parse the command line and run it.
@@ -62,5 +71,8 @@ pub fn run() -> Result<(), output::CliError> {
         Command::FitDrivetrain(a) => fit::run(&a),
         Command::CriticalSpeeds(a) => critical_speeds::run(&a),
         Command::Engine(a) => engine::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
+        Command::Spectrum(a) => spectrum::run(&a),
+        Command::Filter(a) => filter::run(&a),
     }
 }

@@ -6,6 +6,7 @@ pub mod campbell;
 pub mod chart;
 pub mod check;
 pub mod critical_speeds;
+pub mod history;
 pub mod modes;
 pub mod number;
 pub mod plot;

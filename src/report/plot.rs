@@ -475,7 +475,7 @@ const ZERO_COLOUR: RGBColor = RGBColor(110, 110, 110);
 const GRID_COLOUR: RGBColor = RGBColor(228, 228, 228);
 const TEXT_COLOUR: RGBColor = RGBColor(20, 20, 20);
 
-fn font(size: f64) -> FontDesc<'static> {
+pub(crate) fn font(size: f64) -> FontDesc<'static> {
     FontDesc::new(FontFamily::Name(FONT), size, FontStyle::Normal)
 }
 
