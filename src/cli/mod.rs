@@ -1,6 +1,7 @@
 //! Argument definitions and dispatch.
 
 mod check;
+mod lqr;
 mod modes;
 mod output;
 
@@ -20,6 +21,8 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Validate a model and show each element at its own and at the reference speed.
     Check(check::CheckArgs),
+    /// LQR state feedback u = -K x for a state-space system file (a, b, q, r).
+    Lqr(lqr::LqrArgs),
 }
 
 /// Parse the command line and run it.
@@ -41,5 +44,6 @@ pub fn run() -> Result<(), output::CliError> {
     match cli.command {
         Command::Modes(a) => modes::run(&a),
         Command::Check(a) => check::run(&a),
+        Command::Lqr(a) => lqr::run(&a),
     }
 }

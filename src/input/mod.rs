@@ -10,6 +10,7 @@ mod elements;
 pub mod fields;
 mod resolve;
 pub mod source;
+pub mod state_space;
 
 use std::path::Path;
 

@@ -3,6 +3,7 @@
 //! Results are plain data ([`crate::analysis`]); everything here only renders them.
 
 pub mod check;
+pub mod control;
 pub mod modes;
 pub mod number;
 pub mod plot;
