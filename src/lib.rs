@@ -41,4 +41,5 @@ pub mod input;
 pub mod model;
 pub mod report;
 pub mod signal;
+pub mod transmission;
 pub mod units;

@@ -38,6 +38,12 @@ pub enum Quantity {
     Frequency,
     /// A plain number (ratios, counts).
     Dimensionless,
+    /// Power, W.
+    Power,
+    /// Torque, N m.
+    Torque,
+    /// Time, s.
+    Time,
 }
 
 impl Quantity {
@@ -57,6 +63,9 @@ impl Quantity {
             Quantity::MeshStiffnessPerWidth => "N/m^2",
             Quantity::Frequency => "Hz",
             Quantity::Dimensionless => "",
+            Quantity::Power => "W",
+            Quantity::Torque => "N m",
+            Quantity::Time => "s",
         }
     }
 
@@ -142,6 +151,15 @@ impl Quantity {
                 ("rpm", 1.0 / 60.0),
             ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
+            Quantity::Power => &[
+                ("w", 1.0),
+                ("kw", 1.0e3),
+                ("mw", 1.0e6),
+                // mechanical horsepower, 550 ft lbf/s
+                ("hp", 745.699_871_582_270_2),
+            ],
+            Quantity::Torque => &[("n m", 1.0), ("kn m", 1.0e3), ("lbf ft", LBF_FT)],
+            Quantity::Time => &[("s", 1.0), ("ms", 1.0e-3)],
         }
     }
 
@@ -194,6 +212,9 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::MeshStiffnessPerWidth => "specific mesh stiffness",
         Quantity::Frequency => "frequency",
         Quantity::Dimensionless => "plain number",
+        Quantity::Power => "power",
+        Quantity::Torque => "torque",
+        Quantity::Time => "time",
     }
 }
 

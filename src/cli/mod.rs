@@ -1,6 +1,7 @@
 //! Argument definitions and dispatch.
 
 mod check;
+mod kinematics;
 mod lqr;
 mod modes;
 mod output;
@@ -23,6 +24,8 @@ enum Command {
     Check(check::CheckArgs),
     /// LQR state feedback u = -K x for a state-space system file (a, b, q, r).
     Lqr(lqr::LqrArgs),
+    /// Speeds, torques and power flow of a variable-ratio transmission at one output speed.
+    Kinematics(kinematics::KinematicsArgs),
 }
 
 /// Parse the command line and run it.
@@ -45,5 +48,6 @@ pub fn run() -> Result<(), output::CliError> {
         Command::Modes(a) => modes::run(&a),
         Command::Check(a) => check::run(&a),
         Command::Lqr(a) => lqr::run(&a),
+        Command::Kinematics(a) => kinematics::run(&a),
     }
 }

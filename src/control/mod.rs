@@ -18,10 +18,10 @@
 //! this module that calls the linear-algebra crate.
 
 mod care;
-mod dense;
+pub(crate) mod dense;
 mod error;
 mod lqr;
-mod matrix;
+pub(crate) mod matrix;
 mod pbh;
 mod scaling;
 mod sign;

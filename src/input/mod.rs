@@ -9,6 +9,7 @@ mod document;
 mod elements;
 pub mod fields;
 mod resolve;
+pub mod planetary;
 pub mod source;
 pub mod state_space;
 

@@ -7,3 +7,4 @@ pub mod control;
 pub mod modes;
 pub mod number;
 pub mod plot;
+pub mod transmission;
