@@ -23,38 +23,71 @@ fn rotordrive(args: &[&str]) -> (i32, String, String) {
 fn uh60a_examples_cover_70_to_110_percent_within_limits() {
     for model in ["models/uh60a_arch1.toml", "models/uh60a_arch2.toml"] {
         let (code, out, err) = rotordrive(&[
-            "kinematics", model, "--output-speed", "0.8", "--points", "401", "--format", "json",
+            "kinematics",
+            model,
+            "--output-speed",
+            "0.8",
+            "--points",
+            "401",
+            "--format",
+            "json",
         ]);
         assert_eq!(code, 0, "{model}: {err}");
         let v: Value = serde_json::from_str(&out).unwrap();
-        let rotor = v["shafts"].as_array().unwrap().iter().find(|s| s["name"] == "rotor").unwrap();
+        let rotor = v["shafts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["name"] == "rotor")
+            .unwrap();
         // 0.8 x 258 rpm, to rounding
-        assert!((rotor["speed_rpm"].as_f64().unwrap() - 0.8 * 258.0).abs() < 1e-9, "{model}");
+        assert!(
+            (rotor["speed_rpm"].as_f64().unwrap() - 0.8 * 258.0).abs() < 1e-9,
+            "{model}"
+        );
         for s in v["shafts"].as_array().unwrap() {
             assert_eq!(s["within_limit_over_range"], true, "{model}: {s}");
         }
         let range = v["range"].as_array().unwrap();
-        assert_eq!(range.first().unwrap()["output_speed"].as_f64().unwrap(), 0.7);
+        assert_eq!(
+            range.first().unwrap()["output_speed"].as_f64().unwrap(),
+            0.7
+        );
         assert!((range.last().unwrap()["output_speed"].as_f64().unwrap() - 1.1).abs() < 1e-12);
         assert!(range.iter().all(|p| p["within_limits"] == true), "{model}");
         // mechanical points at 73.3 % and 110 % (spread 1.5, from the tooth counts)
-        let mp: Vec<f64> = v["mechanical_points"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let mp: Vec<f64> = v["mechanical_points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
         let (lo, hi) = (mp[0].min(mp[1]), mp[0].max(mp[1]));
         assert!((hi / lo - 1.5).abs() < 1e-12, "{model}: spread {}", hi / lo);
-        assert!((lo - 0.7333).abs() < 1e-3 && (hi - 1.1).abs() < 1e-3, "{model}: {mp:?}");
-        // benchmarks.md B11: spread 1.5 needs at most 0.10102 of the input power
-        // through the variators (grid step 0.001: the peak is missed by < 1e-6).
+        assert!(
+            (lo - 0.7333).abs() < 1e-3 && (hi - 1.1).abs() < 1e-3,
+            "{model}: {mp:?}"
+        );
+        // benchmarks.md B11: lossless, spread 1.5 needs 0.10102 of the input
+        // power through the variators at the peak; with 94.5 % machines the
+        // generator also supplies the motor's losses, so the peak lies between
+        // 0.10102 and 0.10102 / 0.945 (bound, not a closed form).
         let max = v["max_variator_fraction_over_range"].as_f64().unwrap();
-        assert!((max - 0.10102).abs() < 1e-5, "{model}: {max}");
+        assert!(max > 0.10102 && max < 0.10102 / 0.945, "{model}: {max}");
         // power balance: input = output + machine losses; checks at rounding level
         let p = &v["power"];
         let losses: f64 = v["machines"]
             .as_array()
             .unwrap()
             .iter()
-            .map(|m| m["electric_power_w"].as_f64().unwrap() - m["mechanical_power_w"].as_f64().unwrap())
+            .map(|m| {
+                m["electric_power_w"].as_f64().unwrap() - m["mechanical_power_w"].as_f64().unwrap()
+            })
             .sum();
-        let (pin, pout) = (p["input_w"].as_f64().unwrap(), p["output_w"].as_f64().unwrap());
+        let (pin, pout) = (
+            p["input_w"].as_f64().unwrap(),
+            p["output_w"].as_f64().unwrap(),
+        );
         assert!((pin - pout - losses).abs() < 1e-9 * pout, "{model}");
         assert!(v["checks"]["willis_residual"].as_f64().unwrap() < 1e-12);
         assert!(v["checks"]["element_power_residual"].as_f64().unwrap() < 1e-12);
@@ -63,20 +96,34 @@ fn uh60a_examples_cover_70_to_110_percent_within_limits() {
 
 #[test]
 fn unreachable_speed_and_bad_teeth_are_refused() {
-    let (code, out, err) = rotordrive(&["kinematics", "models/uh60a_arch2.toml", "--output-speed", "1.6"]);
+    let (code, out, err) = rotordrive(&[
+        "kinematics",
+        "models/uh60a_arch2.toml",
+        "--output-speed",
+        "1.6",
+    ]);
     assert_eq!(code, 2, "{out}");
     assert!(out.is_empty());
-    assert!(err.contains("outside what the transmission reaches") && err.contains("above its"), "{err}");
+    assert!(
+        err.contains("outside what the transmission reaches") && err.contains("above its"),
+        "{err}"
+    );
     assert!(err.contains("uh60a_arch2.toml:"), "{err}");
     let text = std::fs::read_to_string("models/uh60a_arch2.toml")
         .unwrap()
-        .replace("{ sun = 30, ring = 60, planet = 15 }", "{ sun = 30, ring = 61, planet = 15 }");
+        .replace(
+            "{ sun = 30, ring = 60, planet = 15 }",
+            "{ sun = 30, ring = 61, planet = 15 }",
+        );
     let dir = std::env::temp_dir().join(format!("rotordrive-tr-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad_teeth.toml");
     std::fs::write(&path, text).unwrap();
     let (code, _, err) = rotordrive(&["kinematics", path.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(err.contains("planetary `stage 2`") && err.contains("z_ring = z_sun + 2 z_planet"), "{err}");
+    assert!(
+        err.contains("planetary `stage 2`") && err.contains("z_ring = z_sun + 2 z_planet"),
+        "{err}"
+    );
     assert!(err.contains("bad_teeth.toml:"), "{err}");
 }

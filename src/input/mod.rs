@@ -8,8 +8,8 @@
 mod document;
 mod elements;
 pub mod fields;
-mod resolve;
 pub mod planetary;
+mod resolve;
 pub mod source;
 pub mod state_space;
 

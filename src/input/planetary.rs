@@ -297,7 +297,12 @@ fn tables<'t, 'i>(
     }
 }
 
-fn required_string(sink: &mut Sink<'_>, f: &mut Fields<'_, '_>, key: &str, help: &str) -> Option<String> {
+fn required_string(
+    sink: &mut Sink<'_>,
+    f: &mut Fields<'_, '_>,
+    key: &str,
+    help: &str,
+) -> Option<String> {
     let v = f.string(sink, key).map(|(s, _)| s);
     if v.is_none() && !f.has(key) {
         f.missing(sink, key, help);
@@ -305,7 +310,12 @@ fn required_string(sink: &mut Sink<'_>, f: &mut Fields<'_, '_>, key: &str, help:
     v
 }
 
-fn required_positive(sink: &mut Sink<'_>, f: &mut Fields<'_, '_>, key: &str, q: Quantity) -> Option<f64> {
+fn required_positive(
+    sink: &mut Sink<'_>,
+    f: &mut Fields<'_, '_>,
+    key: &str,
+    q: Quantity,
+) -> Option<f64> {
     let v = f.positive(sink, key, q).map(|(x, _)| x);
     if v.is_none() && !f.has(key) {
         f.missing(sink, key, format!("add {key} in {}", q.si_unit()));
@@ -315,26 +325,53 @@ fn required_positive(sink: &mut Sink<'_>, f: &mut Fields<'_, '_>, key: &str, q: 
 
 fn read_top(sink: &mut Sink<'_>, v: &Spanned<DeValue<'_>>) -> Option<Top> {
     let DeValue::Table(t) = v.get_ref() else {
-        sink.error(v.span(), None, "`transmission` must be a table", "write [transmission]");
+        sink.error(
+            v.span(),
+            None,
+            "`transmission` must be a table",
+            "write [transmission]",
+        );
         return None;
     };
     let mut f = Fields::new(t, v.span(), "[transmission]");
-    let input = required_string(sink, &mut f, "input", "add input = \"<shaft held at constant speed>\"");
-    let output = required_string(sink, &mut f, "output", "add output = \"<shaft whose speed is varied>\"");
+    let input = required_string(
+        sink,
+        &mut f,
+        "input",
+        "add input = \"<shaft held at constant speed>\"",
+    );
+    let output = required_string(
+        sink,
+        &mut f,
+        "output",
+        "add output = \"<shaft whose speed is varied>\"",
+    );
     let w_in = required_positive(sink, &mut f, "input_speed", Quantity::AngularSpeed);
     let w_out = required_positive(sink, &mut f, "nominal_output_speed", Quantity::AngularSpeed);
-    let power = f.non_negative(sink, "output_power", Quantity::Power).map(|(x, _)| x);
+    let power = f
+        .non_negative(sink, "output_power", Quantity::Power)
+        .map(|(x, _)| x);
     if power.is_none() && !f.has("output_power") {
-        f.missing(sink, "output_power", "add output_power = \"1400 kW\" (full load)");
+        f.missing(
+            sink,
+            "output_power",
+            "add output_power = \"1400 kW\" (full load)",
+        );
     }
     let range = match f.raw("speed_range") {
         Some(r) => read_pair(sink, r, "[transmission]", "speed_range"),
         None => {
-            f.missing(sink, "speed_range", "add speed_range = [0.7, 1.1] (ratios of nominal output speed)");
+            f.missing(
+                sink,
+                "speed_range",
+                "add speed_range = [0.7, 1.1] (ratios of nominal output speed)",
+            );
             None
         }
     };
-    let limit = f.positive(sink, "shaft_speed_limit", Quantity::AngularSpeed).map(|(x, _)| x);
+    let limit = f
+        .positive(sink, "shaft_speed_limit", Quantity::AngularSpeed)
+        .map(|(x, _)| x);
     let fixed = f
         .strings(sink, "fixed")
         .map(|l| l.into_iter().map(|(s, _)| s).collect())
@@ -351,14 +388,30 @@ fn read_top(sink: &mut Sink<'_>, v: &Spanned<DeValue<'_>>) -> Option<Top> {
     })
 }
 
-fn read_pair(sink: &mut Sink<'_>, v: &Spanned<DeValue<'_>>, element: &str, key: &str) -> Option<[f64; 2]> {
+fn read_pair(
+    sink: &mut Sink<'_>,
+    v: &Spanned<DeValue<'_>>,
+    element: &str,
+    key: &str,
+) -> Option<[f64; 2]> {
     let help = format!("write {key} = [low, high], ratios of nominal, e.g. [0.7, 1.1]");
     let DeValue::Array(items) = v.get_ref() else {
-        sink.error(v.span(), Some(element), format!("`{key}` must be two numbers"), help);
+        sink.error(
+            v.span(),
+            Some(element),
+            format!("`{key}` must be two numbers"),
+            help,
+        );
         return None;
     };
-    let vals: Vec<f64> = items.iter().filter_map(|i| number_of(i.get_ref())).collect();
-    if vals.len() != 2 || items.len() != 2 || !(vals[0] > 0.0 && vals[1] > vals[0] && vals[1].is_finite()) {
+    let vals: Vec<f64> = items
+        .iter()
+        .filter_map(|i| number_of(i.get_ref()))
+        .collect();
+    if vals.len() != 2
+        || items.len() != 2
+        || !(vals[0] > 0.0 && vals[1] > vals[0] && vals[1].is_finite())
+    {
         sink.error(
             v.span(),
             Some(element),
@@ -370,7 +423,12 @@ fn read_pair(sink: &mut Sink<'_>, v: &Spanned<DeValue<'_>>, element: &str, key: 
     Some([vals[0], vals[1]])
 }
 
-fn sub_table<'t, 'i>(sink: &mut Sink<'_>, f: &mut Fields<'t, 'i>, key: &str, example: &str) -> Option<(&'t DeTable<'i>, Range<usize>)> {
+fn sub_table<'t, 'i>(
+    sink: &mut Sink<'_>,
+    f: &mut Fields<'t, 'i>,
+    key: &str,
+    example: &str,
+) -> Option<(&'t DeTable<'i>, Range<usize>)> {
     let v = f.raw(key)?;
     match v.get_ref() {
         DeValue::Table(t) => Some((t, v.span())),
@@ -379,7 +437,10 @@ fn sub_table<'t, 'i>(sink: &mut Sink<'_>, f: &mut Fields<'t, 'i>, key: &str, exa
             sink.error(
                 v.span(),
                 Some(&element),
-                format!("`{key}` must be an inline table, found {}", type_name(other)),
+                format!(
+                    "`{key}` must be an inline table, found {}",
+                    type_name(other)
+                ),
                 format!("write {key} = {example}"),
             );
             None
@@ -387,21 +448,41 @@ fn sub_table<'t, 'i>(sink: &mut Sink<'_>, f: &mut Fields<'t, 'i>, key: &str, exa
     }
 }
 
-fn count(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>, element: &str, key: &str) -> Option<u32> {
+fn count(
+    sink: &mut Sink<'_>,
+    t: &DeTable<'_>,
+    span: Range<usize>,
+    element: &str,
+    key: &str,
+) -> Option<u32> {
     let Some(v) = t.get(key) else {
-        sink.error(span, Some(element), format!("`teeth.{key}` is missing"), "give sun, ring and planet tooth counts");
+        sink.error(
+            span,
+            Some(element),
+            format!("`teeth.{key}` is missing"),
+            "give sun, ring and planet tooth counts",
+        );
         return None;
     };
     match number_of(v.get_ref()) {
         Some(x) if x >= 1.0 && x.fract() == 0.0 && x < 1e6 => Some(x as u32),
         _ => {
-            sink.error(v.span(), Some(element), format!("`teeth.{key}` must be a whole number of teeth"), "e.g. sun = 30");
+            sink.error(
+                v.span(),
+                Some(element),
+                format!("`teeth.{key}` must be a whole number of teeth"),
+                "e.g. sun = 30",
+            );
             None
         }
     }
 }
 
-fn read_planetary(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> Option<(Planetary, Option<f64>)> {
+fn read_planetary(
+    sink: &mut Sink<'_>,
+    t: &DeTable<'_>,
+    span: Range<usize>,
+) -> Option<(Planetary, Option<f64>)> {
     let mut f = Fields::new(t, span.clone(), "[[planetary]]");
     let name = required_string(sink, &mut f, "name", "add name = \"...\"");
     if let Some(n) = &name {
@@ -409,12 +490,22 @@ fn read_planetary(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> O
     }
     let element = f.element().to_string();
     let sun = required_string(sink, &mut f, "sun", "add sun = \"<shaft of the sun>\"");
-    let carrier = required_string(sink, &mut f, "carrier", "add carrier = \"<shaft of the carrier>\"");
+    let carrier = required_string(
+        sink,
+        &mut f,
+        "carrier",
+        "add carrier = \"<shaft of the carrier>\"",
+    );
     let ring = required_string(sink, &mut f, "ring", "add ring = \"<shaft of the ring>\"");
     let planets = match f.raw("planets").map(|v| (number_of(v.get_ref()), v.span())) {
         Some((Some(x), _)) if x >= 1.0 && x.fract() == 0.0 && x <= 64.0 => Some(x as usize),
         Some((_, s)) => {
-            sink.error(s, Some(&element), "`planets` must be a whole number from 1 to 64", "e.g. planets = 4");
+            sink.error(
+                s,
+                Some(&element),
+                "`planets` must be a whole number from 1 to 64",
+                "e.g. planets = 4",
+            );
             None
         }
         None => {
@@ -423,7 +514,12 @@ fn read_planetary(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> O
         }
     };
     let mut inertia = PlanetaryInertia::default();
-    if let Some((it, ispan)) = sub_table(sink, &mut f, "inertia", "{ sun = 0.01, carrier = 0.2, ring = 0.5, planet = 0.002, planet_mass = 1.5 }") {
+    if let Some((it, ispan)) = sub_table(
+        sink,
+        &mut f,
+        "inertia",
+        "{ sun = 0.01, carrier = 0.2, ring = 0.5, planet = 0.002, planet_mass = 1.5 }",
+    ) {
         let mut g = Fields::new(it, ispan, element.clone());
         let mut get = |key: &str, q: Quantity| g.non_negative(sink, key, q).map_or(0.0, |(x, _)| x);
         inertia.sun = get("sun", Quantity::Inertia);
@@ -434,7 +530,13 @@ fn read_planetary(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> O
         g.finish(sink, &["sun", "carrier", "ring", "planet", "planet_mass"]);
     }
     let teeth_span = f.span_of("teeth");
-    let teeth = sub_table(sink, &mut f, "teeth", "{ sun = 30, ring = 78, planet = 24 }").map(|(tt, s)| {
+    let teeth = sub_table(
+        sink,
+        &mut f,
+        "teeth",
+        "{ sun = 30, ring = 78, planet = 24 }",
+    )
+    .map(|(tt, s)| {
         let z = [
             count(sink, tt, s.clone(), &element, "sun"),
             count(sink, tt, s.clone(), &element, "ring"),
@@ -442,12 +544,23 @@ fn read_planetary(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> O
         ];
         for (k, _) in tt.iter() {
             if !["sun", "ring", "planet"].contains(&k.get_ref().as_ref()) {
-                sink.error(k.span(), Some(&element), format!("unknown key `teeth.{}`", k.get_ref()), "teeth has sun, ring and planet");
+                sink.error(
+                    k.span(),
+                    Some(&element),
+                    format!("unknown key `teeth.{}`", k.get_ref()),
+                    "teeth has sun, ring and planet",
+                );
             }
         }
         z
     });
-    let radii = sub_table(sink, &mut f, "radii", "{ sun = \"60 mm\", ring = \"156 mm\" }").map(|(rt, s)| {
+    let radii = sub_table(
+        sink,
+        &mut f,
+        "radii",
+        "{ sun = \"60 mm\", ring = \"156 mm\" }",
+    )
+    .map(|(rt, s)| {
         let mut g = Fields::new(rt, s, element.clone());
         let r = [
             g.positive(sink, "sun", Quantity::Length).map(|(x, _)| x),
@@ -456,7 +569,9 @@ fn read_planetary(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> O
         g.finish(sink, &["sun", "ring"]);
         r
     });
-    let limit = f.positive(sink, "speed_limit", Quantity::AngularSpeed).map(|(x, _)| x);
+    let limit = f
+        .positive(sink, "speed_limit", Quantity::AngularSpeed)
+        .map(|(x, _)| x);
     f.finish(sink, PLANETARY_KEYS);
     let shafts = [sun?, carrier?, ring?];
     let names = [shafts[0].as_str(), shafts[1].as_str(), shafts[2].as_str()];
@@ -465,13 +580,25 @@ fn read_planetary(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> O
         (Some([Some(zs), Some(zr), Some(zp)]), None) => {
             Planetary::from_teeth(&name, names, [zs, zr, zp], planets, inertia)
         }
-        (None, Some([Some(rs), Some(rr)])) => Planetary::from_radii(&name, names, [rs, rr], planets, inertia),
+        (None, Some([Some(rs), Some(rr)])) => {
+            Planetary::from_radii(&name, names, [rs, rr], planets, inertia)
+        }
         (None, None) => {
-            sink.error(span, Some(&element), "give `teeth` or `radii`", "e.g. teeth = { sun = 30, ring = 78, planet = 24 }");
+            sink.error(
+                span,
+                Some(&element),
+                "give `teeth` or `radii`",
+                "e.g. teeth = { sun = 30, ring = 78, planet = 24 }",
+            );
             return None;
         }
         (Some(_), Some(_)) => {
-            sink.error(teeth_span, Some(&element), "give either `teeth` or `radii`, not both", "remove one of them");
+            sink.error(
+                teeth_span,
+                Some(&element),
+                "give either `teeth` or `radii`, not both",
+                "remove one of them",
+            );
             return None;
         }
         _ => return None,
@@ -479,7 +606,12 @@ fn read_planetary(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> O
     match built {
         Ok(p) => Some((p, limit)),
         Err(e) => {
-            sink.error(teeth_span, Some(&element), e.to_string(), "fix the tooth counts or radii as the message says");
+            sink.error(
+                teeth_span,
+                Some(&element),
+                e.to_string(),
+                "fix the tooth counts or radii as the message says",
+            );
             None
         }
     }
@@ -493,19 +625,35 @@ fn read_coupling(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> Op
     }
     let between = f.strings(sink, "between");
     if between.is_none() && !f.has("between") {
-        f.missing(sink, "between", "add between = [\"first shaft\", \"second shaft\"]");
+        f.missing(
+            sink,
+            "between",
+            "add between = [\"first shaft\", \"second shaft\"]",
+        );
     }
-    let ratio = f.quantity(sink, "ratio", Quantity::Dimensionless).map(|(x, s)| (x, s));
+    let ratio = f
+        .quantity(sink, "ratio", Quantity::Dimensionless)
+        .map(|(x, s)| (x, s));
     if let Some((r, s)) = &ratio {
         if !(r.is_finite() && *r != 0.0) {
             let e = f.element().to_string();
-            sink.error(s.clone(), Some(&e), "`ratio` must be finite and non-zero", "speed(first) / speed(second), negative for an external mesh");
+            sink.error(
+                s.clone(),
+                Some(&e),
+                "`ratio` must be finite and non-zero",
+                "speed(first) / speed(second), negative for an external mesh",
+            );
         }
     }
     f.finish(sink, COUPLING_KEYS);
     let between = between?;
     if between.len() != 2 {
-        sink.error(f_span_of_between(t), None, "`between` must name exactly two shafts", "write between = [\"a\", \"b\"]");
+        sink.error(
+            f_span_of_between(t),
+            None,
+            "`between` must name exactly two shafts",
+            "write between = [\"a\", \"b\"]",
+        );
         return None;
     }
     Some(Coupling {
@@ -527,13 +675,19 @@ fn read_machine(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> Opt
         f.set_element(format!("machine `{n}`"));
     }
     let shaft = required_string(sink, &mut f, "shaft", "add shaft = \"<variator shaft>\"");
-    let gear_ratio = f.quantity(sink, "gear_ratio", Quantity::Dimensionless).map_or(1.0, |x| x.0);
+    let gear_ratio = f
+        .quantity(sink, "gear_ratio", Quantity::Dimensionless)
+        .map_or(1.0, |x| x.0);
     let inf = |x: Option<(f64, Range<usize>)>| x.map_or(f64::INFINITY, |v| v.0);
     let max_torque = inf(f.positive(sink, "max_torque", Quantity::Torque));
     let max_speed = inf(f.positive(sink, "max_speed", Quantity::AngularSpeed));
     let max_power = inf(f.positive(sink, "max_power", Quantity::Power));
-    let efficiency = f.positive(sink, "efficiency", Quantity::Dimensionless).map_or(1.0, |x| x.0);
-    let time_constant = f.non_negative(sink, "time_constant", Quantity::Time).map_or(0.0, |x| x.0);
+    let efficiency = f
+        .positive(sink, "efficiency", Quantity::Dimensionless)
+        .map_or(1.0, |x| x.0);
+    let time_constant = f
+        .non_negative(sink, "time_constant", Quantity::Time)
+        .map_or(0.0, |x| x.0);
     let element = f.element().to_string();
     let espan = f.span_of("efficiency");
     f.finish(sink, MACHINE_KEYS);
@@ -548,7 +702,12 @@ fn read_machine(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> Opt
         time_constant,
     };
     if let Err(e) = m.validate() {
-        sink.error(espan, Some(&element), e.to_string(), "efficiency is a ratio in (0, 1], e.g. 0.945");
+        sink.error(
+            espan,
+            Some(&element),
+            e.to_string(),
+            "efficiency is a ratio in (0, 1], e.g. 0.945",
+        );
         return None;
     }
     Some(m)

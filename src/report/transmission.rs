@@ -27,7 +27,12 @@ impl KinematicsReport<'_> {
     fn max_speeds(&self) -> Vec<f64> {
         let n = self.transmission.network.shafts.len();
         (0..n)
-            .map(|j| self.sweep.iter().map(|p| p.shafts[j].speed.abs()).fold(0.0, f64::max))
+            .map(|j| {
+                self.sweep
+                    .iter()
+                    .map(|p| p.shafts[j].speed.abs())
+                    .fold(0.0, f64::max)
+            })
             .collect()
     }
 
@@ -82,7 +87,11 @@ impl KinematicsReport<'_> {
             .zip(n)
             .map(|(s, r)| json!({"shaft": s, "per_input_speed": r[0], "per_output_speed": r[1]}))
             .collect();
-        let max_var = self.sweep.iter().map(|q| q.variator_fraction.abs()).fold(0.0, f64::max);
+        let max_var = self
+            .sweep
+            .iter()
+            .map(|q| q.variator_fraction.abs())
+            .fold(0.0, f64::max);
         json!({
             "transmission": t.name,
             "output_speed": p.output_ratio,
@@ -135,7 +144,14 @@ impl KinematicsReport<'_> {
             })
             .collect();
         out.push_str(&table(
-            &["shaft", "speed [rpm]", "max over range [rpm]", "limit [rpm]", "external torque [N m]", "external power [kW]"],
+            &[
+                "shaft",
+                "speed [rpm]",
+                "max over range [rpm]",
+                "limit [rpm]",
+                "external torque [N m]",
+                "external power [kW]",
+            ],
             &rows,
             &[false, true, true, true, true, true],
         ));
@@ -155,7 +171,14 @@ impl KinematicsReport<'_> {
             })
             .collect();
         out.push_str(&table(
-            &["element", "member", "shaft", "speed [rpm]", "torque in [N m]", "power in [kW]"],
+            &[
+                "element",
+                "member",
+                "shaft",
+                "speed [rpm]",
+                "torque in [N m]",
+                "power in [kW]",
+            ],
             &rows,
             &[false, false, false, true, true, true],
         ));
@@ -174,7 +197,13 @@ impl KinematicsReport<'_> {
             })
             .collect();
         out.push_str(&table(
-            &["machine", "speed [rpm]", "torque [N m]", "mechanical [kW]", "electric [kW]"],
+            &[
+                "machine",
+                "speed [rpm]",
+                "torque [N m]",
+                "mechanical [kW]",
+                "electric [kW]",
+            ],
             &rows,
             &[false, true, true, true, true],
         ));
@@ -195,7 +224,10 @@ impl KinematicsReport<'_> {
                 None => format!("{}: none", mc.name),
             })
             .collect();
-        out.push_str(&format!("mechanical points (output speed, ratio of nominal): {}\n\n", mp.join(", ")));
+        out.push_str(&format!(
+            "mechanical points (output speed, ratio of nominal): {}\n\n",
+            mp.join(", ")
+        ));
         let rows: Vec<Vec<String>> = self
             .sweep
             .iter()
@@ -205,13 +237,23 @@ impl KinematicsReport<'_> {
                     format!("{:+.2}", 100.0 * q.variator_fraction),
                     format!("{:.1}", q.variator_power / 1e3),
                     format!("{:.1}", q.circulating_power / 1e3),
-                    if q.violations.is_empty() { "ok".into() } else { q.violations.join("; ") },
+                    if q.violations.is_empty() {
+                        "ok".into()
+                    } else {
+                        q.violations.join("; ")
+                    },
                 ]
             })
             .collect();
         out.push_str("variator power over the design range\n");
         out.push_str(&table(
-            &["output speed", "variator [% of input]", "variator [kW]", "circulating [kW]", "limits"],
+            &[
+                "output speed",
+                "variator [% of input]",
+                "variator [kW]",
+                "circulating [kW]",
+                "limits",
+            ],
             &rows,
             &[true, true, true, true, false],
         ));

@@ -48,7 +48,12 @@ pub const VARIATOR_B: &str = "variator_b";
 
 impl Arrangement {
     /// All four.
-    pub const ALL: [Arrangement; 4] = [Arrangement::A, Arrangement::B, Arrangement::C, Arrangement::D];
+    pub const ALL: [Arrangement; 4] = [
+        Arrangement::A,
+        Arrangement::B,
+        Arrangement::C,
+        Arrangement::D,
+    ];
 
     /// Parse `"A"`..`"D"`.
     pub fn parse(s: &str) -> Option<Arrangement> {
@@ -67,8 +72,14 @@ impl Arrangement {
         match self {
             A => [[INPUT, OUTPUT, VARIATOR_A], [INPUT, OUTPUT, VARIATOR_B]],
             B => [[INPUT, VARIATOR_B, VARIATOR_A], [INPUT, OUTPUT, VARIATOR_B]],
-            C => [[VARIATOR_B, VARIATOR_A, OUTPUT], [VARIATOR_A, OUTPUT, INPUT]],
-            D => [[VARIATOR_B, VARIATOR_A, INPUT], [VARIATOR_B, VARIATOR_A, OUTPUT]],
+            C => [
+                [VARIATOR_B, VARIATOR_A, OUTPUT],
+                [VARIATOR_A, OUTPUT, INPUT],
+            ],
+            D => [
+                [VARIATOR_B, VARIATOR_A, INPUT],
+                [VARIATOR_B, VARIATOR_A, OUTPUT],
+            ],
         }
     }
 
@@ -95,7 +106,11 @@ impl Arrangement {
     ///
     /// # Errors
     /// As [`Arrangement::stages`].
-    pub fn network(self, teeth: [[u32; 3]; 2], planets: [usize; 2]) -> Result<Network, TransmissionError> {
+    pub fn network(
+        self,
+        teeth: [[u32; 3]; 2],
+        planets: [usize; 2],
+    ) -> Result<Network, TransmissionError> {
         let st = self.stages(teeth, planets, [PlanetaryInertia::default(); 2])?;
         Network::new(st.to_vec(), Vec::new(), &[])
     }

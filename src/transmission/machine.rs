@@ -44,7 +44,10 @@ impl Machine {
             })
         };
         if !(self.gear_ratio.is_finite() && self.gear_ratio != 0.0) {
-            return bad(format!("gear_ratio {} must be finite and non-zero", self.gear_ratio));
+            return bad(format!(
+                "gear_ratio {} must be finite and non-zero",
+                self.gear_ratio
+            ));
         }
         for (key, v) in [
             ("max_torque", self.max_torque),
@@ -62,7 +65,10 @@ impl Machine {
             ));
         }
         if !(self.time_constant >= 0.0 && self.time_constant.is_finite()) {
-            return bad(format!("time_constant {} must be zero or positive", self.time_constant));
+            return bad(format!(
+                "time_constant {} must be zero or positive",
+                self.time_constant
+            ));
         }
         Ok(())
     }
@@ -160,7 +166,11 @@ mod tests {
         assert!((m.electric_power(-1000.0) + 945.0).abs() < 1e-12);
         let mut bad = machine();
         bad.efficiency = 1.2;
-        assert!(bad.validate().unwrap_err().to_string().contains("efficiency"));
+        assert!(bad
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("efficiency"));
     }
 
     #[test]
@@ -178,10 +188,18 @@ mod tests {
         // asking 20 kW gives the 10 kW limit
         assert_eq!(b.step(2.0e4, 1.0), 1.0e4);
         // draining: the last step delivers only what is left
-        let mut b = Battery { capacity: 100.0, soc: 0.01, max_power: 1e3 };
+        let mut b = Battery {
+            capacity: 100.0,
+            soc: 0.01,
+            max_power: 1e3,
+        };
         assert_eq!(b.step(10.0, 1.0), 1.0);
         assert_eq!(b.soc, 0.0);
-        let mut b = Battery { capacity: 100.0, soc: 0.99, max_power: 1e3 };
+        let mut b = Battery {
+            capacity: 100.0,
+            soc: 0.99,
+            max_power: 1e3,
+        };
         assert!((b.step(-10.0, 1.0) + 1.0).abs() < 1e-12);
         assert_eq!(b.soc, 1.0);
     }

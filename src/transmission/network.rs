@@ -178,7 +178,10 @@ impl Network {
     /// exactly `independent.len()` degrees of freedom,
     /// [`TransmissionError::NotIndependent`] if these shafts do not
     /// determine the others.
-    pub fn kinematic_matrix(&self, independent: &[usize]) -> Result<Vec<Vec<f64>>, TransmissionError> {
+    pub fn kinematic_matrix(
+        &self,
+        independent: &[usize],
+    ) -> Result<Vec<Vec<f64>>, TransmissionError> {
         let n = self.shafts.len();
         let k = independent.len();
         let dof = self.degrees_of_freedom();

@@ -92,7 +92,13 @@ impl Planetary {
                 zs + zr
             )));
         }
-        Planetary::from_radii(name, shafts, [f64::from(zs), f64::from(zr)], planets, inertia)
+        Planetary::from_radii(
+            name,
+            shafts,
+            [f64::from(zs), f64::from(zr)],
+            planets,
+            inertia,
+        )
     }
 
     /// From pitch radii (sun, ring); the planet radius is `(r_r - r_s)/2`.

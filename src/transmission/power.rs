@@ -150,10 +150,12 @@ impl Transmission {
         machines: Vec<Machine>,
     ) -> Result<Transmission, TransmissionError> {
         let find = |element: &str, s: &str| {
-            network.shaft(s).ok_or_else(|| TransmissionError::UnknownShaft {
-                element: element.to_string(),
-                shaft: s.to_string(),
-            })
+            network
+                .shaft(s)
+                .ok_or_else(|| TransmissionError::UnknownShaft {
+                    element: element.to_string(),
+                    shaft: s.to_string(),
+                })
         };
         let i = find("[transmission] input", input)?;
         let o = find("[transmission] output", output)?;
@@ -162,7 +164,9 @@ impl Transmission {
             detail,
         };
         if !(speeds[0] > 0.0 && speeds[1] > 0.0 && speeds.iter().all(|s| s.is_finite())) {
-            return Err(param("input_speed and nominal_output_speed must be positive".into()));
+            return Err(param(
+                "input_speed and nominal_output_speed must be positive".into(),
+            ));
         }
         if !(output_power >= 0.0 && output_power.is_finite()) {
             return Err(param("output_power must be zero or positive".into()));
@@ -220,7 +224,10 @@ impl Transmission {
     /// All shaft speeds at output ratio `rho`.
     pub fn speeds(&self, rho: f64) -> Vec<f64> {
         let q = [self.input_speed, rho * self.nominal_output_speed];
-        self.kinematic.iter().map(|r| r[0] * q[0] + r[1] * q[1]).collect()
+        self.kinematic
+            .iter()
+            .map(|r| r[0] * q[0] + r[1] * q[1])
+            .collect()
     }
 
     /// Output ratios at which each machine's shaft stands still (mechanical
@@ -328,7 +335,10 @@ impl Transmission {
                 }
                 ConstraintSource::Coupling(c) => {
                     let c = &self.network.couplings[*c];
-                    (c.name.clone(), vec![("first", &c.first), ("second", &c.second)])
+                    (
+                        c.name.clone(),
+                        vec![("first", &c.first), ("second", &c.second)],
+                    )
                 }
                 ConstraintSource::Fixed(_) => continue,
             };
@@ -346,7 +356,8 @@ impl Transmission {
                     power: torque * w[j],
                 });
             }
-            element_defect = element_defect.max(sum.abs() / input_power.abs().max(f64::MIN_POSITIVE));
+            element_defect =
+                element_defect.max(sum.abs() / input_power.abs().max(f64::MIN_POSITIVE));
         }
         let (c, _) = self.network.constraints();
         let constraint_defect = c
@@ -383,7 +394,11 @@ impl Transmission {
                     .map(|m| -m.mechanical_power)
                     .fold(f64::INFINITY, f64::min),
             );
-        let variator_power = if variator_power.is_finite() { variator_power } else { 0.0 };
+        let variator_power = if variator_power.is_finite() {
+            variator_power
+        } else {
+            0.0
+        };
         let inside = match self.mechanical_points()[..] {
             [Some(a), Some(b)] => (rho - a) * (b - rho) >= 0.0,
             _ => true,
