@@ -43,4 +43,5 @@ pub mod model;
 pub mod report;
 pub mod signal;
 pub mod simulate;
+pub mod transmission;
 pub mod units;

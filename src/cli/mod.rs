@@ -6,6 +6,8 @@ mod critical_speeds;
 mod engine;
 mod filter;
 mod fit;
+mod kinematics;
+mod lqr;
 mod modes;
 mod output;
 mod ranges;
@@ -45,6 +47,10 @@ enum Command {
     Spectrum(spectrum::SpectrumArgs),
     /// Butterworth filtering of a CSV column (low-pass, high-pass, band-stop, band-pass).
     Filter(filter::FilterArgs),
+    /// LQR state feedback u = -K x for a state-space system file (a, b, q, r).
+    Lqr(lqr::LqrArgs),
+    /// Speeds, torques and power flow of a variable-ratio transmission at one output speed.
+    Kinematics(kinematics::KinematicsArgs),
 }
 
 /// Parse the command line and run it.
@@ -74,5 +80,7 @@ pub fn run() -> Result<(), output::CliError> {
         Command::Simulate(a) => simulate::run(&a),
         Command::Spectrum(a) => spectrum::run(&a),
         Command::Filter(a) => filter::run(&a),
+        Command::Lqr(a) => lqr::run(&a),
+        Command::Kinematics(a) => kinematics::run(&a),
     }
 }

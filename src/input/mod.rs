@@ -9,10 +9,12 @@ mod document;
 pub mod drive_shaft;
 mod elements;
 pub mod fields;
+pub mod planetary;
 mod resolve;
 mod rotor;
 mod rotor_table;
 pub mod source;
+pub mod state_space;
 
 use std::path::Path;
 

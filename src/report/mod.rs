@@ -5,9 +5,11 @@
 pub mod campbell;
 pub mod chart;
 pub mod check;
+pub mod control;
 pub mod critical_speeds;
 pub mod history;
 pub mod modes;
 pub mod number;
 pub mod plot;
 pub mod sweep;
+pub mod transmission;
