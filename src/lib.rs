@@ -33,6 +33,7 @@
 #![doc = include_str!("../docs/conventions.md")]
 #![deny(missing_docs)]
 
+pub mod aero;
 pub mod analysis;
 pub mod assembly;
 pub mod control;

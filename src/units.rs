@@ -38,6 +38,10 @@ pub enum Quantity {
     Frequency,
     /// A plain number (ratios, counts).
     Dimensionless,
+    /// Area, m^2 (airframe flat-plate drag area).
+    Area,
+    /// First mass moment, kg m (a blade's static moment about its flap hinge).
+    FirstMassMoment,
 }
 
 impl Quantity {
@@ -57,6 +61,8 @@ impl Quantity {
             Quantity::MeshStiffnessPerWidth => "N/m^2",
             Quantity::Frequency => "Hz",
             Quantity::Dimensionless => "",
+            Quantity::Area => "m^2",
+            Quantity::FirstMassMoment => "kg m",
         }
     }
 
@@ -142,6 +148,17 @@ impl Quantity {
                 ("rpm", 1.0 / 60.0),
             ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
+            Quantity::Area => &[
+                ("m^2", 1.0),
+                ("cm^2", 1.0e-4),
+                ("ft^2", 0.3048 * 0.3048),
+                ("in^2", 0.0254 * 0.0254),
+            ],
+            Quantity::FirstMassMoment => &[
+                ("kg m", 1.0),
+                ("slug ft", 14.593_902_937 * 0.3048),
+                ("lb ft", 0.453_592_37 * 0.3048),
+            ],
         }
     }
 
@@ -194,6 +211,8 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::MeshStiffnessPerWidth => "specific mesh stiffness",
         Quantity::Frequency => "frequency",
         Quantity::Dimensionless => "plain number",
+        Quantity::Area => "area",
+        Quantity::FirstMassMoment => "first mass moment",
     }
 }
 

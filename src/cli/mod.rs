@@ -3,6 +3,7 @@
 mod check;
 mod modes;
 mod output;
+mod performance;
 
 use clap::{Parser, Subcommand};
 
@@ -20,6 +21,8 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Validate a model and show each element at its own and at the reference speed.
     Check(check::CheckArgs),
+    /// Rotor power against rotor speed at constant thrust, the optimum speed, optimum-speed maps.
+    Performance(performance::PerformanceArgs),
 }
 
 /// Parse the command line and run it.
@@ -41,5 +44,6 @@ pub fn run() -> Result<(), output::CliError> {
     match cli.command {
         Command::Modes(a) => modes::run(&a),
         Command::Check(a) => check::run(&a),
+        Command::Performance(a) => performance::run(&a),
     }
 }

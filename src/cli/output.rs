@@ -23,6 +23,9 @@ pub enum CliError {
         /// Underlying error.
         source: std::io::Error,
     },
+    /// The rotor aerodynamics gave no numbers (trim failure with its residuals, bad values).
+    #[error("error: {0}")]
+    Aero(String),
     /// A plot could not be drawn.
     #[error("error: {0}")]
     Plot(String),

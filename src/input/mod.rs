@@ -5,6 +5,7 @@
 //! goes; [`resolve`] resolves names, checks the graph and derives speeds.
 //! Every problem in every file is collected and reported at once.
 
+pub mod aero;
 mod document;
 mod elements;
 pub mod fields;

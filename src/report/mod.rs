@@ -5,4 +5,5 @@
 pub mod check;
 pub mod modes;
 pub mod number;
+pub mod performance;
 pub mod plot;

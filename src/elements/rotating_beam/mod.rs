@@ -150,7 +150,7 @@ pub mod branch;
 mod dense;
 pub mod fem;
 pub mod frequencies;
-mod gauss;
+pub(crate) mod gauss;
 pub mod transfer;
 
 #[cfg(test)]
