@@ -62,6 +62,10 @@ pub enum Quantity {
     Time,
     /// Torque, N m.
     Torque,
+    /// Area, m^2 (airframe flat-plate drag area).
+    Area,
+    /// First mass moment, kg m (a blade's static moment about its flap hinge).
+    FirstMassMoment,
 }
 
 impl Quantity {
@@ -93,6 +97,8 @@ impl Quantity {
             Quantity::SpecificEnergy => "J/kg",
             Quantity::Time => "s",
             Quantity::Torque => "N m",
+            Quantity::Area => "m^2",
+            Quantity::FirstMassMoment => "kg m",
         }
     }
 
@@ -264,6 +270,17 @@ impl Quantity {
                 ("in lbf", 4.448_221_615_260_5 * 0.0254),
                 ("lbf in", 4.448_221_615_260_5 * 0.0254),
             ],
+            Quantity::Area => &[
+                ("m^2", 1.0),
+                ("cm^2", 1.0e-4),
+                ("ft^2", 0.3048 * 0.3048),
+                ("in^2", 0.0254 * 0.0254),
+            ],
+            Quantity::FirstMassMoment => &[
+                ("kg m", 1.0),
+                ("slug ft", 14.593_902_937 * 0.3048),
+                ("lb ft", 0.453_592_37 * 0.3048),
+            ],
         }
     }
 
@@ -328,6 +345,8 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::SpecificEnergy => "specific energy",
         Quantity::Time => "time",
         Quantity::Torque => "torque",
+        Quantity::Area => "area",
+        Quantity::FirstMassMoment => "first mass moment",
     }
 }
 

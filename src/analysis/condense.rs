@@ -12,8 +12,8 @@
 
 use super::linalg::solve_spd;
 use super::modes::{AnalysisError, Selection};
-use crate::assembly::constrained::ConstrainedSystem;
 use super::tmm;
+use crate::assembly::constrained::ConstrainedSystem;
 use crate::model::{Model, Node, Origin, Reference, Shaft, ShaftKind};
 
 /// Result of the fit.
@@ -181,7 +181,13 @@ fn static_stiffness(model: &Model, hub: usize) -> f64 {
     let mut m = model.clone();
     m.rotors.clear();
     let engines: Vec<usize> = (0..m.nodes.len())
-        .filter(|&i| i != hub && m.nodes[i].tags.iter().any(|t| t.eq_ignore_ascii_case("engine")))
+        .filter(|&i| {
+            i != hub
+                && m.nodes[i]
+                    .tags
+                    .iter()
+                    .any(|t| t.eq_ignore_ascii_case("engine"))
+        })
         .collect();
     let held = if engines.is_empty() {
         (0..m.nodes.len())

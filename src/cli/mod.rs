@@ -10,6 +10,7 @@ mod kinematics;
 mod lqr;
 mod modes;
 mod output;
+mod performance;
 mod ranges;
 mod simulate;
 mod spectrum;
@@ -51,6 +52,8 @@ enum Command {
     Lqr(lqr::LqrArgs),
     /// Speeds, torques and power flow of a variable-ratio transmission at one output speed.
     Kinematics(kinematics::KinematicsArgs),
+    /// Rotor power against rotor speed at constant thrust, the optimum speed, optimum-speed maps.
+    Performance(performance::PerformanceArgs),
 }
 
 /// Parse the command line and run it.
@@ -82,5 +85,6 @@ pub fn run() -> Result<(), output::CliError> {
         Command::Filter(a) => filter::run(&a),
         Command::Lqr(a) => lqr::run(&a),
         Command::Kinematics(a) => kinematics::run(&a),
+        Command::Performance(a) => performance::run(&a),
     }
 }

@@ -29,6 +29,9 @@ pub enum CliError {
     /// The engine data could not be read or the engine could not be run.
     #[error("{0}")]
     Engine(String),
+    /// The rotor aerodynamics gave no numbers (trim failure with its residuals, bad values).
+    #[error("error: {0}")]
+    Aero(String),
     /// A plot could not be drawn.
     #[error("error: {0}")]
     Plot(String),

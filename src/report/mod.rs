@@ -10,6 +10,7 @@ pub mod critical_speeds;
 pub mod history;
 pub mod modes;
 pub mod number;
+pub mod performance;
 pub mod plot;
 pub mod sweep;
 pub mod transmission;
