@@ -85,7 +85,11 @@ fn uniform_cantilever_matches_published_tables() {
     for method in [Method::Tmm, Method::Fem] {
         for (lambda, delta, flap, lag) in cases {
             let m = model(&uniform_rotor(lambda, delta, 3, None));
-            let r = solve(&m, method, Selection::MaxFrequency(150.0 / 6.283));
+            let r = solve(
+                &m,
+                method,
+                Selection::MaxFrequency(150.0 / std::f64::consts::TAU),
+            );
             let f = family(&r, BladeMotion::Flap, RotorSymmetry::Collective);
             let l = family(&r, BladeMotion::Lag, RotorSymmetry::Collective);
             assert!(
@@ -120,7 +124,11 @@ fn uniform_cantilever_matches_published_tables() {
 fn lag_is_flap_shifted_by_the_rotor_speed() {
     for lambda in [0.5, 3.0, 8.0, 12.0] {
         let m = model(&uniform_rotor(lambda, 0.0, 2, None));
-        let r = solve(&m, Method::Tmm, Selection::MaxFrequency(200.0 / 6.283));
+        let r = solve(
+            &m,
+            Method::Tmm,
+            Selection::MaxFrequency(200.0 / std::f64::consts::TAU),
+        );
         let f = family(&r, BladeMotion::Flap, RotorSymmetry::Collective);
         let l = family(&r, BladeMotion::Lag, RotorSymmetry::Collective);
         assert!(l.len() >= 3 && f.len() >= l.len(), "{l:?} {f:?}");
@@ -151,7 +159,11 @@ fn collective_lag_on_a_free_hub_matches_b5() {
                 blades,
                 Some(eta * blades as f64),
             ));
-            let r = solve(&m, method, Selection::MaxFrequency(30.0 / 6.283));
+            let r = solve(
+                &m,
+                method,
+                Selection::MaxFrequency(30.0 / std::f64::consts::TAU),
+            );
             let coupled: Vec<f64> = r
                 .modes
                 .iter()

@@ -54,7 +54,7 @@ fn fan_plot_crossings_are_where_a_solve_finds_them() {
         &m,
         Method::Tmm,
         &speeds,
-        Selection::MaxFrequency(9.0 * 6.0 / 6.283),
+        Selection::MaxFrequency(9.0 * 6.0 / std::f64::consts::TAU),
         &[1, 2, 3, 4, 5, 6, 7, 8],
     )
     .unwrap();
@@ -75,7 +75,7 @@ fn fan_plot_crossings_are_where_a_solve_finds_them() {
         let r = solve(
             &at,
             Method::Tmm,
-            Selection::MaxFrequency(12.0 * 6.0 / 6.283),
+            Selection::MaxFrequency(12.0 * 6.0 / std::f64::consts::TAU),
         );
         let nearest = r
             .modes

@@ -168,15 +168,16 @@ fn norm(r: &[f64; N]) -> f64 {
 fn solve(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
     for col in 0..N {
         let p = (col..N).max_by(|&i, &k| a[i][col].abs().total_cmp(&a[k][col].abs()))?;
-        if !(a[p][col].abs() > 1e-300) {
+        if a[p][col].abs() <= 1e-300 || a[p][col].is_nan() {
             return None;
         }
         a.swap(col, p);
         b.swap(col, p);
         for row in col + 1..N {
             let f = a[row][col] / a[col][col];
-            for k in col..N {
-                a[row][k] -= f * a[col][k];
+            let pivot_row = a[col];
+            for (x, p) in a[row][col..].iter_mut().zip(&pivot_row[col..]) {
+                *x -= f * p;
             }
             b[row] -= f * b[col];
         }

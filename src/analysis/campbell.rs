@@ -82,7 +82,7 @@ pub fn campbell(
                 let g0 = f0 - n as f64 * x0 * f_ref;
                 let g1 = f1 - n as f64 * x1 * f_ref;
                 // A sign change, or an exact touch at the right end.
-                if (g0 < 0.0) != (g1 < 0.0) && g0 != 0.0 || g1 == 0.0 && g0 != 0.0 {
+                if g0 != 0.0 && ((g0 < 0.0) != (g1 < 0.0) || g1 == 0.0) {
                     let x = x0 + (x1 - x0) * g0 / (g0 - g1);
                     crossings.push(Crossing {
                         speed_ratio: x,

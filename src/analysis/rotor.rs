@@ -210,7 +210,7 @@ fn torsion_family(beam: &TorsionBeam, speed: f64, limit: Option<f64>, count: usi
     a.iter()
         .zip(&b)
         .map(|(c, f)| ((4.0 * f - c) / 3.0).max(0.0).sqrt())
-        .filter(|&o| limit.is_none_or(|w| o < w))
+        .filter(|&o| limit.map_or(true, |w| o < w))
         .collect()
 }
 

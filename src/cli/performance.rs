@@ -76,7 +76,7 @@ fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>, CliError> {
     match nums.as_slice() {
         [v] => Ok(vec![*v]),
         [a, b, s] => {
-            if !(*s > 0.0) || b < a {
+            if *s <= 0.0 || s.is_nan() || b < a {
                 return Err(usage("needs START <= END and a positive STEP"));
             }
             let n = ((b - a) / s + 1e-9).floor() as usize + 1;
@@ -102,8 +102,10 @@ fn check_values(flag: &str, values: &[f64], lo: f64, hi: f64) -> Result<(), CliE
 pub fn run(args: &PerformanceArgs) -> Result<(), CliError> {
     let speeds = parse_range("speed", &args.speed)?;
     check_values("speed", &speeds, 0.3, 2.0)?;
-    if !(args.density > 0.0 && args.density.is_finite())
-        || !(args.speed_of_sound > 0.0 && args.speed_of_sound.is_finite())
+    if !(args.density > 0.0
+        && args.density.is_finite()
+        && args.speed_of_sound > 0.0
+        && args.speed_of_sound.is_finite())
     {
         return Err(CliError::Usage(
             "error: --density and --speed-of-sound must be positive".into(),

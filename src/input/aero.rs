@@ -264,7 +264,7 @@ fn read_distribution(
             v.span(),
             Some(&el),
             format!("`{key}` is empty"),
-            format!("give at least one [r/R, value] pair"),
+            "give at least one [r/R, value] pair".to_string(),
         );
         return None;
     }

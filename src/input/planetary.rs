@@ -631,9 +631,7 @@ fn read_coupling(sink: &mut Sink<'_>, t: &DeTable<'_>, span: Range<usize>) -> Op
             "add between = [\"first shaft\", \"second shaft\"]",
         );
     }
-    let ratio = f
-        .quantity(sink, "ratio", Quantity::Dimensionless)
-        .map(|(x, s)| (x, s));
+    let ratio = f.quantity(sink, "ratio", Quantity::Dimensionless);
     if let Some((r, s)) = &ratio {
         if !(r.is_finite() && *r != 0.0) {
             let e = f.element().to_string();

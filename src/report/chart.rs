@@ -159,7 +159,9 @@ where
         for &(x, y) in &s.points {
             match y {
                 Some(y) if s.stroke == Stroke::Solid || (y0..=y1).contains(&y) => {
-                    runs.last_mut().map(|r| r.push((x, y)));
+                    if let Some(r) = runs.last_mut() {
+                        r.push((x, y));
+                    }
                 }
                 _ => runs.push(Vec::new()),
             }

@@ -116,7 +116,10 @@ pub fn sweep_table(labels: &Labels<'_>, rotor: &RotorAero, sweep: &PowerSweep) -
     out
 }
 
-fn cell_values(map: &OptimumMap) -> (Vec<Vec<Option<f64>>>, Vec<Vec<Option<f64>>>) {
+/// A map's cells as rows of optional values.
+type Grid = Vec<Vec<Option<f64>>>;
+
+fn cell_values(map: &OptimumMap) -> (Grid, Grid) {
     let pick = |f: fn(&crate::aero::Optimum) -> f64| {
         map.cells
             .iter()

@@ -50,7 +50,7 @@ impl KinematicsReport<'_> {
                     "external_torque_n_m": s.torque, "external_power_w": s.power,
                     "limit_rpm": s.limit.map(|l| l * RPM),
                     "max_speed_over_range_rpm": mx * RPM,
-                    "within_limit_over_range": s.limit.is_none_or(|l| mx <= l * (1.0 + 1e-12)),
+                    "within_limit_over_range": s.limit.map_or(true, |l| mx <= l * (1.0 + 1e-12)),
                 })
             })
             .collect();
