@@ -177,22 +177,24 @@ fn condensed_fit_recovers_a_condensed_model() {
 
 /// UH-60A blade (Yeo/Dymore sections, hinges at 0.381 m, K_LAG) against the
 /// fan plot of Bowen-Davies (PhD thesis, Univ. of Maryland, Fig. 3.13),
-/// digitized in benchmarks.md B8 (x = Omega / 27 rad/s, Hz). Tolerance 3 %:
-/// the digitizing error (+-0.1 Hz) and the missing flap-lag-torsion coupling
-/// (benchmarks.md B8 "Use"). Lag 1, flap 1, flap 2 and flap 4 are compared;
-/// lag 2 / torsion veer near x = 0.9 and are left out.
+/// digitized in benchmarks.md B8 (x = Omega / 27 rad/s, Hz). Flap 1, 2 and 4
+/// within 3 %: the digitizing error (+-0.1 Hz) and the missing
+/// flap-lag-torsion coupling (benchmarks.md B8 "Use"). Lag 1 is compared at
+/// 100 % with the independent FEM of the same property set in B8 (1.242 Hz)
+/// within 1 % (our cuff inboard of 0.818 m is an assumption); the digitized
+/// lag curve lies 3-20 % below both at every speed, so it is not a test.
 #[test]
 fn uh60a_fan_plot_matches_the_published_one() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/uh60a_elastic.toml");
     let m = rotordrive::input::load_file(path).unwrap_or_else(|e| panic!("{e}"));
-    // x, lag1, flap1, flap2, flap4 (the "f5" column)
+    // x, flap1, flap2, flap4 (the "f5" column)
     let published = [
-        (0.5, 0.621, 2.196, 6.751, 24.970),
-        (0.7, 0.857, 3.148, 8.908, 28.222),
-        (0.9, 1.061, 4.007, 11.089, 31.940),
-        (1.0, 1.202, 4.486, 12.207, 33.799),
+        (0.5, 2.196, 6.751, 24.970),
+        (0.7, 3.148, 8.908, 28.222),
+        (0.9, 4.007, 11.089, 31.940),
+        (1.0, 4.486, 12.207, 33.799),
     ];
-    for (x, lag1, flap1, flap2, flap4) in published {
+    for (x, flap1, flap2, flap4) in published {
         let mut at = m.clone();
         at.reference.speed *= x;
         let r = solve(&at, Method::Tmm, Selection::MaxFrequency(40.0));
@@ -209,10 +211,8 @@ fn uh60a_fan_plot_matches_the_published_one() {
             v.dedup_by(|a, b| rel(*a, *b) < 1e-9);
             v
         };
-        let lag = family(BladeMotion::Lag);
         let flap = family(BladeMotion::Flap);
         for (got, want, what) in [
-            (lag[0], lag1, "lag 1"),
             (flap[0], flap1, "flap 1"),
             (flap[1], flap2, "flap 2"),
             (flap[3], flap4, "flap 4"),
@@ -221,6 +221,10 @@ fn uh60a_fan_plot_matches_the_published_one() {
                 rel(got, want) < 0.03,
                 "x = {x}, {what}: {got:.3} Hz vs published {want:.3} Hz"
             );
+        }
+        if x == 1.0 {
+            let lag = family(BladeMotion::Lag);
+            assert!(rel(lag[0], 1.242) < 0.01, "lag 1 {:.4} Hz vs 1.242", lag[0]);
         }
     }
 }

@@ -8,7 +8,7 @@ use toml::de::{DeTable, DeValue};
 
 use super::error::EngineError;
 use super::maps::{CompressorMap, TurbineMap};
-use crate::input::fields::{number_of, Fields, Parameters, Sink};
+use crate::input::fields::{number_of, parse_document, Fields, Parameters, Sink};
 use crate::input::SourceFile;
 use crate::units::Quantity;
 
@@ -191,20 +191,11 @@ enum Kind {
 /// Read an engine file from text; maps are found relative to `dir`.
 pub fn parse_engine(label: &str, text: &str, dir: &Path) -> Result<EngineData, EngineError> {
     let src = SourceFile::new(label, text);
+    let doc = match parse_document(&src, "fix the TOML syntax at this point") {
+        Ok(d) => d,
+        Err(diagnostics) => return Err(EngineError::Data { diagnostics }),
+    };
     let mut diags = Vec::new();
-    let (doc, errors) = DeTable::parse_recoverable(text);
-    for e in &errors {
-        diags.push(src.diagnostic(
-            e.span().unwrap_or(0..1),
-            None,
-            format!("TOML syntax: {}", e.message().trim()),
-            "fix the TOML syntax at this point",
-        ));
-    }
-    if !diags.is_empty() {
-        return Err(EngineError::Data { diagnostics: diags });
-    }
-    let doc = doc.into_inner();
     let params = Parameters::default();
     let mut sink = Sink {
         src: &src,

@@ -13,7 +13,9 @@ use std::sync::Arc;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-use super::fields::{closest, number_of, read_quantity, type_name, Fields, Parameters, Sink};
+use super::fields::{
+    closest, number_of, parse_document, read_quantity, type_name, Fields, Parameters, Sink,
+};
 use super::source::{Diagnostic, SourceFile};
 use super::LoadError;
 use crate::aero::{
@@ -636,21 +638,12 @@ pub fn load_aero_text(
     read_file: &mut dyn FnMut(&Path) -> std::io::Result<String>,
 ) -> Result<AeroModel, LoadError> {
     let src = SourceFile::new(label, text.clone());
+    let doc = match parse_document(&src, "fix the TOML syntax at this point") {
+        Ok(d) => d,
+        Err(diagnostics) => return Err(LoadError::Invalid { diagnostics }),
+    };
     let mut diags = Vec::new();
     let mut extra = Vec::new();
-    let (doc, errors) = DeTable::parse_recoverable(&text);
-    if !errors.is_empty() {
-        for e in &errors {
-            diags.push(src.diagnostic(
-                e.span().unwrap_or(0..1),
-                None,
-                format!("TOML syntax: {}", e.message().trim()),
-                "fix the TOML syntax at this point",
-            ));
-        }
-        return Err(LoadError::Invalid { diagnostics: diags });
-    }
-    let doc = doc.into_inner();
     let params = Parameters::default();
     let mut sink = Sink {
         src: &src,

@@ -13,7 +13,7 @@ use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 use super::document::{array_of_tables, read_parameters, TOP_KEYS};
-use super::fields::{type_name, Fields, Parameters, Sink};
+use super::fields::{parse_document, type_name, Fields, Parameters, Sink};
 use super::source::{Diagnostic, SourceFile};
 use super::LoadError;
 use crate::model::drive_shaft::{BeamSegment, Bearing, Coupling, DriveShaft, PointMass, Restraint};
@@ -474,20 +474,14 @@ pub fn load_drive_shafts(path: impl AsRef<Path>) -> Result<Vec<DriveShaft>, Load
 /// [`load_drive_shafts`] on text; `label` names the file in messages.
 pub fn load_drive_shafts_str(label: &str, text: &str) -> Result<Vec<DriveShaft>, LoadError> {
     let src = SourceFile::new(label, text);
+    let doc = match parse_document(
+        &src,
+        "fix the TOML syntax at this point (strings in quotes, one key = value per line, [[drive_shaft]] for each shaft)",
+    ) {
+        Ok(d) => d,
+        Err(diagnostics) => return Err(LoadError::Invalid { diagnostics }),
+    };
     let mut diags: Vec<Diagnostic> = Vec::new();
-    let (doc, errors) = DeTable::parse_recoverable(text);
-    for e in &errors {
-        diags.push(src.diagnostic(
-            e.span().unwrap_or(0..1),
-            None,
-            format!("TOML syntax: {}", e.message().trim()),
-            "fix the TOML syntax at this point (strings in quotes, one key = value per line, [[drive_shaft]] for each shaft)",
-        ));
-    }
-    if !errors.is_empty() {
-        return Err(LoadError::Invalid { diagnostics: diags });
-    }
-    let doc = doc.into_inner();
     let mut params = Parameters::default();
     if let Some(p) = doc.get("parameters") {
         let mut sink = Sink {

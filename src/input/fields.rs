@@ -52,6 +52,26 @@ impl Sink<'_> {
     }
 }
 
+/// Parse the text of `src` as TOML. Syntax errors come back as diagnostics
+/// located in `src`, with `help` saying what the file should look like.
+pub fn parse_document<'a>(src: &'a SourceFile, help: &str) -> Result<DeTable<'a>, Vec<Diagnostic>> {
+    let (doc, errors) = DeTable::parse_recoverable(&src.text);
+    if errors.is_empty() {
+        return Ok(doc.into_inner());
+    }
+    Err(errors
+        .iter()
+        .map(|e| {
+            src.diagnostic(
+                e.span().unwrap_or(0..1),
+                None,
+                format!("TOML syntax: {}", e.message().trim()),
+                help,
+            )
+        })
+        .collect())
+}
+
 /// Readable name of a TOML value's type.
 pub fn type_name(v: &DeValue<'_>) -> &'static str {
     match v {

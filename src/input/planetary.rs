@@ -9,7 +9,7 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-use super::fields::{number_of, type_name, Fields, Parameters, Sink};
+use super::fields::{number_of, parse_document, type_name, Fields, Parameters, Sink};
 use super::source::{Diagnostic, SourceFile};
 use super::LoadError;
 use crate::transmission::{
@@ -131,20 +131,11 @@ struct Top {
 /// As [`load_transmission_file`].
 pub fn load_transmission_str(label: &str, text: &str) -> Result<TransmissionFile, LoadError> {
     let src = SourceFile::new(label, text);
+    let doc = match parse_document(&src, "fix the TOML syntax here") {
+        Ok(d) => d,
+        Err(diagnostics) => return Err(LoadError::Invalid { diagnostics }),
+    };
     let mut diags = Vec::new();
-    let (doc, errors) = DeTable::parse_recoverable(text);
-    if !errors.is_empty() {
-        for e in &errors {
-            diags.push(src.diagnostic(
-                e.span().unwrap_or(0..1),
-                None,
-                format!("TOML syntax: {}", e.message().trim()),
-                "fix the TOML syntax here",
-            ));
-        }
-        return Err(LoadError::Invalid { diagnostics: diags });
-    }
-    let doc = doc.into_inner();
     let params = Parameters::default();
     let mut sink = Sink {
         src: &src,

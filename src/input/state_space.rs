@@ -13,10 +13,10 @@
 use std::ops::Range;
 use std::path::Path;
 
-use toml::de::{DeTable, DeValue};
+use toml::de::DeValue;
 use toml::Spanned;
 
-use super::fields::{number_of, type_name, Fields, Parameters, Sink};
+use super::fields::{number_of, parse_document, type_name, Fields, Parameters, Sink};
 use super::source::{Diagnostic, SourceFile};
 use super::LoadError;
 use crate::control::ControlError;
@@ -159,20 +159,14 @@ pub fn load_system_file(path: impl AsRef<Path>) -> Result<SystemFile, LoadError>
 /// As [`load_system_file`].
 pub fn load_system_str(label: &str, text: &str) -> Result<SystemFile, LoadError> {
     let src = SourceFile::new(label, text);
+    let doc = match parse_document(
+        &src,
+        "fix the TOML syntax here; matrices are written row by row: a = [[1.0, 0.0], [0.0, 1.0]]",
+    ) {
+        Ok(d) => d,
+        Err(diagnostics) => return Err(LoadError::Invalid { diagnostics }),
+    };
     let mut diags = Vec::new();
-    let (doc, errors) = DeTable::parse_recoverable(text);
-    if !errors.is_empty() {
-        for e in &errors {
-            diags.push(src.diagnostic(
-                e.span().unwrap_or(0..1),
-                None,
-                format!("TOML syntax: {}", e.message().trim()),
-                "fix the TOML syntax here; matrices are written row by row: a = [[1.0, 0.0], [0.0, 1.0]]",
-            ));
-        }
-        return Err(LoadError::Invalid { diagnostics: diags });
-    }
-    let doc = doc.into_inner();
     let params = Parameters::default();
     let mut sink = Sink {
         src: &src,

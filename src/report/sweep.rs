@@ -5,6 +5,7 @@ use serde_json::{json, Value};
 use super::chart::{Chart, Series, Stroke};
 use super::number::table;
 use crate::analysis::sweep::Sweep;
+use crate::analysis::RotorSymmetry;
 use crate::model::Model;
 
 /// One row per value, one column per tracked mode (Hz).
@@ -17,10 +18,15 @@ pub fn to_table(model: &Model, s: &Sweep) -> String {
     );
     let mut header = vec![s.path.clone()];
     header.extend(s.lines.iter().map(|l| {
-        if l.multiplicity > 1 {
-            format!("{} (x{})", l.label, l.multiplicity)
+        let cyclic = if l.symmetry == Some(RotorSymmetry::Cyclic) {
+            " cyclic"
         } else {
-            l.label.clone()
+            ""
+        };
+        if l.multiplicity > 1 {
+            format!("{}{cyclic} (x{})", l.label, l.multiplicity)
+        } else {
+            format!("{}{cyclic}", l.label)
         }
     }));
     let head: Vec<&str> = header.iter().map(String::as_str).collect();

@@ -7,7 +7,9 @@ use std::path::Path;
 
 use toml::de::{DeTable, DeValue};
 
-use crate::input::fields::{closest, number_of, read_quantity, type_name, Fields, Sink};
+use crate::input::fields::{
+    closest, number_of, parse_document, read_quantity, type_name, Fields, Sink,
+};
 use crate::input::{Diagnostic, Parameters, SourceFile};
 use crate::model::{Model, NodeId, Origin};
 use crate::units::Quantity;
@@ -63,20 +65,14 @@ pub fn load_scenario_text(
     read_file: &mut dyn FnMut(&Path) -> std::io::Result<String>,
 ) -> Result<(Model, Scenario), SimulateError> {
     let src = SourceFile::new(label, text);
+    let doc = match parse_document(
+        &src,
+        "fix the TOML syntax at this point (strings in quotes, one key = value per line)",
+    ) {
+        Ok(d) => d,
+        Err(diagnostics) => return Err(SimulateError::Invalid { diagnostics }),
+    };
     let mut diags = Vec::new();
-    let (doc, errors) = DeTable::parse_recoverable(text);
-    if !errors.is_empty() {
-        for e in &errors {
-            diags.push(src.diagnostic(
-                e.span().unwrap_or(0..1),
-                None,
-                format!("TOML syntax: {}", e.message().trim()),
-                "fix the TOML syntax at this point (strings in quotes, one key = value per line)",
-            ));
-        }
-        return Err(SimulateError::Invalid { diagnostics: diags });
-    }
-    let doc = doc.into_inner();
     let params = Parameters::default();
     let mut sink = Sink {
         src: &src,
