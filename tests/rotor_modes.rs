@@ -162,7 +162,7 @@ fn collective_lag_on_a_free_hub_matches_b5() {
             let r = solve(
                 &m,
                 method,
-                Selection::MaxFrequency(30.0 / std::f64::consts::TAU),
+                Selection::MaxFrequency(40.0 / std::f64::consts::TAU),
             );
             let coupled: Vec<f64> = r
                 .modes

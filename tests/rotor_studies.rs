@@ -113,7 +113,7 @@ fn drive_train_sweep_limits_are_the_free_and_held_hub() {
         Method::Tmm,
         "shaft.k_DT.stiffness",
         &[0.0, 50.0, f64::INFINITY],
-        Selection::Count(6),
+        Selection::MaxFrequency(30.0 / std::f64::consts::TAU),
     )
     .unwrap();
     let collective_at = |i: usize| -> Vec<f64> {
@@ -141,7 +141,7 @@ fn drive_train_sweep_limits_are_the_free_and_held_hub() {
         Method::Tmm,
         "node.hub.inertia",
         &[f64::INFINITY],
-        Selection::Count(6),
+        Selection::MaxFrequency(30.0 / std::f64::consts::TAU),
     )
     .unwrap();
     let lag: Vec<f64> = held
@@ -162,16 +162,17 @@ fn drive_train_sweep_limits_are_the_free_and_held_hub() {
 }
 
 /// A model that is itself a condensed drive train (hub - k - J) must give
-/// back its own J and k: accumulated and fitted alike, to the Newton
-/// tolerance (ln f residual 1e-11 -> parameters to ~1e-9).
+/// back its own J and k: accumulated exactly, fitted to 1e-6 (the TMM roots
+/// carry ~1e-10 relative error, which the fit's Jacobian, of condition
+/// ~1e3 here, amplifies).
 #[test]
 fn condensed_fit_recovers_a_condensed_model() {
     let (k, j) = (400.0, 25.0);
     let m = model(&rotor_on_drive_train(5.0, 0.1, 3.0, k, j));
     let fit = fit_condensed(&m, 0).unwrap();
     assert!(rel(fit.accumulated.0, j) < 1e-12 && rel(fit.accumulated.1, k) < 1e-12);
-    assert!(rel(fit.fitted.0, j) < 1e-8, "{:?}", fit.fitted);
-    assert!(rel(fit.fitted.1, k) < 1e-8, "{:?}", fit.fitted);
+    assert!(rel(fit.fitted.0, j) < 1e-6, "{:?}", fit.fitted);
+    assert!(rel(fit.fitted.1, k) < 1e-6, "{:?}", fit.fitted);
     assert!(rel(fit.fitted_hz[1], fit.target_hz[1]) < 1e-10);
 }
 

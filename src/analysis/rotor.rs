@@ -245,11 +245,16 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
             mode.kind.label = "rigid".to_string();
             continue;
         }
-        let held_rotor = model.rotors.iter().position(|r| model.nodes[r.hub].fixed);
-        if let (Some(r), true) = (held_rotor, mode.modal_inertia == 0.0) {
-            // The TMM carries no blade DOFs: a coupled mode with the whole
-            // tree at rest is a held-hub collective blade mode (a J0 pole).
+        if let Some(r) = held_hub_pole(model, mode) {
+            // The TMM has no blade DOFs: at a held-hub blade frequency (a J0
+            // pole) the tree is at rest and its inverse-iteration vector is
+            // meaningless; the mode is the rotor's collective lag.
             lag_index[r] += 1;
+            mode.shape.iter_mut().for_each(|x| *x = 0.0);
+            mode.shape_own_speed.iter_mut().for_each(|x| *x = 0.0);
+            mode.shaft_torque.iter_mut().for_each(|t| *t = [0.0, 0.0]);
+            mode.gear_torque.iter_mut().flatten().for_each(|t| *t = 0.0);
+            mode.modal_inertia = 0.0;
             mode.kind = ModeKind {
                 rotor: Some(r),
                 blade_motion: Some(BladeMotion::Lag),
@@ -297,6 +302,20 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
             }
         };
     }
+}
+
+/// The held-hub rotor whose blade lag frequency this mode is, if the solver
+/// carried no blade motion for it (TMM: the hub is clamped, so the blade
+/// branch enters only through its poles).
+fn held_hub_pole(model: &Model, mode: &Mode) -> Option<usize> {
+    let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+    model.rotors.iter().enumerate().position(|(r, rotor)| {
+        model.nodes[rotor.hub].fixed && mode.rotor_inertia[r] == 0.0 && {
+            let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
+            let count = |w: f64| clamped_modes_below(&rotor.beams.lag, Bending::Lag, speed, w);
+            count(omega * (1.0 + 1e-7)) > count(omega * (1.0 - 1e-7))
+        }
+    })
 }
 
 /// Whether the blades of rotor `r` deform in the mode rather than turn

@@ -101,14 +101,16 @@ mod tests {
     fn roots_tend_to_minus_rho_at_infinity_and_to_one_at_zero() {
         for rho in [0.0, 0.5, 0.8, 0.9, 1.0] {
             let p = AlphaParams::new(rho);
-            let far = roots(&p, Complex64::new(-1e9, 0.0));
+            // At rho = 0 the two roots meet at 0 and split as |z|^(-1/2):
+            // z = -1e15 puts them within 3e-8 of the limit.
+            let far = roots(&p, Complex64::new(-1e15, 0.0));
             for r in far {
                 assert!(
                     (r.re + rho).abs() < 1e-6 && r.im.abs() < 1e-6,
                     "rho {rho}: {r}"
                 );
             }
-            let big_imag = roots(&p, Complex64::new(0.0, 1e9));
+            let big_imag = roots(&p, Complex64::new(0.0, 1e15));
             assert!((big_imag[0].norm() - rho).abs() < 1e-6);
             let near = roots(&p, Complex64::new(0.0, 0.0));
             assert!((near[0] - 1.0).norm() < 1e-15);
