@@ -9,6 +9,7 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::document::array_of_tables;
 use super::fields::{number_of, parse_document, type_name, Fields, Parameters, Sink};
 use super::source::{Diagnostic, SourceFile};
 use super::LoadError;
@@ -167,7 +168,7 @@ pub fn load_transmission_str(label: &str, text: &str) -> Result<TransmissionFile
     };
     let mut planetaries = Vec::new();
     let mut limited: Vec<(String, f64)> = Vec::new();
-    for (tab, span) in tables(&mut sink, &doc, "planetary") {
+    for (tab, span) in array_of_tables(&mut sink, &doc, "planetary") {
         if let Some((p, lim)) = read_planetary(&mut sink, tab, span.clone()) {
             spans.push((format!("planetary `{}`", p.name), span));
             for s in [&p.sun, &p.carrier, &p.ring] {
@@ -179,14 +180,14 @@ pub fn load_transmission_str(label: &str, text: &str) -> Result<TransmissionFile
         }
     }
     let mut couplings = Vec::new();
-    for (tab, span) in tables(&mut sink, &doc, "coupling") {
+    for (tab, span) in array_of_tables(&mut sink, &doc, "coupling") {
         if let Some(c) = read_coupling(&mut sink, tab, span.clone()) {
             spans.push((format!("coupling `{}`", c.name), span));
             couplings.push(c);
         }
     }
     let mut machines = Vec::new();
-    for (tab, span) in tables(&mut sink, &doc, "machine") {
+    for (tab, span) in array_of_tables(&mut sink, &doc, "machine") {
         if let Some(m) = read_machine(&mut sink, tab, span.clone()) {
             spans.push((format!("machine `{}`", m.name), span));
             machines.push(m);
@@ -249,42 +250,6 @@ fn help_for(e: &TransmissionError) -> &'static str {
         TransmissionError::UnknownShaft { .. } => "use a shaft named by a [[planetary]] member or a [[coupling]]",
         TransmissionError::NotIndependent { .. } => "input and output must be able to turn at independent speeds",
         _ => "change the value named in the message",
-    }
-}
-
-fn tables<'t, 'i>(
-    sink: &mut Sink<'_>,
-    doc: &'t DeTable<'i>,
-    key: &str,
-) -> Vec<(&'t DeTable<'i>, Range<usize>)> {
-    let Some(v) = doc.get(key) else {
-        return Vec::new();
-    };
-    match v.get_ref() {
-        DeValue::Array(items) => items
-            .iter()
-            .filter_map(|item| match item.get_ref() {
-                DeValue::Table(t) => Some((t, item.span())),
-                _ => {
-                    sink.error(
-                        item.span(),
-                        None,
-                        format!("each `{key}` entry must be a table"),
-                        format!("write [[{key}]] blocks"),
-                    );
-                    None
-                }
-            })
-            .collect(),
-        _ => {
-            sink.error(
-                v.span(),
-                None,
-                format!("`{key}` must be a list of [[{key}]] blocks"),
-                format!("write [[{key}]] (double brackets)"),
-            );
-            Vec::new()
-        }
     }
 }
 
