@@ -6,10 +6,9 @@ use clap::Args;
 use rotordrive::analysis::campbell::campbell;
 use rotordrive::analysis::Selection;
 use rotordrive::report::campbell as report;
-use rotordrive::report::chart::write_svg;
 
-use super::modes::{Format, MethodArg};
-use super::output::{emit, CliError};
+use super::chart_output::ChartOutput;
+use super::output::CliError;
 use super::ranges::{parse_harmonics, parse_values};
 
 /// Arguments of `campbell`.
@@ -26,18 +25,9 @@ pub struct CampbellArgs {
     /// Modes below this frequency, Hz (default: the highest n/rev line at the top speed).
     #[arg(long, value_name = "HZ")]
     pub max_frequency: Option<f64>,
-    /// Solver.
-    #[arg(long, value_enum, default_value = "tmm")]
-    pub method: MethodArg,
-    /// Output format.
-    #[arg(long, value_enum, default_value = "table")]
-    pub format: Format,
-    /// Write the result to this file instead of standard output.
-    #[arg(long, short)]
-    pub output: Option<PathBuf>,
-    /// Draw the fan plot to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
-    pub plot: Option<PathBuf>,
+    /// Solver and output.
+    #[command(flatten)]
+    pub out: ChartOutput,
 }
 
 /// Compute and print the fan plot.
@@ -54,18 +44,15 @@ pub fn run(args: &CampbellArgs) -> Result<(), CliError> {
         .unwrap_or(1.02 * highest * top * model.reference_frequency_hz());
     let c = campbell(
         &model,
-        args.method.into(),
+        args.out.method.into(),
         &speeds,
         Selection::MaxFrequency(limit),
         &harmonics,
     )?;
-    if let Some(p) = &args.plot {
-        write_svg(&report::to_chart(&model, &c), p).map_err(|e| CliError::Plot(e.to_string()))?;
-    }
-    let text = match args.format {
-        Format::Table => report::to_table(&model, &c),
-        Format::Json => format!("{:#}\n", report::to_json(&model, &c)),
-        Format::Csv => report::to_csv(&c),
-    };
-    emit(args.output.as_deref(), &text)
+    args.out.finish(
+        || report::to_chart(&model, &c),
+        || report::to_table(&model, &c),
+        || report::to_json(&model, &c),
+        || report::to_csv(&c),
+    )
 }

@@ -1,6 +1,7 @@
 //! Argument definitions and dispatch.
 
 mod campbell;
+mod chart_output;
 mod check;
 mod critical_speeds;
 mod engine;

@@ -5,11 +5,10 @@ use std::path::PathBuf;
 use clap::Args;
 use rotordrive::analysis::sweep::{sweep, SweepError};
 use rotordrive::analysis::Selection;
-use rotordrive::report::chart::write_svg;
 use rotordrive::report::sweep as report;
 
-use super::modes::{Format, MethodArg};
-use super::output::{emit, CliError};
+use super::chart_output::ChartOutput;
+use super::output::CliError;
 use super::ranges::parse_values;
 
 /// Arguments of `sweep`.
@@ -26,18 +25,9 @@ pub struct SweepArgs {
     /// Instead of --count: every mode below this frequency, Hz.
     #[arg(long, value_name = "HZ")]
     pub max_frequency: Option<f64>,
-    /// Solver.
-    #[arg(long, value_enum, default_value = "tmm")]
-    pub method: MethodArg,
-    /// Output format.
-    #[arg(long, value_enum, default_value = "table")]
-    pub format: Format,
-    /// Write the result to this file instead of standard output.
-    #[arg(long, short)]
-    pub output: Option<PathBuf>,
-    /// Draw frequencies against the value to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
-    pub plot: Option<PathBuf>,
+    /// Solver and output.
+    #[command(flatten)]
+    pub out: ChartOutput,
 }
 
 /// Run the sweep.
@@ -55,15 +45,18 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         Some(f) => Selection::MaxFrequency(f),
         None => Selection::Count(args.count),
     };
-    let s = sweep(&model, args.method.into(), path.trim(), &values, selection)
-        .map_err(|e: SweepError| CliError::Usage(format!("error: {e}")))?;
-    if let Some(p) = &args.plot {
-        write_svg(&report::to_chart(&model, &s), p).map_err(|e| CliError::Plot(e.to_string()))?;
-    }
-    let text = match args.format {
-        Format::Table => report::to_table(&model, &s),
-        Format::Json => format!("{:#}\n", report::to_json(&model, &s)),
-        Format::Csv => report::to_csv(&s),
-    };
-    emit(args.output.as_deref(), &text)
+    let s = sweep(
+        &model,
+        args.out.method.into(),
+        path.trim(),
+        &values,
+        selection,
+    )
+    .map_err(|e: SweepError| CliError::Usage(format!("error: {e}")))?;
+    args.out.finish(
+        || report::to_chart(&model, &s),
+        || report::to_table(&model, &s),
+        || report::to_json(&model, &s),
+        || report::to_csv(&s),
+    )
 }
