@@ -66,6 +66,8 @@ pub enum Quantity {
     Area,
     /// First mass moment, kg m (a blade's static moment about its flap hinge).
     FirstMassMoment,
+    /// Velocity, m/s (speed of sound).
+    Velocity,
 }
 
 impl Quantity {
@@ -99,6 +101,7 @@ impl Quantity {
             Quantity::Torque => "N m",
             Quantity::Area => "m^2",
             Quantity::FirstMassMoment => "kg m",
+            Quantity::Velocity => "m/s",
         }
     }
 
@@ -281,6 +284,12 @@ impl Quantity {
                 ("slug ft", 14.593_902_937 * 0.3048),
                 ("lb ft", 0.453_592_37 * 0.3048),
             ],
+            Quantity::Velocity => &[
+                ("m/s", 1.0),
+                ("km/h", 1.0 / 3.6),
+                ("ft/s", 0.3048),
+                ("kt", 1852.0 / 3600.0),
+            ],
         }
     }
 
@@ -347,6 +356,7 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::Torque => "torque",
         Quantity::Area => "area",
         Quantity::FirstMassMoment => "first mass moment",
+        Quantity::Velocity => "velocity",
     }
 }
 

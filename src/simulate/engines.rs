@@ -60,8 +60,9 @@ pub struct Engines {
     pub notes: Vec<EngineNote>,
 }
 
-/// Power the scenario's constant and tabulated torques absorb at the nominal node
-/// speeds (harmonic terms average out), W: the load demand the collective signals.
+/// Power the scenario's constant, tabulated and aerodynamic torques absorb at the
+/// nominal node speeds (harmonic terms average out), W: the load demand the collective
+/// signals.
 pub(super) fn load_power(scenario: &Scenario, t: f64, nominal: &[f64]) -> f64 {
     let mut p = 0.0;
     for src in &scenario.torques {
@@ -72,6 +73,7 @@ pub(super) fn load_power(scenario: &Scenario, t: f64, nominal: &[f64]) -> f64 {
             TorqueLaw::Constant(v) => *v,
             TorqueLaw::Table(profile) => profile.value(t),
             TorqueLaw::Harmonic { .. } | TorqueLaw::Sine { .. } => 0.0,
+            TorqueLaw::Aero { load, scale } => scale * load.mean_torque(nominal[src.node]),
         };
         p -= tau * nominal[src.node];
     }

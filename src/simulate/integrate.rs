@@ -137,7 +137,22 @@ impl<'a> Integrator<'a> {
                 frequency,
                 phase,
             } => amplitude * (2.0 * std::f64::consts::PI * frequency * t + phase).cos(),
+            TorqueLaw::Aero { load, scale } => {
+                let (psi, omega) = self.angle_speed_at(src.node, t, state);
+                scale * load.torque(omega, psi)
+            }
         })
+    }
+
+    /// Angle (as [`Self::angle_at`]) and speed of a node at `t`: the prescribed speed, or
+    /// the speed of `state` (explicit over the step, as the harmonic phases).
+    fn angle_speed_at(&self, node: usize, t: f64, state: &State) -> (f64, f64) {
+        if let Some(c) = self.constraints.iter().find(|c| c.dof == node) {
+            let profile = &self.scenario.speeds[c.speed].profile;
+            return (profile.integral(t), profile.value(t));
+        }
+        let row = self.angle_row(node);
+        (state.s[row] + (t - state.t) * state.sd[row], state.sd[row])
     }
 
     /// Generalized external force T^T tau at `t` (harmonic phases from `state`, which is

@@ -21,6 +21,8 @@ use super::scenario::{
 };
 use super::SimulateError;
 
+#[path = "read_aero.rs"]
+mod read_aero;
 #[path = "read_engines.rs"]
 mod read_engines;
 
@@ -36,6 +38,7 @@ const TOP_KEYS: &[&str] = &[
     "ratio",
     "freewheel",
     "blade_load",
+    "aero_torque",
     "initial",
     "output",
     "engines",
@@ -152,6 +155,13 @@ pub fn load_scenario_text(
     for (t, span) in r.tables(&doc, "blade_load") {
         if let Some(x) = r.blade_load(t, span) {
             scenario.blade_loads.push(x);
+        }
+    }
+    for (t, span) in r.tables(&doc, "aero_torque") {
+        match r.aero_torque(t, span, base, &model_path, read_file) {
+            Some(read_aero::AeroTarget::Node(x)) => scenario.torques.push(x),
+            Some(read_aero::AeroTarget::Blades(x)) => scenario.blade_loads.push(x),
+            None => {}
         }
     }
     scenario.initial = r.initial(&doc);

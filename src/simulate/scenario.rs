@@ -1,5 +1,8 @@
 //! A scenario: what to simulate on a model, in SI units with names resolved.
 
+use std::sync::Arc;
+
+use crate::aero::TorqueLoad;
 use crate::model::{NodeId, Origin};
 
 use super::profile::Profile;
@@ -31,6 +34,15 @@ pub enum TorqueLaw {
         frequency: f64,
         /// Phase, rad.
         phase: f64,
+    },
+    /// `scale Q(Omega, psi)`: a trimmed rotor's aerodynamic torque at the speed Omega and
+    /// angle psi of the node acted on (`[[aero_torque]]`; scale -1 on a node, -1/N_b per
+    /// blade: the rotor absorbs Q).
+    Aero {
+        /// Q(Omega, psi), N m, trimmed before the run.
+        load: Arc<TorqueLoad>,
+        /// Factor on Q.
+        scale: f64,
     },
 }
 

@@ -1,0 +1,222 @@
+//! `[[aero_torque]]`: the trimmed rotor's aerodynamic torque Q(Omega, psi) as a load in
+//! `rotordrive simulate`, against the isolated-rotor closed form
+//! Q_shaft = Q(Omega, psi) + J dOmega/dt (seed 002 Figs. 8-9, seed 003 Fig. 16) and the
+//! trim's own torque.
+
+use std::path::{Path, PathBuf};
+
+use rotordrive::aero::{
+    shaft_torque_history, trim, CosineSpeedChange, ReferenceState, Settings, TorqueLoad,
+};
+use rotordrive::input::aero::load_aero_file;
+use rotordrive::simulate::alpha::AlphaParams;
+use rotordrive::simulate::{load_scenario_text, prepare, SimResult};
+
+/// A rotor alone: one node of polar inertia J (assumption for the test), driven at a
+/// prescribed speed.
+const ROTOR: &str = r#"
+[reference]
+node = "rotor"
+speed = 27.0
+[[node]]
+name = "rotor"
+inertia = 9000.0
+"#;
+const J: f64 = 9000.0;
+const MU: f64 = 0.1;
+const LOADING: f64 = 0.07;
+
+fn models() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("models")
+}
+
+fn run(scenario: &str) -> Result<SimResult, String> {
+    let label = models().join("scenario_under_test.toml");
+    let (model, sc) = load_scenario_text(&label.to_string_lossy(), scenario, &mut |p: &Path| {
+        if p.ends_with("rotor_alone.toml") {
+            Ok(ROTOR.to_string())
+        } else {
+            std::fs::read_to_string(p)
+        }
+    })
+    .map_err(|e| e.to_string())?;
+    prepare(&model, &sc)
+        .map_err(|e| e.to_string())?
+        .run(&mut |_| {})
+        .map_err(|e| e.to_string())
+}
+
+fn col<'a>(r: &'a SimResult, name: &str) -> &'a [f64] {
+    r.column(name)
+        .unwrap_or_else(|| panic!("no column {name}: {:?}", r.names))
+}
+
+fn uh60a_state() -> (rotordrive::aero::RotorAero, ReferenceState) {
+    let aero = load_aero_file(models().join("uh60a_rotor.toml")).unwrap();
+    let state = ReferenceState {
+        omega_ref: aero.reference_speed,
+        mu_ref: MU,
+        blade_loading_ref: LOADING,
+        density: 1.225,
+        speed_of_sound: 340.294,
+    };
+    (aero.rotors[0].aero.clone(), state)
+}
+
+const SLOWDOWN: &str = r#"
+    model = "rotor_alone.toml"
+    [simulation]
+    duration = 4.0
+    step = 1.0e-3
+    [[speed]]
+    node = "rotor"
+    profile = "half-cosine"
+    from = 27.0
+    to = 21.6
+    start = 1.0
+    duration = 2.0
+    [[aero_torque]]
+    rotor = "main rotor"
+    aero = "uh60a_rotor.toml"
+    node = "rotor"
+    mu = 0.1
+    blade_loading = 0.07
+    speed_range = [0.75, 1.05]
+    speed_step = 0.01
+    [initial]
+    speed = 27.0
+    [output]
+    nodes = ["rotor"]
+    drive_torques = ["rotor"]
+"#;
+
+#[test]
+fn isolated_rotor_drive_torque_is_aero_torque_plus_inertia_torque() {
+    let r = run(SLOWDOWN).unwrap();
+    let (rotor, state) = uh60a_state();
+    let speeds: Vec<f64> = (0..=30).map(|k| 0.75 + 0.01 * k as f64).collect();
+    let load = TorqueLoad::new(&rotor, &state, &speeds, &Settings::default()).unwrap();
+    let change = CosineSpeedChange {
+        from: 27.0,
+        to: 21.6,
+        start: 1.0,
+        duration: 2.0,
+    };
+    let t = col(&r, "time");
+    let drive = col(&r, "rotor.drive_torque");
+    let speed = col(&r, "rotor.speed");
+    let exact = shaft_torque_history(&load, J, &change, 1.0e-3, 4.0);
+    assert_eq!(t.len(), exact.len());
+    // The drive torque is the constraint force of the step ending at t, taken at the
+    // method's intermediate time t - h + alpha_f h (docs/conventions.md).
+    let h = 1.0e-3 / r.substeps as f64;
+    let lag = (1.0 - AlphaParams::new(0.9).alpha_f) * h;
+    let shaft = |tau: f64| {
+        load.torque(change.speed(tau), change.azimuth(tau)) + J * change.acceleration(tau)
+    };
+    let scale = exact.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
+    let (mut worst, mut worst_smooth): (f64, f64) = (0.0, 0.0);
+    for (i, e) in exact.iter().enumerate() {
+        assert!((t[i] - e.0).abs() < 1e-12);
+        // The prescribed speed is reproduced exactly (to the rounding of the profile).
+        assert!((speed[i] - e.1).abs() < 1e-9 * e.1, "t = {}", t[i]);
+        if i > 0 {
+            let d = (drive[i] - shaft(t[i] - lag)).abs();
+            worst = worst.max(d);
+            // More than 60 steps after a jump of the jerk (t = 1 s and 3 s).
+            let since = |t0: f64| t[i] - t0;
+            if !(0.0..0.06).contains(&since(1.0)) && !(0.0..0.06).contains(&since(3.0)) {
+                worst_smooth = worst_smooth.max(d);
+            }
+        }
+    }
+    // The drive torque of a rigid node at a prescribed speed is the applied torque plus
+    // J dOmega/dt. The method's acceleration of a prescribed motion carries a transient
+    // after each jump of the jerk (both ends of the half-cosine, jump 6.7 rad/s^3) that
+    // alternates and decays by rho_inf = 0.9 per step: measured 0.079 N m (J x 8.8e-6
+    // rad/s^2, 3e-6 of the torque) on the first step; allow 0.2 N m. Sixty steps later it
+    // has decayed by 0.9^60 = 2e-3, and what is left is the acceleration's O(h^2) error
+    // on the smooth motion, (alpha_m - alpha_f) h J d3Omega/dt3 <= 0.003 N m, and the
+    // rounding of a 30 kN m solve (1e-11): allow 0.01 N m. The half-step time shift of
+    // the 4/rev term alone would be 30 N m, a wrong sign or speed kilo-newton-metres.
+    assert!(worst < 0.2, "largest difference {worst} N m of {scale}");
+    assert!(
+        worst_smooth < 0.01,
+        "largest difference away from the jerk jumps {worst_smooth} N m"
+    );
+}
+
+#[test]
+fn steady_mean_drive_torque_equals_the_trimmed_rotor_torque() {
+    let r = run(SLOWDOWN).unwrap();
+    let (rotor, state) = uh60a_state();
+    // The trim's own torque (azimuth-integrated loads, not the Fourier table).
+    let trimmed = trim(
+        &rotor,
+        &state.condition(1.0),
+        state.thrust(&rotor),
+        &Settings::default(),
+        None,
+    )
+    .unwrap()
+    .torque;
+    let drive = col(&r, "rotor.drive_torque");
+    // One revolution at 27 rad/s before the change starts: 2 pi / 27 s = 232.7 steps;
+    // the 4/rev and 8/rev terms average out over 0.2327 s to within a part in 233 of one
+    // step's share of their amplitude; take 233 whole steps from 0.5 s.
+    let n = 233;
+    let mean = drive[500..500 + n].iter().sum::<f64>() / n as f64;
+    // Rectangle rule over one period of a trigonometric polynomial of degree 8 with
+    // 233 points is exact up to the 0.27-step mismatch of the window: at most
+    // 0.27/233 of the 4/rev amplitude (< 1 kN m here) = 1.2 N m; 0.1 % of Q covers it.
+    assert!(
+        (mean - trimmed).abs() < 1e-3 * trimmed,
+        "mean drive torque {mean} N m vs trimmed torque {trimmed} N m"
+    );
+}
+
+#[test]
+fn torque_rises_as_the_rotor_slows_at_constant_thrust() {
+    // Seed 002 Figs. 8-9: at constant thrust the induced power barely changes with
+    // speed, so Q = P / Omega rises as the rotor slows (here 100 % -> 80 %).
+    let (rotor, state) = uh60a_state();
+    let load = TorqueLoad::new(&rotor, &state, &[0.8, 1.0], &Settings::default()).unwrap();
+    let q100 = load.mean_torque(27.0);
+    let q80 = load.mean_torque(21.6);
+    let p100 = q100 * 27.0;
+    let p80 = q80 * 21.6;
+    assert!(q80 > q100, "torque {q80} at 80 % vs {q100} at 100 %");
+    // ... while the power falls (the optimum speed lies below 100 % at this loading).
+    assert!(p80 < p100, "power {p80} at 80 % vs {p100} at 100 %");
+}
+
+#[test]
+fn bad_aero_torque_entries_are_refused_with_the_fix() {
+    let cases = [
+        (
+            SLOWDOWN.replace("rotor = \"main rotor\"", "rotor = \"main rotr\""),
+            "did you mean `main rotor`",
+        ),
+        (
+            SLOWDOWN.replace("speed_range = [0.75, 1.05]", "speed_range = [1.05, 0.75]"),
+            "two increasing positive speed ratios",
+        ),
+        (
+            SLOWDOWN.replace("blade_loading = 0.07", "blade_loading = 0.3"),
+            "cannot be trimmed",
+        ),
+        (
+            SLOWDOWN.replace("aero = \"uh60a_rotor.toml\"", "aero = \"nowhere.toml\""),
+            "cannot read",
+        ),
+        (
+            SLOWDOWN.replace("    node = \"rotor\"\n    mu", "    mu"),
+            "add node =",
+        ),
+    ];
+    for (text, want) in cases {
+        let err = run(&text).expect_err(want);
+        assert!(err.contains(want), "want `{want}` in:\n{err}");
+        assert!(err.contains("aero_torque"), "element not named:\n{err}");
+    }
+}
