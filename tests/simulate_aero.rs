@@ -220,3 +220,31 @@ fn bad_aero_torque_entries_are_refused_with_the_fix() {
         assert!(err.contains("aero_torque"), "element not named:\n{err}");
     }
 }
+
+#[test]
+fn shipped_slowdown_scenario_holds_the_trimmed_torque_before_and_after() {
+    let path = models().join("scenarios").join("uh60a_aero_slowdown.toml");
+    let (model, sc) = rotordrive::simulate::load_scenario(&path).unwrap();
+    let r = prepare(&model, &sc).unwrap().run(&mut |_| {}).unwrap();
+    let (rotor, state) = uh60a_state();
+    let load = TorqueLoad::new(&rotor, &state, &[0.8, 1.0], &Settings::default()).unwrap();
+    let t = col(&r, "time");
+    let drive = col(&r, "hub.drive_torque");
+    let mean = |t0: f64, t1: f64| {
+        let sel: Vec<f64> = t
+            .iter()
+            .zip(drive)
+            .filter(|(t, _)| **t > t0 && **t <= t1)
+            .map(|(_, q)| *q)
+            .collect();
+        sel.iter().sum::<f64>() / sel.len() as f64
+    };
+    // Steady spin at a prescribed speed: the hub delivers the blades' aerodynamic torque;
+    // what is left of the lag motion excited by the 5 s ramp (damper time constant about
+    // 1.5 s) is below 0.5 % of it by 8-10 s and by 18-20 s (measured 0.11 % and 0.25 %).
+    for (t0, t1, omega) in [(8.0, 10.0, 27.0), (18.0, 20.0, 21.6)] {
+        let q = load.mean_torque(omega);
+        let m = mean(t0, t1);
+        assert!((m - q).abs() < 5e-3 * q, "{t0}-{t1} s: {m} vs Q_0 = {q}");
+    }
+}

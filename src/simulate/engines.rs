@@ -16,7 +16,7 @@ use crate::engine::{Engine, EngineInput, EngineState, Evaluation};
 use crate::model::{EngineMount, Model};
 
 use super::integrate::{Integrator, State};
-use super::scenario::{EngineAction, Scenario, TorqueLaw};
+use super::scenario::{ramp_share, EngineAction, Scenario, TorqueLaw};
 use super::SimulateError;
 
 /// Something that happened to an engine (a limiter, a failure, a flame-out).
@@ -73,7 +73,9 @@ pub(super) fn load_power(scenario: &Scenario, t: f64, nominal: &[f64]) -> f64 {
             TorqueLaw::Constant(v) => *v,
             TorqueLaw::Table(profile) => profile.value(t),
             TorqueLaw::Harmonic { .. } | TorqueLaw::Sine { .. } => 0.0,
-            TorqueLaw::Aero { load, scale } => scale * load.mean_torque(nominal[src.node]),
+            TorqueLaw::Aero { load, scale, ramp } => {
+                ramp_share(*ramp, t - src.start) * scale * load.mean_torque(nominal[src.node])
+            }
         };
         p -= tau * nominal[src.node];
     }

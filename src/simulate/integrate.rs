@@ -6,7 +6,7 @@ use crate::model::Model;
 
 use super::alpha::AlphaParams;
 use super::dense::{Lu, Matrix};
-use super::scenario::{Scenario, TorqueLaw, TorqueSource};
+use super::scenario::{ramp_share, Scenario, TorqueLaw, TorqueSource};
 use super::system::{Matrices, Owner, System};
 use super::SimulateError;
 
@@ -137,9 +137,9 @@ impl<'a> Integrator<'a> {
                 frequency,
                 phase,
             } => amplitude * (2.0 * std::f64::consts::PI * frequency * t + phase).cos(),
-            TorqueLaw::Aero { load, scale } => {
+            TorqueLaw::Aero { load, scale, ramp } => {
                 let (psi, omega) = self.angle_speed_at(src.node, t, state);
-                scale * load.torque(omega, psi)
+                ramp_share(*ramp, t - src.start) * scale * load.torque(omega, psi)
             }
         })
     }
@@ -596,8 +596,12 @@ impl<'a> Integrator<'a> {
             if let Some(d) = src.duration {
                 consider(src.start + d);
             }
-            if let TorqueLaw::Table(super::profile::Profile::Table(points)) = &src.law {
-                points.iter().for_each(|p| consider(p.0));
+            match &src.law {
+                TorqueLaw::Table(super::profile::Profile::Table(points)) => {
+                    points.iter().for_each(|p| consider(p.0));
+                }
+                TorqueLaw::Aero { ramp, .. } if *ramp > 0.0 => consider(src.start + ramp),
+                _ => {}
             }
         }
         best

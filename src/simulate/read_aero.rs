@@ -6,7 +6,8 @@
 //! scenario's own model by default, or the file named by `aero`. The table of Q is
 //! trimmed once, before the run, at `speed_step` intervals over `speed_range`
 //! (ratios of that file's reference speed), holding the thrust and flight speed
-//! of (`mu`, `blade_loading`) at 100 %.
+//! of (`mu`, `blade_loading`) at 100 %. `ramp` brings the torque in linearly from
+//! `start` (so that lag hinges settle), `duration` ends it.
 
 use std::ops::Range;
 use std::path::Path;
@@ -36,6 +37,7 @@ const KEYS: &[&str] = &[
     "speed_step",
     "start",
     "duration",
+    "ramp",
 ];
 
 /// Default table range, ratios of the reference speed.
@@ -107,6 +109,9 @@ impl Reader<'_, '_> {
             .positive(&mut self.sink, "speed_step", Quantity::Dimensionless)
             .map_or(DEFAULT_STEP, |x| x.0);
         let (start, duration) = self.window(&mut f);
+        let ramp = f
+            .non_negative(&mut self.sink, "ramp", Quantity::Time)
+            .map_or(0.0, |x| x.0);
         f.finish(&mut self.sink, KEYS);
         let (name, name_span) = rotor_name?;
         let (mu, loading, range, node) = (mu?.0, loading?.0, range?, node?);
@@ -191,6 +196,7 @@ impl Reader<'_, '_> {
             law: TorqueLaw::Aero {
                 load: load.clone(),
                 scale,
+                ramp,
             },
             start,
             duration,

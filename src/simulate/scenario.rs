@@ -43,7 +43,18 @@ pub enum TorqueLaw {
         load: Arc<TorqueLoad>,
         /// Factor on Q.
         scale: f64,
+        /// Linear ramp-in from the source's start, s (0: a step).
+        ramp: f64,
     },
+}
+
+/// Share of a ramped-in load `since` seconds after its start (1 when `ramp` is 0).
+pub(crate) fn ramp_share(ramp: f64, since: f64) -> f64 {
+    if ramp > 0.0 {
+        (since / ramp).min(1.0)
+    } else {
+        1.0
+    }
 }
 
 /// An external torque on a node (positive drives the node forward).
