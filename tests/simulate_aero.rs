@@ -248,3 +248,87 @@ fn shipped_slowdown_scenario_holds_the_trimmed_torque_before_and_after() {
         assert!((m - q).abs() < 5e-3 * q, "{t0}-{t1} s: {m} vs Q_0 = {q}");
     }
 }
+
+/// models/uh60a_elastic.toml with the `[rotor.aero]` block of models/uh60a_rotor.toml
+/// written into its structural `[[rotor]]`, relative paths made absolute, in a temp file.
+fn combined_model() -> PathBuf {
+    let dir = models();
+    let structural = std::fs::read_to_string(dir.join("uh60a_elastic.toml")).unwrap();
+    let aero = std::fs::read_to_string(dir.join("uh60a_rotor.toml")).unwrap();
+    let block = &aero[aero.find("[rotor.aero]").unwrap()..];
+    let at = structural.find("[[include]]").unwrap();
+    let text = format!("{}{block}\n{}", &structural[..at], &structural[at..])
+        .replace("\"uh60a/", &format!("\"{}/uh60a/", dir.display()))
+        .replace("\"airfoils/", &format!("\"{}/airfoils/", dir.display()));
+    let out = std::env::temp_dir().join(format!("rotordrive-combined-{}.toml", std::process::id()));
+    std::fs::write(&out, text).unwrap();
+    out
+}
+
+#[test]
+fn one_model_file_carries_the_structural_and_the_aerodynamic_rotor() {
+    let path = combined_model();
+    // The structural reader takes the same rotor as from the file without aerodynamics...
+    let both = rotordrive::input::load_file(&path).unwrap();
+    let alone = rotordrive::input::load_file(models().join("uh60a_elastic.toml")).unwrap();
+    let mut same = both.rotors.clone();
+    for (r, a) in same.iter_mut().zip(&alone.rotors) {
+        r.origin = a.origin.clone(); // only where it was written differs
+    }
+    assert!(same == alone.rotors, "the structural rotors differ");
+    // ... and the aerodynamic reader the same rotor as from the aerodynamics-only file.
+    let aero = load_aero_file(&path).unwrap();
+    let (reference, _) = uh60a_state();
+    assert_eq!(aero.rotors.len(), 1);
+    assert_eq!(aero.rotors[0].name, "main rotor");
+    assert!(
+        aero.rotors[0].aero == reference,
+        "the aerodynamic rotors differ"
+    );
+    // A scenario on that model finds the aerodynamics without `aero =`, and puts the
+    // torque on the elastic blades: the hub's steady drive torque is Q_0 (as in the
+    // shipped scenario, 0.5 %).
+    let scenario = format!(
+        r#"
+        model = "{}"
+        [simulation]
+        duration = 10.0
+        step = 1.0e-3
+        substeps = 4
+        [[speed]]
+        node = "hub"
+        profile = "constant"
+        value = 27.0
+        [[aero_torque]]
+        rotor = "main rotor"
+        mu = 0.1
+        blade_loading = 0.07
+        speed_range = [0.95, 1.05]
+        ramp = 5.0
+        [initial]
+        speed = 27.0
+        [output]
+        drive_torques = ["hub"]
+        "#,
+        path.display()
+    );
+    let (model, sc) = load_scenario_text("scenario.toml", &scenario, &mut |p: &Path| {
+        std::fs::read_to_string(p)
+    })
+    .unwrap();
+    let r = prepare(&model, &sc).unwrap().run(&mut |_| {}).unwrap();
+    let (rotor, state) = uh60a_state();
+    let q = TorqueLoad::new(&rotor, &state, &[1.0], &Settings::default())
+        .unwrap()
+        .mean_torque(27.0);
+    let t = col(&r, "time");
+    let drive = col(&r, "hub.drive_torque");
+    let late: Vec<f64> = t
+        .iter()
+        .zip(drive)
+        .filter(|(t, _)| **t > 8.0)
+        .map(|(_, d)| *d)
+        .collect();
+    let mean = late.iter().sum::<f64>() / late.len() as f64;
+    assert!((mean - q).abs() < 5e-3 * q, "{mean} vs {q}");
+}
