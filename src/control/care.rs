@@ -31,8 +31,14 @@ use super::validate;
 /// Upper bound on Newton-Kleinman refinement steps.
 const MAX_REFINE: usize = 10;
 /// Refinement stops once the relative residual is below this (a few
-/// rounding units; further steps only shuffle rounding errors).
-const TARGET_RESIDUAL: f64 = 1e-14;
+/// rounding units; further steps only shuffle rounding errors): the residual
+/// of the exactly rounded solution, evaluated in floating point, is already
+/// up to ~`n eps` (each entry is a sum of ~n products, error bound `gamma_n`),
+/// so `4 n eps` (at least 1e-14) is the floor. Measured: n = 60 random
+/// systems stop at 2-3e-14 and a further step does not improve them.
+fn target_residual(n: usize) -> f64 {
+    (4.0 * n as f64 * f64::EPSILON).max(1e-14)
+}
 
 /// Stabilizing solution of the CARE.
 #[derive(Clone, Debug, PartialEq)]
@@ -186,11 +192,11 @@ fn attempt(p: &Problem, sc: &Scaled) -> Result<Solved, ControlError> {
     let (_, mut best) = residual(&p.a, &p.bt, &p.q, &s);
     let mut history = vec![best];
     let mut refinement_steps = 0;
-    // Refinement needs a stabilizing start: A - G S Hurwitz.
-    let stable = |s_sc: &Matrix| {
-        closed_loop_eigenvalues(&sc.a, &sc.bt, s_sc).is_some_and(|ev| worst(&ev).0 < 0.0)
-    };
-    if best >= TARGET_RESIDUAL && stable(&s_sc) {
+    // Refinement needs a stabilizing start, A - G S Hurwitz: the Lyapunov
+    // sign iteration checks that itself (its F converges to -I only then)
+    // and fails otherwise, which ends the refinement.
+    let target = target_residual(p.a.rows());
+    if best >= target {
         for _ in 0..MAX_REFINE {
             let (res_sc, _) = residual(&sc.a, &sc.bt, &sc.q, &s_sc);
             let f = sc.a.sub(&sc.g.mul(&s_sc));
@@ -209,7 +215,7 @@ fn attempt(p: &Problem, sc: &Scaled) -> Result<Solved, ControlError> {
             s = cand;
             best = rel;
             refinement_steps += 1;
-            if gain < 2.0 || best < TARGET_RESIDUAL {
+            if gain < 2.0 || best < target {
                 break; // at the rounding floor
             }
         }

@@ -11,33 +11,61 @@
 //! (see `sign.rs`).
 
 use super::matrix::Matrix;
+use faer::linalg::matmul::matmul as gemm;
 use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
-use faer::{c64, Mat, Side};
+use faer::{c64, Accum, Mat, MatMut, MatRef, Par, Side};
+
+/// Zero-copy view of the row-major storage.
+fn view(m: &Matrix) -> MatRef<'_, f64> {
+    MatRef::from_row_major_slice(m.as_slice(), m.rows(), m.cols())
+}
+
+/// Zero-copy view of the row-major storage read column by column: the
+/// transpose of `m`.
+fn view_t(m: &Matrix) -> MatRef<'_, f64> {
+    MatRef::from_column_major_slice(m.as_slice(), m.cols(), m.rows())
+}
 
 fn to_faer(m: &Matrix) -> Mat<f64> {
-    Mat::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)])
+    view(m).to_owned()
 }
 
 fn from_faer(m: &Mat<f64>) -> Matrix {
-    Matrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)])
+    let mut out = Matrix::zeros(m.nrows(), m.ncols());
+    MatMut::from_row_major_slice_mut(out.as_mut_slice(), m.nrows(), m.ncols()).copy_from(m);
+    out
 }
 
-/// `op(a) * b` with `op(a) = a^T` if `transpose_a`, by faer's blocked GEMM.
+/// The transpose of the column-major `m` as a row-major [`Matrix`]: a copy
+/// of contiguous columns.
+fn from_faer_t(m: &Mat<f64>) -> Matrix {
+    let (r, c) = (m.nrows(), m.ncols());
+    let mut data = Vec::with_capacity(r * c);
+    for j in 0..c {
+        data.extend_from_slice(m.col_as_slice(j));
+    }
+    Matrix::from_vec(c, r, data)
+}
+
+/// `op(a) * b` with `op(a) = a^T` if `transpose_a`, by faer's blocked GEMM
+/// on views of the row-major storage (no copies).
 pub(crate) fn matmul(a: &Matrix, b: &Matrix, transpose_a: bool) -> Matrix {
-    let fa = to_faer(a);
-    let fb = to_faer(b);
-    let c = if transpose_a {
-        fa.transpose() * &fb
-    } else {
-        &fa * &fb
-    };
-    from_faer(&c)
+    let lhs = if transpose_a { view_t(a) } else { view(a) };
+    let mut out = Matrix::zeros(lhs.nrows(), b.cols());
+    let (r, c) = (out.rows(), out.cols());
+    let dst = MatMut::from_row_major_slice_mut(out.as_mut_slice(), r, c);
+    gemm(dst, Accum::Replace, lhs, view(b), 1.0, Par::Seq);
+    out
 }
 
 /// Inverse by LU with partial pivoting, and `ln |det|`. `None` if a pivot is
 /// zero or anything is not finite.
+///
+/// The row-major storage of `m` read column-major is `m^T`; its inverse
+/// `m^-T`, column-major, read row-major is `m^-1`. So LU runs on `m^T`
+/// (same determinant, same stability) and nothing is copied strided.
 pub(crate) fn inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
-    let lu = to_faer(m).partial_piv_lu();
+    let lu = view_t(m).partial_piv_lu();
     let u = lu.U();
     let mut logdet = 0.0;
     for i in 0..u.nrows() {
@@ -47,7 +75,38 @@ pub(crate) fn inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
         }
         logdet += p.ln();
     }
-    let inv = from_faer(&lu.inverse());
+    let inv = from_faer_t(&lu.inverse());
+    inv.max_abs().is_finite().then_some((inv, logdet))
+}
+
+/// Inverse of a symmetric (indefinite) matrix by the Bunch-Kaufman
+/// factorisation `P^T L B L^T P` (B block diagonal, 1 x 1 and 2 x 2 blocks),
+/// half the flops of LU, and `ln |det|` from the blocks of B. The lower
+/// triangle is read; the inverse is exactly symmetric. `None` if a block is
+/// singular or anything is not finite.
+pub(crate) fn symmetric_inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
+    let f = view(m).lblt(Side::Lower);
+    let (d, e) = (f.B_diag().column_vector(), f.B_subdiag().column_vector());
+    let n = m.rows();
+    let mut logdet = 0.0;
+    let mut i = 0;
+    while i < n {
+        let det = if i + 1 < n && e[i] != 0.0 {
+            // 2 x 2 block [[d_i, e_i], [e_i, d_i+1]].
+            let det = d[i] * d[i + 1] - e[i] * e[i];
+            i += 2;
+            det
+        } else {
+            i += 1;
+            d[i - 1]
+        };
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        logdet += det.abs().ln();
+    }
+    // Symmetric: the column-major data is the row-major data.
+    let inv = from_faer_t(&f.inverse());
     inv.max_abs().is_finite().then_some((inv, logdet))
 }
 
@@ -146,6 +205,62 @@ pub(crate) fn eigenvalues(m: &Matrix) -> Option<Vec<(f64, f64)>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn symmetric_inverse_matches_hand_inverses_with_both_pivot_sizes() {
+        // [[0, 1], [1, 0]] forces a 2 x 2 pivot: it is its own inverse, |det| 1.
+        let swap = Matrix::from_rows(&[vec![0.0, 1.0], vec![1.0, 0.0]], 2);
+        let (inv, ld) = symmetric_inverse_logdet(&swap).unwrap();
+        assert_eq!(inv, swap);
+        assert!(ld.abs() < 1e-15);
+        // [[2, 1, 0], [1, 0, 3], [0, 3, -1]]: det = 2 (0 - 9) - 1 (-1) = -17,
+        // inverse = adj / det with the cofactors below (exact rationals).
+        let m = Matrix::from_rows(
+            &[vec![2.0, 1.0, 0.0], vec![1.0, 0.0, 3.0], vec![0.0, 3.0, -1.0]],
+            3,
+        );
+        let adj = [[-9.0, 1.0, 3.0], [1.0, -2.0, -6.0], [3.0, -6.0, -1.0]];
+        let (inv, ld) = symmetric_inverse_logdet(&m).unwrap();
+        assert!((ld - 17f64.ln()).abs() < 1e-14);
+        for i in 0..3 {
+            for j in 0..3 {
+                // Backward-stable factorisation of an O(1) matrix: a few ulps of 0.5.
+                assert!((inv[(i, j)] - adj[i][j] / -17.0).abs() < 4e-15, "{i}{j}");
+                assert_eq!(inv[(i, j)], inv[(j, i)], "exactly symmetric");
+            }
+        }
+        assert!(symmetric_inverse_logdet(&Matrix::zeros(2, 2)).is_none());
+    }
+
+    #[test]
+    fn views_give_the_same_products_and_inverse_as_the_plain_loops() {
+        // 3 x 2 times 2 x 4 (and its transpose product) against the
+        // definition, and the transposed-view LU inverse against [[4, 1], [2, 3]]^-1.
+        let a = Matrix::from_fn(3, 2, |i, j| (1 + i + 3 * j) as f64);
+        let b = Matrix::from_fn(2, 4, |i, j| (i as f64) - 0.5 * j as f64);
+        let c = matmul(&a, &b, false);
+        let ct = matmul(&a, &Matrix::from_fn(3, 4, |i, j| (i * j) as f64), true);
+        for i in 0..3 {
+            for j in 0..4 {
+                let want: f64 = (0..2).map(|k| a[(i, k)] * b[(k, j)]).sum();
+                assert_eq!(c[(i, j)], want);
+            }
+        }
+        for i in 0..2 {
+            for j in 0..4 {
+                let want: f64 = (0..3).map(|k| a[(k, i)] * (k * j) as f64).sum();
+                assert_eq!(ct[(i, j)], want);
+            }
+        }
+        let m = Matrix::from_rows(&[vec![4.0, 1.0], vec![2.0, 3.0]], 2);
+        let (inv, _) = inverse_logdet(&m).unwrap();
+        let want = [[0.3, -0.1], [-0.2, 0.4]];
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!((inv[(i, j)] - want[i][j]).abs() < 1e-15, "{i}{j}");
+            }
+        }
+    }
 
     #[test]
     fn wrapper_round_trips_small_hand_cases() {

@@ -47,6 +47,22 @@ impl Matrix {
         Matrix::from_fn(rows.len(), cols, |i, j| rows[i][j])
     }
 
+    /// From row-major `data` of length `rows * cols`.
+    pub(crate) fn from_vec(rows: usize, cols: usize, data: Vec<f64>) -> Self {
+        assert_eq!(data.len(), rows * cols, "from_vec length");
+        Matrix { rows, cols, data }
+    }
+
+    /// The entries, row by row.
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// The entries, row by row, mutable.
+    pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+
     /// Back to nested rows.
     pub(crate) fn to_rows(&self) -> Vec<Vec<f64>> {
         self.data
@@ -68,7 +84,13 @@ impl Matrix {
 
     /// Transpose.
     pub(crate) fn t(&self) -> Matrix {
-        Matrix::from_fn(self.cols, self.rows, |i, j| self[(j, i)])
+        let mut out = Matrix::zeros(self.cols, self.rows);
+        for (i, row) in self.data.chunks_exact(self.cols.max(1)).enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                out.data[j * self.rows + i] = *v;
+            }
+        }
+        out
     }
 
     /// `self * other` (small products by a plain loop, larger ones by the GEMM
@@ -121,6 +143,25 @@ impl Matrix {
         }
     }
 
+    /// `self <- alpha * self + beta * other`; returns the relative change
+    /// `||new - old||_F / ||new||_F` (plain sums: for the O(1)-scaled
+    /// iterates of the sign functions).
+    pub(crate) fn axpby_in_place(&mut self, alpha: f64, other: &Matrix, beta: f64) -> f64 {
+        assert_eq!(
+            (self.rows, self.cols),
+            (other.rows, other.cols),
+            "axpby shape"
+        );
+        let (mut step2, mut norm2) = (0.0, 0.0);
+        for (v, o) in self.data.iter_mut().zip(&other.data) {
+            let next = alpha * *v + beta * o;
+            step2 += (next - *v) * (next - *v);
+            norm2 += next * next;
+            *v = next;
+        }
+        (step2 / norm2).sqrt()
+    }
+
     /// `self + other`.
     pub(crate) fn add(&self, other: &Matrix) -> Matrix {
         self.axpby(1.0, other, 1.0)
@@ -142,9 +183,21 @@ impl Matrix {
 
     /// `(self + self^T) / 2` (square only).
     pub(crate) fn symmetrize(&self) -> Matrix {
-        Matrix::from_fn(self.rows, self.cols, |i, j| {
-            0.5 * (self[(i, j)] + self[(j, i)])
-        })
+        let mut out = self.clone();
+        out.symmetrize_in_place();
+        out
+    }
+
+    /// `self <- (self + self^T) / 2` (square only).
+    pub(crate) fn symmetrize_in_place(&mut self) {
+        let n = self.rows;
+        for i in 0..n {
+            for j in i + 1..n {
+                let v = 0.5 * (self.data[i * n + j] + self.data[j * n + i]);
+                self.data[i * n + j] = v;
+                self.data[j * n + i] = v;
+            }
+        }
     }
 
     /// Frobenius norm, scaled to avoid overflow.
@@ -168,21 +221,36 @@ impl Matrix {
 
     /// Sub-matrix of rows `r0..r0+nr`, columns `c0..c0+nc`.
     pub(crate) fn block(&self, r0: usize, c0: usize, nr: usize, nc: usize) -> Matrix {
-        Matrix::from_fn(nr, nc, |i, j| self[(r0 + i, c0 + j)])
+        let mut data = Vec::with_capacity(nr * nc);
+        for i in r0..r0 + nr {
+            data.extend_from_slice(&self.data[i * self.cols + c0..i * self.cols + c0 + nc]);
+        }
+        Matrix::from_vec(nr, nc, data)
     }
 
     /// Write `m` with its top-left corner at `(r0, c0)`.
     pub(crate) fn set_block(&mut self, r0: usize, c0: usize, m: &Matrix) {
-        for i in 0..m.rows {
-            for j in 0..m.cols {
-                self[(r0 + i, c0 + j)] = m[(i, j)];
-            }
+        if m.cols == 0 {
+            return;
+        }
+        for (i, row) in m.data.chunks_exact(m.cols).enumerate() {
+            let start = (r0 + i) * self.cols + c0;
+            self.data[start..start + m.cols].copy_from_slice(row);
         }
     }
 
     /// `diag(dl) * self * diag(dr)`.
     pub(crate) fn scale_rows_cols(&self, dl: &[f64], dr: &[f64]) -> Matrix {
-        Matrix::from_fn(self.rows, self.cols, |i, j| dl[i] * self[(i, j)] * dr[j])
+        let mut out = self.clone();
+        if self.cols == 0 {
+            return out;
+        }
+        for (row, l) in out.data.chunks_exact_mut(self.cols).zip(dl) {
+            for (v, r) in row.iter_mut().zip(dr) {
+                *v = l * *v * r;
+            }
+        }
+        out
     }
 }
 
@@ -213,5 +281,25 @@ mod tests {
         assert_eq!(a.tmul(&b).to_rows(), vec![vec![3.0, 1.0], vec![4.0, 2.0]]);
         assert_eq!(a.norm_fro(), 30.0_f64.sqrt());
         assert_eq!(a.symmetrize()[(0, 1)], 2.5);
+        // 2 x 3: transpose, blocks and scaling against the definitions.
+        let c = Matrix::from_rows(&[vec![1.0, 2.0, 3.0], vec![4.0, 5.0, 6.0]], 3);
+        assert_eq!(
+            c.t().to_rows(),
+            vec![vec![1.0, 4.0], vec![2.0, 5.0], vec![3.0, 6.0]]
+        );
+        assert_eq!(c.block(0, 1, 2, 2).to_rows(), vec![vec![2.0, 3.0], vec![5.0, 6.0]]);
+        let mut z = Matrix::zeros(3, 4);
+        z.set_block(1, 2, &a);
+        assert_eq!(z[(1, 2)] + z[(1, 3)] + z[(2, 2)] + z[(2, 3)], 10.0);
+        assert_eq!(z.max_abs(), 4.0);
+        assert_eq!(
+            c.scale_rows_cols(&[2.0, -1.0], &[1.0, 0.5, 0.0]).to_rows(),
+            vec![vec![2.0, 2.0, 0.0], vec![-4.0, -2.5, -0.0]]
+        );
+        let mut d = a.clone();
+        let rel = d.axpby_in_place(2.0, &b, 1.0);
+        assert_eq!(d.to_rows(), vec![vec![2.0, 5.0], vec![7.0, 8.0]]);
+        // ||d - a|| = ||(1, 3, 4, 4)|| = sqrt(42), ||d|| = sqrt(142).
+        assert!((rel - (42.0f64 / 142.0).sqrt()).abs() < 1e-15);
     }
 }

@@ -4,7 +4,10 @@
 //!   Hamiltonian `H = [[A, -G], [-Q, -A^T]]` (Roberts 1971, Byers 1987). The
 //!   iteration is run on the symmetric matrix `W = J H`,
 //!   `J = [[0, I], [-I, 0]]`: `W <- (c W + J W^-1 J / c) / 2`, which keeps the
-//!   Hamiltonian structure exactly (W is re-symmetrised every step).
+//!   Hamiltonian structure exactly (W stays exactly symmetric). W is inverted
+//!   by the symmetric indefinite (Bunch-Kaufman) factorisation, half the
+//!   flops of LU, and the step is applied in place (Byers 1987; Benner,
+//!   Byers, Quintana-Orti, Quintana-Orti 2000 use the same structure).
 //!   `sign(H) = -J W_inf` has the stable invariant subspace `[I; S]` as the
 //!   kernel of `sign(H) + I`, and S follows from an overdetermined
 //!   least-squares problem.
@@ -76,6 +79,40 @@ fn singular(what: &str, iteration: usize) -> ControlError {
     }
 }
 
+/// One Newton step `W <- alpha W + beta J X J` in place (`X = W^-1`,
+/// `J = [[0, I], [-I, 0]]`); returns the relative step
+/// `||W_new - W||_F / ||W_new||_F`.
+///
+/// `J X J = [[-X22, X21], [X12, -X11]]`: row `i` of it is row `(i + n) mod 2n`
+/// of X with its halves swapped, negated on the diagonal blocks. Symmetric W
+/// and X give an exactly symmetric result (entry `(j, i)` is computed from
+/// the same numbers as `(i, j)`).
+fn hamiltonian_step(w: &mut Matrix, x: &Matrix, alpha: f64, beta: f64) -> f64 {
+    let dim = w.rows();
+    let n = dim / 2;
+    let (mut step2, mut norm2) = (0.0, 0.0);
+    let xs = x.as_slice();
+    for (i, row) in w.as_mut_slice().chunks_exact_mut(dim).enumerate() {
+        let src = &xs[((i + n) % dim) * dim..][..dim];
+        let (left_sign, right_sign) = if i < n { (-1.0, 1.0) } else { (1.0, -1.0) };
+        // Columns j < n take X column j + n; columns j >= n take X column j - n.
+        let (left, right) = row.split_at_mut(n);
+        for (v, xv) in left.iter_mut().zip(&src[n..]) {
+            let next = alpha * *v + beta * left_sign * xv;
+            step2 += (next - *v) * (next - *v);
+            norm2 += next * next;
+            *v = next;
+        }
+        for (v, xv) in right.iter_mut().zip(&src[..n]) {
+            let next = alpha * *v + beta * right_sign * xv;
+            step2 += (next - *v) * (next - *v);
+            norm2 += next * next;
+            *v = next;
+        }
+    }
+    (step2 / norm2).sqrt()
+}
+
 /// Stabilizing solution of `A^T S + S A - S G S + Q = 0` by the Hamiltonian
 /// sign function; returns `(S, Newton steps)`.
 pub(crate) fn care_sign(
@@ -99,22 +136,15 @@ pub(crate) fn care_sign(
             return Err(no_convergence("Hamiltonian", iterations, delta));
         }
         iterations += 1;
-        let (x, logdet) =
-            dense::inverse_logdet(&w).ok_or_else(|| singular("Hamiltonian", iterations))?;
+        // W is symmetric, so Bunch-Kaufman (half the flops of LU) inverts it.
+        let (x, logdet) = dense::symmetric_inverse_logdet(&w)
+            .ok_or_else(|| singular("Hamiltonian", iterations))?;
         let c = if scaling {
             (-logdet / (2 * n) as f64).exp()
         } else {
             1.0
         };
-        // J X J = [[-X22, X21], [X12, -X11]].
-        let mut jxj = Matrix::zeros(2 * n, 2 * n);
-        jxj.set_block(0, 0, &x.block(n, n, n, n).scale(-1.0));
-        jxj.set_block(0, n, &x.block(n, 0, n, n));
-        jxj.set_block(n, 0, &x.block(0, n, n, n));
-        jxj.set_block(n, n, &x.block(0, 0, n, n).scale(-1.0));
-        let next = w.axpby(0.5 * c, &jxj, 0.5 / c).symmetrize();
-        delta = next.sub(&w).norm_fro() / next.norm_fro();
-        w = next;
+        delta = hamiltonian_step(&mut w, &x, 0.5 * c, 0.5 / c);
         if !delta.is_finite() {
             return Err(singular("Hamiltonian", iterations));
         }
@@ -142,6 +172,11 @@ pub(crate) fn care_sign(
 
 /// Solution X of `F^T X + X F + W = 0` for stable `F` (symmetric `W`);
 /// returns `(X, Newton steps)`.
+///
+/// The iterate of F converges to `sign(F)`, which is `-I` exactly when F is
+/// Hurwitz; any eigenvalue in the right half-plane leaves an eigenvalue `+1`
+/// and `||F_inf + I||_2 >= 2`. So the iteration itself proves stability: an
+/// error if the limit is not `-I` (no eigenvalue solver needed).
 pub(crate) fn lyapunov_sign(f: &Matrix, w: &Matrix) -> Result<(Matrix, usize), ControlError> {
     let n = f.rows();
     let mut f = f.clone();
@@ -162,13 +197,12 @@ pub(crate) fn lyapunov_sign(f: &Matrix, w: &Matrix) -> Result<(Matrix, usize), C
         } else {
             1.0
         };
-        let fnext = f.axpby(0.5 * c, &finv, 0.5 / c);
-        let wnext = w
-            .axpby(0.5 * c, &finv.tmul(&w).mul(&finv), 0.5 / c)
-            .symmetrize();
-        delta = fnext.sub(&f).norm_fro() / fnext.norm_fro();
-        f = fnext;
+        let (alpha, beta) = (0.5 * c, 0.5 / c);
+        let mut wnext = finv.tmul(&w).mul(&finv);
+        wnext.axpby_in_place(beta, &w, alpha);
+        wnext.symmetrize_in_place();
         w = wnext;
+        delta = f.axpby_in_place(alpha, &finv, beta);
         if !delta.is_finite() {
             return Err(singular("Lyapunov", iterations));
         }
@@ -178,6 +212,18 @@ pub(crate) fn lyapunov_sign(f: &Matrix, w: &Matrix) -> Result<(Matrix, usize), C
         if stop.done(delta) {
             break;
         }
+    }
+    // ||F + I||_F < 1 separates sign(F) = -I from any other limit (>= 2).
+    let mut off = f;
+    for i in 0..n {
+        off[(i, i)] += 1.0;
+    }
+    if !(off.norm_fro() < 1.0) {
+        return Err(ControlError::NoStabilizingSolution {
+            detail: "the closed-loop matrix of a refinement step is not Hurwitz".into(),
+            re: f64::NAN,
+            im: f64::NAN,
+        });
     }
     Ok((w.scale(0.5), iterations))
 }
@@ -202,6 +248,40 @@ mod tests {
             "{} vs {exact}",
             s[(0, 0)]
         );
+    }
+
+    #[test]
+    fn in_place_hamiltonian_step_equals_the_block_formula() {
+        // Second method: J X J from its four blocks, then alpha W + beta J X J.
+        let n = 3;
+        let sym = |seed: f64| {
+            Matrix::from_fn(2 * n, 2 * n, |i, j| {
+                ((i + 1) as f64 * seed + (j + 1) as f64 * seed).sin() + (i * j) as f64
+            })
+        };
+        let (w0, x) = (sym(0.7), sym(1.3));
+        let mut jxj = Matrix::zeros(2 * n, 2 * n);
+        jxj.set_block(0, 0, &x.block(n, n, n, n).scale(-1.0));
+        jxj.set_block(0, n, &x.block(n, 0, n, n));
+        jxj.set_block(n, 0, &x.block(0, n, n, n));
+        jxj.set_block(n, n, &x.block(0, 0, n, n).scale(-1.0));
+        let want = w0.axpby(0.25, &jxj, 2.0);
+        let mut w = w0.clone();
+        let delta = hamiltonian_step(&mut w, &x, 0.25, 2.0);
+        assert_eq!(w, want, "same floating-point operations");
+        let want_delta = want.sub(&w0).norm_fro() / want.norm_fro();
+        assert!((delta - want_delta).abs() < 1e-14 * want_delta);
+    }
+
+    #[test]
+    fn lyapunov_rejects_an_unstable_matrix() {
+        // F = diag(1, -2) has sign diag(1, -1) != -I: no stabilizing refinement.
+        let f = Matrix::from_rows(&[vec![1.0, 0.0], vec![0.0, -2.0]], 2);
+        let w = Matrix::identity(2);
+        assert!(matches!(
+            lyapunov_sign(&f, &w),
+            Err(ControlError::NoStabilizingSolution { .. })
+        ));
     }
 
     #[test]
