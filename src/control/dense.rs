@@ -12,6 +12,8 @@
 
 use super::matrix::Matrix;
 use faer::linalg::matmul::matmul as gemm;
+use faer::linalg::matmul::triangular::{matmul as triangular_matmul, BlockStructure};
+use faer::linalg::triangular_inverse::invert_unit_lower_triangular;
 use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
 use faer::{c64, Accum, Mat, MatMut, MatRef, Par, Side};
 
@@ -80,33 +82,77 @@ pub(crate) fn inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
 }
 
 /// Inverse of a symmetric (indefinite) matrix by the Bunch-Kaufman
-/// factorisation `P^T L B L^T P` (B block diagonal, 1 x 1 and 2 x 2 blocks),
-/// half the flops of LU, and `ln |det|` from the blocks of B. The lower
+/// factorisation `W = P^T L B L^T P` (L unit lower, B block diagonal with
+/// 1 x 1 and 2 x 2 blocks), and `ln |det|` from the blocks of B. The lower
 /// triangle is read; the inverse is exactly symmetric. `None` if a block is
 /// singular or anything is not finite.
+///
+/// `W^-1 = P^T (L^-T B^-1 L^-1) P` is formed as LAPACK `sytri` does: invert
+/// L (`n^3/3` flops), scale its rows by `B^-1`, and only the lower half of
+/// the symmetric product `L^-T (B^-1 L^-1)` (`n^3/3`): with the factorisation
+/// `n^3` flops in all, against `2.3 n^3` for solving with the identity.
 pub(crate) fn symmetric_inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
+    let n = m.rows();
     let f = view(m).lblt(Side::Lower);
     let (d, e) = (f.B_diag().column_vector(), f.B_subdiag().column_vector());
-    let n = m.rows();
+    let mut linv = Mat::<f64>::zeros(n, n);
+    invert_unit_lower_triangular(linv.as_mut(), f.L(), Par::Seq);
+    for i in 0..n {
+        linv[(i, i)] = 1.0;
+    }
+    // Y = B^-1 L^-1, block by block; ln |det W| = sum of ln |det block|.
+    let mut y = linv.clone();
     let mut logdet = 0.0;
     let mut i = 0;
     while i < n {
-        let det = if i + 1 < n && e[i] != 0.0 {
-            // 2 x 2 block [[d_i, e_i], [e_i, d_i+1]].
-            let det = d[i] * d[i + 1] - e[i] * e[i];
+        if i + 1 < n && e[i] != 0.0 {
+            // 2 x 2 block [[a, b], [b, c]]: inverse [[c, -b], [-b, a]] / det.
+            let (a, b, c) = (d[i], e[i], d[i + 1]);
+            let det = a * c - b * b;
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            logdet += det.abs().ln();
+            for j in 0..=i + 1 {
+                let (r0, r1) = (linv[(i, j)], linv[(i + 1, j)]);
+                y[(i, j)] = (c * r0 - b * r1) / det;
+                y[(i + 1, j)] = (a * r1 - b * r0) / det;
+            }
             i += 2;
-            det
         } else {
+            let a = d[i];
+            if a == 0.0 || !a.is_finite() {
+                return None;
+            }
+            logdet += a.abs().ln();
+            for j in 0..=i {
+                y[(i, j)] /= a;
+            }
             i += 1;
-            d[i - 1]
-        };
-        if det == 0.0 || !det.is_finite() {
-            return None;
         }
-        logdet += det.abs().ln();
     }
-    // Symmetric: the column-major data is the row-major data.
-    let inv = from_faer_t(&f.inverse());
+    let mut z = Mat::<f64>::zeros(n, n);
+    triangular_matmul(
+        z.as_mut(),
+        BlockStructure::TriangularLower,
+        Accum::Replace,
+        linv.transpose(),
+        BlockStructure::UnitTriangularUpper,
+        y.as_ref(),
+        BlockStructure::Rectangular,
+        1.0,
+        Par::Seq,
+    );
+    // (P b)_i = b_perm[i], so W^-1[perm[i], perm[j]] = Z[i, j].
+    let perm = f.P().arrays().0;
+    let mut inv = Matrix::zeros(n, n);
+    for j in 0..n {
+        for i in j..n {
+            let v = z[(i, j)];
+            inv[(perm[i], perm[j])] = v;
+            inv[(perm[j], perm[i])] = v;
+        }
+    }
     inv.max_abs().is_finite().then_some((inv, logdet))
 }
 
@@ -230,6 +276,30 @@ mod tests {
             }
         }
         assert!(symmetric_inverse_logdet(&Matrix::zeros(2, 2)).is_none());
+    }
+
+    #[test]
+    fn symmetric_inverse_agrees_with_lu_on_a_40_state_indefinite_matrix() {
+        // Zero diagonal forces 2 x 2 pivots and row exchanges. Second method:
+        // the LU inverse; both are backward stable, so they agree and
+        // X W = I to ~ n eps cond(W) (a factor 100 of slack on that bound).
+        let n = 40;
+        let w = Matrix::from_fn(n, n, |i, j| {
+            if i == j {
+                0.0
+            } else {
+                ((i + j) as f64).sin() + ((i * j) as f64).cos()
+            }
+        });
+        let sv = singular_values(&w).unwrap();
+        let bound = 100.0 * n as f64 * f64::EPSILON * sv[0] / sv[n - 1];
+        let (x, ld) = symmetric_inverse_logdet(&w).unwrap();
+        let (x_lu, ld_lu) = inverse_logdet(&w).unwrap();
+        assert!((ld - ld_lu).abs() < 1e-10 * ld_lu.abs().max(1.0), "{ld} vs {ld_lu}");
+        assert!(x.sub(&x_lu).norm_fro() <= bound * x_lu.norm_fro(), "vs LU, bound {bound:e}");
+        let off = x.mul(&w).sub(&Matrix::identity(n)).norm_fro();
+        assert!(off <= bound, "||X W - I|| = {off:e}, bound {bound:e}");
+        assert_eq!(x, x.t(), "exactly symmetric");
     }
 
     #[test]
