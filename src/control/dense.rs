@@ -13,8 +13,8 @@
 use super::matrix::Matrix;
 use faer::linalg::matmul::matmul as gemm;
 use faer::linalg::matmul::triangular::{matmul as triangular_matmul, BlockStructure};
-use faer::linalg::triangular_inverse::invert_unit_lower_triangular;
 use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
+use faer::linalg::triangular_inverse::invert_unit_lower_triangular;
 use faer::{c64, Accum, Mat, MatMut, MatRef, Par, Side};
 
 /// Zero-copy view of the row-major storage.
@@ -262,7 +262,11 @@ mod tests {
         // [[2, 1, 0], [1, 0, 3], [0, 3, -1]]: det = 2 (0 - 9) - 1 (-1) = -17,
         // inverse = adj / det with the cofactors below (exact rationals).
         let m = Matrix::from_rows(
-            &[vec![2.0, 1.0, 0.0], vec![1.0, 0.0, 3.0], vec![0.0, 3.0, -1.0]],
+            &[
+                vec![2.0, 1.0, 0.0],
+                vec![1.0, 0.0, 3.0],
+                vec![0.0, 3.0, -1.0],
+            ],
             3,
         );
         let adj = [[-9.0, 1.0, 3.0], [1.0, -2.0, -6.0], [3.0, -6.0, -1.0]];
@@ -295,8 +299,14 @@ mod tests {
         let bound = 100.0 * n as f64 * f64::EPSILON * sv[0] / sv[n - 1];
         let (x, ld) = symmetric_inverse_logdet(&w).unwrap();
         let (x_lu, ld_lu) = inverse_logdet(&w).unwrap();
-        assert!((ld - ld_lu).abs() < 1e-10 * ld_lu.abs().max(1.0), "{ld} vs {ld_lu}");
-        assert!(x.sub(&x_lu).norm_fro() <= bound * x_lu.norm_fro(), "vs LU, bound {bound:e}");
+        assert!(
+            (ld - ld_lu).abs() < 1e-10 * ld_lu.abs().max(1.0),
+            "{ld} vs {ld_lu}"
+        );
+        assert!(
+            x.sub(&x_lu).norm_fro() <= bound * x_lu.norm_fro(),
+            "vs LU, bound {bound:e}"
+        );
         let off = x.mul(&w).sub(&Matrix::identity(n)).norm_fro();
         assert!(off <= bound, "||X W - I|| = {off:e}, bound {bound:e}");
         assert_eq!(x, x.t(), "exactly symmetric");

@@ -287,7 +287,10 @@ mod tests {
             c.t().to_rows(),
             vec![vec![1.0, 4.0], vec![2.0, 5.0], vec![3.0, 6.0]]
         );
-        assert_eq!(c.block(0, 1, 2, 2).to_rows(), vec![vec![2.0, 3.0], vec![5.0, 6.0]]);
+        assert_eq!(
+            c.block(0, 1, 2, 2).to_rows(),
+            vec![vec![2.0, 3.0], vec![5.0, 6.0]]
+        );
         let mut z = Matrix::zeros(3, 4);
         z.set_block(1, 2, &a);
         assert_eq!(z[(1, 2)] + z[(1, 3)] + z[(2, 2)] + z[(2, 3)], 10.0);
