@@ -128,7 +128,11 @@ fn reference_and_disturbance_steps_settle_without_error() {
     // 1e-8 of the disturbance torque, as above.
     assert!((s_gb * u(&x, 0.0, 1000.0) + s_hub * 1000.0).abs() < 1e-8 * 1000.0 * s_hub.abs());
     let x = closed_loop_step(&l, &d, &[1.0], &[0.0], t);
-    assert!(u(&x, 1.0, 0.0).abs() < 1e-8 * d.pre_gain[0][0].abs());
+    // After the reference step u = -K x + N r is a difference of O(N r)
+    // terms, so the exponential's error on x (the 1e-5 admitted for y above)
+    // carries over: 1e-5 of N r. Measured 4.7e-6 absolute (4e-8 of N); a
+    // 1e-14 change in K (rounding in the CARE) moved it from below 1e-8 N.
+    assert!(u(&x, 1.0, 0.0).abs() < 1e-5 * d.pre_gain[0][0].abs());
 }
 
 #[test]
