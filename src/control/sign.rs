@@ -6,8 +6,7 @@
 //!   `J = [[0, I], [-I, 0]]`: `W <- (c W + J W^-1 J / c) / 2`, which keeps the
 //!   Hamiltonian structure exactly (W stays exactly symmetric). W is inverted
 //!   by the symmetric indefinite (Bunch-Kaufman) factorisation, half the
-//!   flops of LU, and the step is applied in place (Byers 1987; Benner,
-//!   Byers, Quintana-Orti, Quintana-Orti 2000 use the same structure).
+//!   flops of LU, and the step is applied in place.
 //!   `sign(H) = -J W_inf` has the stable invariant subspace `[I; S]` as the
 //!   kernel of `sign(H) + I`, and S follows from an overdetermined
 //!   least-squares problem.
