@@ -2,9 +2,12 @@
 //! faer API change touches this file alone. Everything is in terms of the
 //! crate-internal [`Matrix`].
 //!
-//! Used: GEMM, partial-pivoting LU (inverse, log-determinant, solve), Householder
-//! QR (least squares), Cholesky, the symmetric eigen-solver, SVD, and the
-//! general eigenvalue solver (eigenvalues only). faer's general QZ
+//! Used: GEMM, partial-pivoting LU (inverse, log-determinant, solve),
+//! Bunch-Kaufman `LBL^T` with a unit-triangular inverse and a triangular
+//! product (symmetric inverse), Householder QR (least squares), Cholesky, the
+//! symmetric eigen-solver, SVD, and the general eigenvalue solver
+//! (eigenvalues only). Matrices are passed to faer as zero-copy views of the
+//! row-major storage where faer accepts strided input. faer's general QZ
 //! (`generalized_eigen`) is NOT used: it was measured wrong by up to 0.8 % at
 //! 200 x 200 and NaN beyond 300 states. faer 0.24 keeps its real Schur form
 //! crate-private, so the Riccati solver does not rely on a Schur form at all
