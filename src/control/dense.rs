@@ -2,42 +2,75 @@
 //! faer API change touches this file alone. Everything is in terms of the
 //! crate-internal [`Matrix`].
 //!
-//! Used: GEMM, partial-pivoting LU (inverse, log-determinant, solve), Householder
-//! QR (least squares), Cholesky, the symmetric eigen-solver, SVD, and the
-//! general eigenvalue solver (eigenvalues only). faer's general QZ
+//! Used: GEMM, partial-pivoting LU (inverse, log-determinant, solve),
+//! Bunch-Kaufman `LBL^T` with a unit-triangular inverse and a triangular
+//! product (symmetric inverse), Householder QR (least squares), Cholesky, the
+//! symmetric eigen-solver, SVD, and the general eigenvalue solver
+//! (eigenvalues only). Matrices are passed to faer as zero-copy views of the
+//! row-major storage where faer accepts strided input. faer's general QZ
 //! (`generalized_eigen`) is NOT used: it was measured wrong by up to 0.8 % at
 //! 200 x 200 and NaN beyond 300 states. faer 0.24 keeps its real Schur form
 //! crate-private, so the Riccati solver does not rely on a Schur form at all
 //! (see `sign.rs`).
 
 use super::matrix::Matrix;
+use faer::linalg::matmul::matmul as gemm;
+use faer::linalg::matmul::triangular::{matmul as triangular_matmul, BlockStructure};
 use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
-use faer::{c64, Mat, Side};
+use faer::linalg::triangular_inverse::invert_unit_lower_triangular;
+use faer::{c64, Accum, Mat, MatMut, MatRef, Par, Side};
+
+/// Zero-copy view of the row-major storage.
+fn view(m: &Matrix) -> MatRef<'_, f64> {
+    MatRef::from_row_major_slice(m.as_slice(), m.rows(), m.cols())
+}
+
+/// Zero-copy view of the row-major storage read column by column: the
+/// transpose of `m`.
+fn view_t(m: &Matrix) -> MatRef<'_, f64> {
+    MatRef::from_column_major_slice(m.as_slice(), m.cols(), m.rows())
+}
 
 fn to_faer(m: &Matrix) -> Mat<f64> {
-    Mat::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)])
+    view(m).to_owned()
 }
 
 fn from_faer(m: &Mat<f64>) -> Matrix {
-    Matrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)])
+    let mut out = Matrix::zeros(m.nrows(), m.ncols());
+    MatMut::from_row_major_slice_mut(out.as_mut_slice(), m.nrows(), m.ncols()).copy_from(m);
+    out
 }
 
-/// `op(a) * b` with `op(a) = a^T` if `transpose_a`, by faer's blocked GEMM.
+/// The transpose of the column-major `m` as a row-major [`Matrix`]: a copy
+/// of contiguous columns.
+fn from_faer_t(m: &Mat<f64>) -> Matrix {
+    let (r, c) = (m.nrows(), m.ncols());
+    let mut data = Vec::with_capacity(r * c);
+    for j in 0..c {
+        data.extend_from_slice(m.col_as_slice(j));
+    }
+    Matrix::from_vec(c, r, data)
+}
+
+/// `op(a) * b` with `op(a) = a^T` if `transpose_a`, by faer's blocked GEMM
+/// on views of the row-major storage (no copies).
 pub(crate) fn matmul(a: &Matrix, b: &Matrix, transpose_a: bool) -> Matrix {
-    let fa = to_faer(a);
-    let fb = to_faer(b);
-    let c = if transpose_a {
-        fa.transpose() * &fb
-    } else {
-        &fa * &fb
-    };
-    from_faer(&c)
+    let lhs = if transpose_a { view_t(a) } else { view(a) };
+    let mut out = Matrix::zeros(lhs.nrows(), b.cols());
+    let (r, c) = (out.rows(), out.cols());
+    let dst = MatMut::from_row_major_slice_mut(out.as_mut_slice(), r, c);
+    gemm(dst, Accum::Replace, lhs, view(b), 1.0, Par::Seq);
+    out
 }
 
 /// Inverse by LU with partial pivoting, and `ln |det|`. `None` if a pivot is
 /// zero or anything is not finite.
+///
+/// The row-major storage of `m` read column-major is `m^T`; its inverse
+/// `m^-T`, column-major, read row-major is `m^-1`. So LU runs on `m^T`
+/// (same determinant, same stability) and nothing is copied strided.
 pub(crate) fn inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
-    let lu = to_faer(m).partial_piv_lu();
+    let lu = view_t(m).partial_piv_lu();
     let u = lu.U();
     let mut logdet = 0.0;
     for i in 0..u.nrows() {
@@ -47,7 +80,82 @@ pub(crate) fn inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
         }
         logdet += p.ln();
     }
-    let inv = from_faer(&lu.inverse());
+    let inv = from_faer_t(&lu.inverse());
+    inv.max_abs().is_finite().then_some((inv, logdet))
+}
+
+/// Inverse of a symmetric (indefinite) matrix by the Bunch-Kaufman
+/// factorisation `W = P^T L B L^T P` (L unit lower, B block diagonal with
+/// 1 x 1 and 2 x 2 blocks), and `ln |det|` from the blocks of B. The lower
+/// triangle is read; the inverse is exactly symmetric. `None` if a block is
+/// singular or anything is not finite.
+///
+/// `W^-1 = P^T (L^-T B^-1 L^-1) P` is formed as LAPACK `sytri` does: invert
+/// L (`n^3/3` flops), scale its rows by `B^-1`, and only the lower half of
+/// the symmetric product `L^-T (B^-1 L^-1)` (`n^3/3`): with the factorisation
+/// `n^3` flops in all, against `2.3 n^3` for solving with the identity.
+pub(crate) fn symmetric_inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
+    let n = m.rows();
+    let f = view(m).lblt(Side::Lower);
+    let (d, e) = (f.B_diag().column_vector(), f.B_subdiag().column_vector());
+    let mut linv = Mat::<f64>::zeros(n, n);
+    invert_unit_lower_triangular(linv.as_mut(), f.L(), Par::Seq);
+    for i in 0..n {
+        linv[(i, i)] = 1.0;
+    }
+    // Y = B^-1 L^-1, block by block; ln |det W| = sum of ln |det block|.
+    let mut y = linv.clone();
+    let mut logdet = 0.0;
+    let mut i = 0;
+    while i < n {
+        if i + 1 < n && e[i] != 0.0 {
+            // 2 x 2 block [[a, b], [b, c]]: inverse [[c, -b], [-b, a]] / det.
+            let (a, b, c) = (d[i], e[i], d[i + 1]);
+            let det = a * c - b * b;
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            logdet += det.abs().ln();
+            for j in 0..=i + 1 {
+                let (r0, r1) = (linv[(i, j)], linv[(i + 1, j)]);
+                y[(i, j)] = (c * r0 - b * r1) / det;
+                y[(i + 1, j)] = (a * r1 - b * r0) / det;
+            }
+            i += 2;
+        } else {
+            let a = d[i];
+            if a == 0.0 || !a.is_finite() {
+                return None;
+            }
+            logdet += a.abs().ln();
+            for j in 0..=i {
+                y[(i, j)] /= a;
+            }
+            i += 1;
+        }
+    }
+    let mut z = Mat::<f64>::zeros(n, n);
+    triangular_matmul(
+        z.as_mut(),
+        BlockStructure::TriangularLower,
+        Accum::Replace,
+        linv.transpose(),
+        BlockStructure::UnitTriangularUpper,
+        y.as_ref(),
+        BlockStructure::Rectangular,
+        1.0,
+        Par::Seq,
+    );
+    // (P b)_i = b_perm[i], so W^-1[perm[i], perm[j]] = Z[i, j].
+    let perm = f.P().arrays().0;
+    let mut inv = Matrix::zeros(n, n);
+    for j in 0..n {
+        for i in j..n {
+            let v = z[(i, j)];
+            inv[(perm[i], perm[j])] = v;
+            inv[(perm[j], perm[i])] = v;
+        }
+    }
     inv.max_abs().is_finite().then_some((inv, logdet))
 }
 
@@ -146,6 +254,96 @@ pub(crate) fn eigenvalues(m: &Matrix) -> Option<Vec<(f64, f64)>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn symmetric_inverse_matches_hand_inverses_with_both_pivot_sizes() {
+        // [[0, 1], [1, 0]] forces a 2 x 2 pivot: it is its own inverse, |det| 1.
+        let swap = Matrix::from_rows(&[vec![0.0, 1.0], vec![1.0, 0.0]], 2);
+        let (inv, ld) = symmetric_inverse_logdet(&swap).unwrap();
+        assert_eq!(inv, swap);
+        assert!(ld.abs() < 1e-15);
+        // [[2, 1, 0], [1, 0, 3], [0, 3, -1]]: det = 2 (0 - 9) - 1 (-1) = -17,
+        // inverse = adj / det with the cofactors below (exact rationals).
+        let m = Matrix::from_rows(
+            &[
+                vec![2.0, 1.0, 0.0],
+                vec![1.0, 0.0, 3.0],
+                vec![0.0, 3.0, -1.0],
+            ],
+            3,
+        );
+        let adj = [[-9.0, 1.0, 3.0], [1.0, -2.0, -6.0], [3.0, -6.0, -1.0]];
+        let (inv, ld) = symmetric_inverse_logdet(&m).unwrap();
+        assert!((ld - 17f64.ln()).abs() < 1e-14);
+        for i in 0..3 {
+            for j in 0..3 {
+                // Backward-stable factorisation of an O(1) matrix: a few ulps of 0.5.
+                assert!((inv[(i, j)] - adj[i][j] / -17.0).abs() < 4e-15, "{i}{j}");
+                assert_eq!(inv[(i, j)], inv[(j, i)], "exactly symmetric");
+            }
+        }
+        assert!(symmetric_inverse_logdet(&Matrix::zeros(2, 2)).is_none());
+    }
+
+    #[test]
+    fn symmetric_inverse_agrees_with_lu_on_a_40_state_indefinite_matrix() {
+        // Zero diagonal forces 2 x 2 pivots and row exchanges. Second method:
+        // the LU inverse; both are backward stable, so they agree and
+        // X W = I to ~ n eps cond(W) (a factor 100 of slack on that bound).
+        let n = 40;
+        let w = Matrix::from_fn(n, n, |i, j| {
+            if i == j {
+                0.0
+            } else {
+                ((i + j) as f64).sin() + ((i * j) as f64).cos()
+            }
+        });
+        let sv = singular_values(&w).unwrap();
+        let bound = 100.0 * n as f64 * f64::EPSILON * sv[0] / sv[n - 1];
+        let (x, ld) = symmetric_inverse_logdet(&w).unwrap();
+        let (x_lu, ld_lu) = inverse_logdet(&w).unwrap();
+        assert!(
+            (ld - ld_lu).abs() < 1e-10 * ld_lu.abs().max(1.0),
+            "{ld} vs {ld_lu}"
+        );
+        assert!(
+            x.sub(&x_lu).norm_fro() <= bound * x_lu.norm_fro(),
+            "vs LU, bound {bound:e}"
+        );
+        let off = x.mul(&w).sub(&Matrix::identity(n)).norm_fro();
+        assert!(off <= bound, "||X W - I|| = {off:e}, bound {bound:e}");
+        assert_eq!(x, x.t(), "exactly symmetric");
+    }
+
+    #[test]
+    fn views_give_the_same_products_and_inverse_as_the_plain_loops() {
+        // 3 x 2 times 2 x 4 (and its transpose product) against the
+        // definition, and the transposed-view LU inverse against [[4, 1], [2, 3]]^-1.
+        let a = Matrix::from_fn(3, 2, |i, j| (1 + i + 3 * j) as f64);
+        let b = Matrix::from_fn(2, 4, |i, j| (i as f64) - 0.5 * j as f64);
+        let c = matmul(&a, &b, false);
+        let ct = matmul(&a, &Matrix::from_fn(3, 4, |i, j| (i * j) as f64), true);
+        for i in 0..3 {
+            for j in 0..4 {
+                let want: f64 = (0..2).map(|k| a[(i, k)] * b[(k, j)]).sum();
+                assert_eq!(c[(i, j)], want);
+            }
+        }
+        for i in 0..2 {
+            for j in 0..4 {
+                let want: f64 = (0..3).map(|k| a[(k, i)] * (k * j) as f64).sum();
+                assert_eq!(ct[(i, j)], want);
+            }
+        }
+        let m = Matrix::from_rows(&[vec![4.0, 1.0], vec![2.0, 3.0]], 2);
+        let (inv, _) = inverse_logdet(&m).unwrap();
+        let want = [[0.3, -0.1], [-0.2, 0.4]];
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!((inv[(i, j)] - want[i][j]).abs() < 1e-15, "{i}{j}");
+            }
+        }
+    }
 
     #[test]
     fn wrapper_round_trips_small_hand_cases() {
