@@ -12,6 +12,7 @@
 //! - [`butterworth`]: Butterworth design as second-order sections ([`butter`]), the
 //!   response of `scipy.signal.butter(..., output="sos", fs=fs)`;
 //! - [`filtfilt`]: [`sosfilt`] and zero-phase [`sosfiltfilt`] as scipy's;
+//! - [`number`]: shortest round-trip text of a float ([`push_number`]), as `format!`;
 //! - [`table`]: named numeric columns of a CSV time history ([`Table`]).
 //!
 //! Every failure is a [`SignalError`] carrying the offending index or value.
@@ -22,6 +23,7 @@
 pub mod butterworth;
 mod error;
 pub mod filtfilt;
+pub mod number;
 pub mod peaks;
 pub mod series;
 pub mod spectrum;
@@ -34,6 +36,7 @@ mod reference_tests;
 pub use butterworth::{butter, magnitude_response, Band, Section, MAX_ORDER};
 pub use error::SignalError;
 pub use filtfilt::{filtfilt_padlen, sosfilt, sosfilt_with_state, sosfilt_zi, sosfiltfilt};
+pub use number::push_number;
 pub use peaks::{find_peaks, nearest_order, OrderLabel, Peak, PeakInterpolation, PeakOptions};
 pub use series::{check_finite, select_time_range, uniform_step, DEFAULT_STEP_TOLERANCE};
 pub use spectrum::{amplitude_spectrum, amplitude_spectrum_of_series, Spectrum};

@@ -1,6 +1,7 @@
 //! Columns of a CSV time-history file (a header of names, then numbers), as written by
 //! `rotordrive simulate` or by `numpy.savetxt(..., delimiter=",", header=..., comments="")`.
 
+use super::number::push_number;
 use std::collections::BTreeMap;
 
 /// Why a CSV table could not be read.
@@ -154,7 +155,9 @@ impl Table {
 /// CSV text of named columns of equal length, numbers in shortest round-trip form.
 pub fn to_csv(names: &[&str], columns: &[&[f64]]) -> String {
     let rows = columns.first().map_or(0, |c| c.len());
-    let mut out = names.join(",");
+    // About 20 bytes per number: one allocation for the whole table.
+    let mut out = String::with_capacity(rows * (columns.len() * 20 + 1) + 64);
+    out.push_str(&names.join(","));
     out.push('\n');
     for r in 0..rows {
         for (c, col) in columns.iter().enumerate() {
@@ -166,17 +169,6 @@ pub fn to_csv(names: &[&str], columns: &[&[f64]]) -> String {
         out.push('\n');
     }
     out
-}
-
-/// Append `x` so that it reads back exactly, without long runs of zeros.
-pub fn push_number(out: &mut String, x: f64) {
-    use std::fmt::Write;
-    let a = x.abs();
-    if a == 0.0 || (1e-5..1e16).contains(&a) {
-        let _ = write!(out, "{x}");
-    } else {
-        let _ = write!(out, "{x:e}");
-    }
 }
 
 fn split(line: &str) -> impl Iterator<Item = &str> {

@@ -7,7 +7,8 @@ use crate::model::Model;
 use super::alpha::AlphaParams;
 use super::dense::{Lu, Matrix};
 use super::scenario::{Scenario, TorqueLaw, TorqueSource};
-use super::system::{Matrices, Owner, System};
+use super::speed_update::SpeedUpdate;
+use super::system::{Coefficient, Matrices, Owner, System};
 use super::SimulateError;
 
 /// State at one time: velocities, strains and their rates.
@@ -66,6 +67,19 @@ struct Factored {
     varying: bool,
     mats: Matrices,
     lu: Lu,
+    /// Corrects the solve to each step's blade speeds.
+    update: SpeedUpdate,
+}
+
+/// Per-step vectors kept between steps, so that a step allocates nothing.
+#[derive(Clone, Debug, Default)]
+struct Workspace {
+    speeds: Vec<f64>,
+    v_hat: Vec<f64>,
+    v_p: Vec<f64>,
+    rhs: Vec<f64>,
+    bvp: Vec<f64>,
+    sigma: Vec<f64>,
 }
 
 /// The integrator for one scenario.
@@ -91,6 +105,9 @@ pub struct Integrator<'a> {
     /// Torques per model node held constant over the next step (the engines'), N m.
     pub held_torques: Vec<f64>,
     cache: Option<Factored>,
+    work: Workspace,
+    /// A state of an earlier step whose vectors the next step reuses.
+    spare: Option<State>,
 }
 
 impl<'a> Integrator<'a> {
@@ -115,6 +132,8 @@ impl<'a> Integrator<'a> {
             factorizations: 0,
             held_torques: Vec::new(),
             cache: None,
+            work: Workspace::default(),
+            spare: None,
         }
     }
 
@@ -150,6 +169,12 @@ impl<'a> Integrator<'a> {
         coefficients: &[super::system::Coefficient],
     ) -> Vec<f64> {
         let mut b = vec![0.0; self.system.n];
+        self.forcing_into(t, state, coefficients, &mut b);
+        b
+    }
+
+    /// [`Self::forcing`] added into `b` (length n).
+    fn forcing_into(&self, t: f64, state: &State, coefficients: &[Coefficient], b: &mut [f64]) {
         for src in &self.scenario.torques {
             if let (Some(tau), Some((q, c, _))) =
                 (self.source_value(src, t, state), coefficients[src.node])
@@ -183,33 +208,36 @@ impl<'a> Integrator<'a> {
                 b[q] += f * moment;
             }
         }
-        b
     }
 
     /// Rotor speed for each blade block's centrifugal stiffness in a step from `st`
     /// evaluated at `t`: the prescribed speed at `t` when the hub's group is driven,
     /// else the hub speed of `st` (explicit; see [`super::blades`]).
     pub fn rotor_speeds(&self, st: &State, t: f64) -> Vec<f64> {
-        self.system
-            .blades
-            .iter()
-            .map(|b| {
-                let hub = b.reduced.hub;
-                let Some((q, ch, _)) = self.system.coefficient(hub, t) else {
-                    return 0.0;
-                };
-                if let Some(c) = self.constraints.iter().find(|c| c.q == q) {
-                    let cd = self.system.coefficient(c.dof, t).map_or(1.0, |x| x.1);
-                    return self.scenario.speeds[c.speed].profile.value(t) * ch / cd;
-                }
-                let ch0 = self.system.coefficient(hub, st.t).map_or(0.0, |x| x.1);
-                ch0 * st.v[q]
-            })
-            .collect()
+        let mut out = Vec::new();
+        self.rotor_speeds_into(st, t, &mut out);
+        out
+    }
+
+    /// [`Self::rotor_speeds`] into `out` (cleared first).
+    fn rotor_speeds_into(&self, st: &State, t: f64, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.system.blades.iter().map(|b| {
+            let hub = b.reduced.hub;
+            let Some((q, ch, _)) = self.system.coefficient(hub, t) else {
+                return 0.0;
+            };
+            if let Some(c) = self.constraints.iter().find(|c| c.q == q) {
+                let cd = self.system.coefficient(c.dof, t).map_or(1.0, |x| x.1);
+                return self.scenario.speeds[c.speed].profile.value(t) * ch / cd;
+            }
+            let ch0 = self.system.coefficient(hub, st.t).map_or(0.0, |x| x.1);
+            ch0 * st.v[q]
+        }));
     }
 
     /// Subtract the blade blocks' elastic force K(Omega) y from `rhs`, with y per row.
-    fn blade_forces(&self, speeds: &[f64], y: &dyn Fn(usize) -> f64, rhs: &mut [f64]) {
+    fn blade_forces(&self, speeds: &[f64], y: impl Fn(usize) -> f64, rhs: &mut [f64]) {
         for (b, &omega) in self.system.blades.iter().zip(speeds) {
             for (i, &qi) in b.q.iter().enumerate() {
                 let f: f64 = b
@@ -239,7 +267,7 @@ impl<'a> Integrator<'a> {
             .map(|(k, r)| 0.5 * r.stiffness * st.s[k] * st.s[k])
             .sum();
         let mut force = vec![0.0; self.system.n];
-        self.blade_forces(&speeds, &|row| -st.s[row], &mut force);
+        self.blade_forces(&speeds, |row| -st.s[row], &mut force);
         let blades: f64 = self
             .system
             .blades
@@ -297,31 +325,48 @@ impl<'a> Integrator<'a> {
         })?;
         self.factorizations += 1;
         let varying = self.system.varies_between(t, t + h);
+        let update = SpeedUpdate::new(&lu, n + nc, &self.system.blades);
         self.cache = Some(Factored {
             h,
             varying,
             mats,
             lu,
+            update,
         });
         Ok(())
     }
 
     /// One step of length h from `st`.
     pub fn step(&mut self, st: &State, h: f64) -> Result<State, SimulateError> {
+        let mut next = self.spare.take().unwrap_or_else(|| st.clone());
+        let mut work = std::mem::take(&mut self.work);
+        let done = self.step_with(st, h, &mut next, &mut work);
+        self.work = work;
+        done.map(|()| next)
+    }
+
+    /// One step of length h from `st` into `next`, with the vectors of `w`.
+    fn step_with(
+        &mut self,
+        st: &State,
+        h: f64,
+        next: &mut State,
+        w: &mut Workspace,
+    ) -> Result<(), SimulateError> {
         let p = self.params;
         let t1 = st.t + h;
-        let speeds = self.rotor_speeds(st, st.t + p.alpha_f * h);
+        self.rotor_speeds_into(st, st.t + p.alpha_f * h, &mut w.speeds);
         let stale = match &self.cache {
             None => true,
             Some(f) => {
                 f.varying
                     || f.h != h
-                    || !speeds_close(&f.mats.rotor_speeds, &speeds)
+                    || !speeds_close(&f.mats.rotor_speeds, &w.speeds)
                     || self.system.varies_between(st.t, t1)
             }
         };
         if stale {
-            self.factor(st.t, h, &speeds)?;
+            self.factor(st.t, h, &w.speeds)?;
         }
         let Some(f) = self.cache.as_ref() else {
             return Err(SimulateError::Failed {
@@ -333,24 +378,29 @@ impl<'a> Integrator<'a> {
         let (am, af, g) = (p.alpha_m, p.alpha_f, p.gamma);
         let beta = af * g * h;
         let t_a = st.t + af * h;
-        let v_hat: Vec<f64> = (0..n).map(|i| st.v[i] + h * (1.0 - g) * st.vd[i]).collect();
-        let v_p: Vec<f64> = (0..n)
-            .map(|i| st.v[i] + af * h * (1.0 - g) * st.vd[i])
-            .collect();
+        w.v_hat.clear();
+        w.v_hat
+            .extend((0..n).map(|i| st.v[i] + h * (1.0 - g) * st.vd[i]));
+        w.v_p.clear();
+        w.v_p
+            .extend((0..n).map(|i| st.v[i] + af * h * (1.0 - g) * st.vd[i]));
         let rows = &self.system.rows;
-        let mut rhs = self.forcing(t_a, st, &f.mats.coefficients);
+        w.rhs.clear();
+        w.rhs.resize(n, 0.0);
+        self.forcing_into(t_a, st, &f.mats.coefficients, &mut w.rhs);
         // - (1 - am) M v'_n - (D + G) v_p
-        f.mats.mass.mul_add(-(1.0 - am), &st.vd, &mut rhs);
-        f.mats.damping.mul_add(-1.0, &v_p, &mut rhs);
+        f.mats.mass.mul_add(-(1.0 - am), &st.vd, &mut w.rhs);
+        f.mats.damping.mul_add(-1.0, &w.v_p, &mut w.rhs);
         // - B^T K [s_p + beta/am (B v_p - (1 - am) s'_n)]
-        let mut bvp = vec![0.0; rows.len()];
+        w.bvp.clear();
+        w.bvp.resize(rows.len(), 0.0);
         for (k, terms) in f.mats.rows_q.iter().enumerate() {
-            let w: f64 = terms
+            let u: f64 = terms
                 .iter()
                 .filter(|x| x.0 != usize::MAX)
-                .map(|&(q, c)| c * v_p[q])
+                .map(|&(q, c)| c * w.v_p[q])
                 .sum();
-            bvp[k] = w;
+            w.bvp[k] = u;
             let kk = if self.active[k] {
                 rows[k].stiffness
             } else {
@@ -360,96 +410,68 @@ impl<'a> Integrator<'a> {
                 continue;
             }
             let s_p = st.s[k] + af * h * (1.0 - g) * st.sd[k];
-            let z = kk * (s_p + beta / am * (w - (1.0 - am) * st.sd[k]));
+            let z = kk * (s_p + beta / am * (u - (1.0 - am) * st.sd[k]));
             for &(q, c) in terms.iter().filter(|x| x.0 != usize::MAX) {
-                rhs[q] -= c * z;
+                w.rhs[q] -= c * z;
             }
         }
         // Blade rows: the same predictor through the rotor's dense stiffness.
+        let bvp = &w.bvp;
         let predicted = |k: usize| {
             st.s[k] + af * h * (1.0 - g) * st.sd[k] + beta / am * (bvp[k] - (1.0 - am) * st.sd[k])
         };
-        self.blade_forces(&speeds, &predicted, &mut rhs);
-        let coeff_end = if self.system.varies_between(st.t, t1) {
-            self.system.coefficients(t1)
+        self.blade_forces(&w.speeds, predicted, &mut w.rhs);
+        let scheduled;
+        let coeff_end: &[Coefficient] = if self.system.varies_between(st.t, t1) {
+            scheduled = self.system.coefficients(t1);
+            &scheduled
         } else {
-            f.mats.coefficients.clone()
+            &f.mats.coefficients
         };
         for c in &self.constraints {
             let target = self.scenario.speeds[c.speed].profile.value(t1);
             let coeff = coeff_end[c.dof].map_or(1.0, |x| x.1);
             // c v_{n+1} = target with v_{n+1} = v_hat + gamma h a.
-            rhs.push((target - coeff * v_hat[c.q]) / (g * h));
+            w.rhs.push((target - coeff * w.v_hat[c.q]) / (g * h));
         }
-        self.solve_with_speeds(f, &speeds, beta * beta / am, &mut rhs);
-        let a = &rhs[..n];
-        let mut next = State {
-            t: t1,
-            v: (0..n).map(|i| v_hat[i] + g * h * a[i]).collect(),
-            s: vec![0.0; rows.len()],
-            vd: a.to_vec(),
-            sd: vec![0.0; rows.len()],
-            lambda: rhs[n..].to_vec(),
+        // The blade stiffness at this step's speeds: sigma_b = scale d(Omega_b^2).
+        let scale = beta * beta / am;
+        w.sigma.clear();
+        w.sigma.extend(
+            w.speeds
+                .iter()
+                .zip(&f.mats.rotor_speeds)
+                .map(|(&s, &sf)| scale * (s * s - sf * sf)),
+        );
+        let Some(f) = self.cache.as_mut() else {
+            return Err(SimulateError::Failed {
+                time: st.t,
+                message: "no factorization".into(),
+            });
         };
+        f.lu.solve(&mut w.rhs);
+        f.update.apply(&self.system.blades, &w.sigma, &mut w.rhs);
+        let a = &w.rhs[..n];
+        next.t = t1;
+        next.v.clear();
+        next.v.extend((0..n).map(|i| w.v_hat[i] + g * h * a[i]));
+        next.vd.clear();
+        next.vd.extend_from_slice(a);
+        next.lambda.clear();
+        next.lambda.extend_from_slice(&w.rhs[n..]);
+        next.s.resize(rows.len(), 0.0);
+        next.sd.resize(rows.len(), 0.0);
         for (k, terms) in f.mats.rows_q.iter().enumerate() {
             let ba: f64 = terms
                 .iter()
                 .filter(|x| x.0 != usize::MAX)
                 .map(|&(q, c)| c * a[q])
                 .sum();
-            let a_s = (bvp[k] + beta * ba - (1.0 - am) * st.sd[k]) / am;
+            let a_s = (w.bvp[k] + beta * ba - (1.0 - am) * st.sd[k]) / am;
             next.sd[k] = a_s;
             next.s[k] = st.s[k] + h * (1.0 - g) * st.sd[k] + g * h * a_s;
         }
-        Ok(next)
-    }
-
-    /// Solve the step's saddle system for the blade stiffness at `speeds`, with the
-    /// factors of `f` (built at nearby speeds): defect correction
-    /// `x_{k+1} = x_0 - H_f^-1 dH x_k`, dH = `scale` (K(speeds) - K(f's speeds)) on the
-    /// blade coordinates. |H_f^-1 dH| <= |d(Omega^2)| / Omega^2 <= [`SPEED_REFACTOR`]
-    /// (K_cf Omega^2 is part of K), so at most seven corrections (one solve each, far
-    /// cheaper than assembling and factoring) leave 1e-16: the same solution as a
-    /// refactored matrix, to rounding. None when the speeds are equal.
-    fn solve_with_speeds(&self, f: &Factored, speeds: &[f64], scale: f64, rhs: &mut [f64]) {
-        f.lu.solve(rhs);
-        if f.mats.rotor_speeds == speeds {
-            return;
-        }
-        // Contraction rho <= max |d(Omega^2)| / Omega^2; k corrections leave rho^(k+1).
-        let rho = self
-            .system
-            .blades
-            .iter()
-            .zip(speeds)
-            .zip(&f.mats.rotor_speeds)
-            .map(|((_, &w), &wf)| (w * w - wf * wf).abs() / (w * w).max(wf * wf).max(1e-300))
-            .fold(0.0, f64::max);
-        let corrections = (1..=7).find(|&k| rho.powi(k + 1) <= 1e-16).unwrap_or(7);
-        let x0 = rhs.to_vec();
-        for _ in 0..corrections {
-            let mut d = vec![0.0; rhs.len()];
-            for ((b, &w), &wf) in self
-                .system
-                .blades
-                .iter()
-                .zip(speeds)
-                .zip(&f.mats.rotor_speeds)
-            {
-                let dw2 = w * w - wf * wf;
-                for (i, &qi) in b.q.iter().enumerate() {
-                    d[qi] =
-                        b.q.iter()
-                            .enumerate()
-                            .map(|(j, &qj)| scale * dw2 * b.reduced.centrifugal[i][j] * rhs[qj])
-                            .sum();
-                }
-            }
-            f.lu.solve(&mut d);
-            for ((x, a), b) in rhs.iter_mut().zip(&x0).zip(&d) {
-                *x = a - b;
-            }
-        }
+        Ok(())
     }
 
     /// Rates consistent with the equations at `st.t` (start, and after a clutch switch).
@@ -480,7 +502,7 @@ impl<'a> Integrator<'a> {
                 rhs[q] -= c * kk * st.s[k];
             }
         }
-        self.blade_forces(&speeds, &|k| st.s[k], &mut rhs);
+        self.blade_forces(&speeds, |k| st.s[k], &mut rhs);
         for (k, c) in self.constraints.iter().enumerate() {
             let (coeff, rate) = mats.coefficients[c.dof].map_or((1.0, 0.0), |x| (x.1, x.2));
             a.add(n + k, c.q, coeff);
@@ -548,7 +570,11 @@ impl<'a> Integrator<'a> {
                     cur = trial;
                     self.consistent_rates(&mut cur)?;
                 }
-                None => return Ok(trial),
+                None => {
+                    // The vectors of the state left behind serve the next step.
+                    self.spare = Some(cur);
+                    return Ok(trial);
+                }
                 Some((theta, index)) => {
                     let mut at = if theta * left > 1e-12 * h {
                         self.step(&cur, theta * left)?
@@ -667,7 +693,7 @@ impl<'a> Integrator<'a> {
 }
 
 /// Relative change of Omega^2 above which the iteration matrix is refactored rather
-/// than corrected (see `Integrator::solve_with_speeds`).
+/// than corrected (see [`super::speed_update`]).
 pub const SPEED_REFACTOR: f64 = 1e-2;
 
 /// Whether blade stiffness at `a` may be corrected to `b` without refactoring.

@@ -49,6 +49,7 @@ pub mod profile;
 pub mod read;
 pub mod run;
 pub mod scenario;
+mod speed_update;
 pub mod system;
 
 pub use error::SimulateError;

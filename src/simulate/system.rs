@@ -112,6 +112,8 @@ pub struct System {
     links: Vec<Option<Link>>,
     base_ratio: Vec<f64>,
     schedule: Vec<Option<Profile>>,
+    /// Every coefficient, when no gear ratio has a schedule (they are then constant).
+    fixed: Option<Vec<Coefficient>>,
 }
 
 /// The matrices at one time.
@@ -246,7 +248,7 @@ impl System {
                 rows,
             })
             .collect();
-        System {
+        let mut system = System {
             n,
             n_physical: next,
             rows,
@@ -257,7 +259,12 @@ impl System {
             links,
             base_ratio: model.gears.iter().map(|g| g.ratio).collect(),
             schedule,
+            fixed: None,
+        };
+        if system.schedule.iter().all(Option::is_none) {
+            system.fixed = Some(system.coefficients(0.0));
         }
+        system
     }
 
     /// Ratio of gear `g` and its rate at `t`.
@@ -285,6 +292,9 @@ impl System {
 
     /// (q, c, c') of one physical DOF at `t` (as [`Self::coefficients`], no allocation).
     pub fn coefficient(&self, dof: usize, t: f64) -> Coefficient {
+        if let Some(fixed) = &self.fixed {
+            return fixed[dof];
+        }
         self.links[dof].as_ref().map(|l| {
             let (mut c, mut log_rate) = (1.0, 0.0);
             for &(g, e) in &l.path {

@@ -1,0 +1,256 @@
+//! The blade stiffness `K_el + Omega^2 K_cf` follows the rotor speed at every step; the
+//! iteration matrix is factorized at one speed and the step's solve is corrected to the
+//! step's speed exactly by the Sherman-Morrison-Woodbury identity on the blade block:
+//!
+//! ```text
+//! (H_f + E D E^T) x = b,   D = blockdiag(sigma_b K_cf,b),  sigma_b = scale (Omega_b^2 - Omega_f,b^2)
+//! x = x0 - Z (I + D W)^-1 D E^T x0,   x0 = H_f^-1 b,  Z = H_f^-1 E,  W = E^T Z
+//! ```
+//!
+//! E selects the m blade coordinates (m = 5 per rotor). Z and C = K_cf W are computed
+//! once per factorization (m solves); a step then costs one m x m solve and two
+//! m-column products instead of the up to seven full defect-correction solves of the
+//! previous scheme, and is exact to rounding for any speed change (the refactorization
+//! threshold [`super::integrate::SPEED_REFACTOR`] keeps `I + D W` within 1 % of the
+//! identity, so the small solve is well conditioned).
+
+use super::dense::Lu;
+#[cfg(test)]
+use super::dense::Matrix;
+use super::system::BladeCoords;
+
+/// `Z = H_f^-1 E` and `C = K_cf E^T Z` for one factorization, and scratch space.
+#[derive(Clone, Debug)]
+pub struct SpeedUpdate {
+    /// Generalized coordinate of each stacked blade coordinate.
+    coords: Vec<usize>,
+    /// Offset of each block's first stacked coordinate.
+    start: Vec<usize>,
+    /// Order of the factorized system (coordinates plus constraints).
+    order: usize,
+    /// Z, column j at `z[j * order..]`.
+    z: Vec<f64>,
+    /// C = blockdiag(K_cf) W, row-major m x m.
+    c: Vec<f64>,
+    /// I + D W for the current step, row-major.
+    s: Vec<f64>,
+    /// Right-hand side and solution of the small system.
+    r: Vec<f64>,
+}
+
+impl SpeedUpdate {
+    /// Precompute for the factors `lu` (order `order`) of the blade blocks `blades`.
+    pub fn new(lu: &Lu, order: usize, blades: &[BladeCoords]) -> Self {
+        let mut coords = Vec::new();
+        let mut start = Vec::new();
+        for coords_b in blades {
+            start.push(coords.len());
+            coords.extend(&coords_b.q);
+        }
+        let m = coords.len();
+        let mut z = vec![0.0; m * order];
+        for (j, &q) in coords.iter().enumerate() {
+            let col = &mut z[j * order..(j + 1) * order];
+            col[q] = 1.0;
+            lu.solve(col);
+        }
+        // W[k][j] = Z[coords[k]][j]; C[i][j] = sum_k K_cf[i][k] W[k][j] within a block.
+        let mut c = vec![0.0; m * m];
+        for (b, block) in blades.iter().enumerate() {
+            let cf = &block.reduced.centrifugal;
+            for li in 0..block.q.len() {
+                for j in 0..m {
+                    c[(start[b] + li) * m + j] = (0..block.q.len())
+                        .map(|lk| cf[li][lk] * z[j * order + coords[start[b] + lk]])
+                        .sum();
+                }
+            }
+        }
+        SpeedUpdate {
+            coords,
+            start,
+            order,
+            z,
+            c,
+            s: vec![0.0; m * m],
+            r: vec![0.0; m],
+        }
+    }
+
+    /// Turn `x = H_f^-1 b` into the solution for the stiffness changed by
+    /// `scale (Omega_b^2 - Omega_f,b^2) K_cf,b` on each block b (`sigma[b]`).
+    pub fn apply(&mut self, blades: &[BladeCoords], sigma: &[f64], x: &mut [f64]) {
+        let m = self.coords.len();
+        if m == 0 || sigma.iter().all(|&s| s == 0.0) {
+            return;
+        }
+        for (b, block) in blades.iter().enumerate() {
+            let first = self.start[b];
+            let size = block.q.len();
+            let cf = &block.reduced.centrifugal;
+            for li in 0..size {
+                let i = first + li;
+                let row = &cf[li];
+                let mut acc = 0.0;
+                for lk in 0..size {
+                    acc += row[lk] * x[self.coords[first + lk]];
+                }
+                self.r[i] = sigma[b] * acc;
+                let (s_row, c_row) = (&mut self.s[i * m..(i + 1) * m], &self.c[i * m..(i + 1) * m]);
+                for (sv, cv) in s_row.iter_mut().zip(c_row) {
+                    *sv = sigma[b] * cv;
+                }
+                s_row[i] += 1.0;
+            }
+        }
+        solve_in_place(&mut self.s, m, &mut self.r);
+        for (j, &y) in self.r.iter().enumerate() {
+            let col = &self.z[j * self.order..(j + 1) * self.order];
+            for (xi, zi) in x.iter_mut().zip(col) {
+                *xi -= zi * y;
+            }
+        }
+    }
+}
+
+/// Solve the row-major m x m system `a y = r` in place (Gaussian elimination with
+/// partial pivoting; `a` is overwritten). For `I + D W` near the identity.
+fn solve_in_place(a: &mut [f64], m: usize, r: &mut [f64]) {
+    for k in 0..m {
+        let mut p = k;
+        for i in k + 1..m {
+            if a[i * m + k].abs() > a[p * m + k].abs() {
+                p = i;
+            }
+        }
+        if p != k {
+            for j in 0..m {
+                a.swap(k * m + j, p * m + j);
+            }
+            r.swap(k, p);
+        }
+        let d = a[k * m + k];
+        let (upper, lower) = a.split_at_mut((k + 1) * m);
+        let pivot_row = &upper[k * m..];
+        for (i, row) in lower.chunks_exact_mut(m).enumerate() {
+            let f = row[k] / d;
+            if f != 0.0 {
+                for (x, y) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                    *x -= f * y;
+                }
+                r[k + 1 + i] -= f * r[k];
+            }
+        }
+    }
+    for i in (0..m).rev() {
+        let row = &a[i * m..(i + 1) * m];
+        let s: f64 = row[i + 1..]
+            .iter()
+            .zip(&r[i + 1..])
+            .map(|(a, b)| a * b)
+            .sum();
+        r[i] = (r[i] - s) / row[i];
+    }
+}
+
+/// `a + sigma_b E K_cf,b E^T` as a new matrix (the refactorized reference for tests).
+#[cfg(test)]
+fn updated(a: &Matrix, blades: &[BladeCoords], sigma: &[f64]) -> Matrix {
+    let mut out = a.clone();
+    for (b, &s) in blades.iter().zip(sigma) {
+        for (i, &qi) in b.q.iter().enumerate() {
+            for (j, &qj) in b.q.iter().enumerate() {
+                out.add(qi, qj, s * b.reduced.centrifugal[i][j]);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate::blades::ReducedBlade;
+
+    fn block(q: Vec<usize>, cf: Vec<Vec<f64>>) -> BladeCoords {
+        let m = q.len();
+        BladeCoords {
+            reduced: ReducedBlade {
+                rotor: 0,
+                hub: 0,
+                mass: vec![vec![0.0; m]; m],
+                elastic: vec![vec![0.0; m]; m],
+                centrifugal: cf,
+                damping: vec![vec![0.0; m]; m],
+                coupling: vec![0.0; m],
+                rigid_inertia: 0.0,
+                tip: vec![0.0; m],
+                length: 1.0,
+                load: vec![0.0; m],
+                reference_speed: 1.0,
+                basis_hz: vec![],
+            },
+            rows: (0..m).collect(),
+            q,
+        }
+    }
+
+    #[test]
+    fn matches_a_refactorized_matrix_for_small_and_large_speed_changes() {
+        // A 9 x 9 nonsymmetric, diagonally dominant matrix with a zero-diagonal
+        // constraint row and column (as the saddle matrix), two blade blocks of 3 and 2
+        // coordinates with symmetric K_cf. Reference: LU of the updated matrix itself.
+        let n = 9;
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut a = Matrix::zeros(n);
+        for i in 0..n - 1 {
+            for j in 0..n - 1 {
+                a.add(i, j, rnd() + if i == j { 4.0 } else { 0.0 });
+            }
+        }
+        a.add(n - 1, 0, 1.0);
+        a.add(0, n - 1, 1.0);
+        let sym = |m: usize, rnd: &mut dyn FnMut() -> f64| {
+            let mut s = vec![vec![0.0; m]; m];
+            for i in 0..m {
+                for j in 0..=i {
+                    let v = rnd() + if i == j { 2.0 } else { 0.0 };
+                    s[i][j] = v;
+                    s[j][i] = v;
+                }
+            }
+            s
+        };
+        let blades = vec![
+            block(vec![2, 4, 5], sym(3, &mut rnd)),
+            block(vec![6, 7], sym(2, &mut rnd)),
+        ];
+        let lu = Lu::new(&a).unwrap();
+        let mut update = SpeedUpdate::new(&lu, n, &blades);
+        let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+        for sigma in [[1e-3, -2e-3], [0.3, 0.5], [0.0, 1e-9]] {
+            let mut x = b.clone();
+            lu.solve(&mut x);
+            update.apply(&blades, &sigma, &mut x);
+            let mut reference = b.clone();
+            Lu::new(&updated(&a, &blades, &sigma))
+                .unwrap()
+                .solve(&mut reference);
+            // Both are backward-stable solves of a well-conditioned 9 x 9 system:
+            // agreement to a few hundred eps of the solution's size.
+            let size = reference.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for (u, v) in x.iter().zip(&reference) {
+                assert!(
+                    (u - v).abs() <= 1e-13 * size,
+                    "sigma {sigma:?}: {x:?} vs {reference:?}"
+                );
+            }
+        }
+    }
+}
