@@ -56,12 +56,14 @@ impl SpeedUpdate {
         }
         // W[k][j] = Z[coords[k]][j]; C[i][j] = sum_k K_cf[i][k] W[k][j] within a block.
         let mut c = vec![0.0; m * m];
-        for (b, block) in blades.iter().enumerate() {
-            let cf = &block.reduced.centrifugal;
-            for li in 0..block.q.len() {
+        for (block, &first) in blades.iter().zip(&start) {
+            let block_coords = &coords[first..first + block.q.len()];
+            for (li, cf_row) in block.reduced.centrifugal.iter().enumerate() {
                 for j in 0..m {
-                    c[(start[b] + li) * m + j] = (0..block.q.len())
-                        .map(|lk| cf[li][lk] * z[j * order + coords[start[b] + lk]])
+                    c[(first + li) * m + j] = cf_row
+                        .iter()
+                        .zip(block_coords)
+                        .map(|(cv, &q)| cv * z[j * order + q])
                         .sum();
                 }
             }
@@ -84,21 +86,19 @@ impl SpeedUpdate {
         if m == 0 || sigma.iter().all(|&s| s == 0.0) {
             return;
         }
-        for (b, block) in blades.iter().enumerate() {
-            let first = self.start[b];
-            let size = block.q.len();
-            let cf = &block.reduced.centrifugal;
-            for li in 0..size {
+        for ((block, &first), &sb) in blades.iter().zip(&self.start).zip(sigma) {
+            let block_coords = &self.coords[first..first + block.q.len()];
+            for (li, cf_row) in block.reduced.centrifugal.iter().enumerate() {
                 let i = first + li;
-                let row = &cf[li];
-                let mut acc = 0.0;
-                for lk in 0..size {
-                    acc += row[lk] * x[self.coords[first + lk]];
-                }
-                self.r[i] = sigma[b] * acc;
+                let acc: f64 = cf_row
+                    .iter()
+                    .zip(block_coords)
+                    .map(|(cv, &q)| cv * x[q])
+                    .sum();
+                self.r[i] = sb * acc;
                 let (s_row, c_row) = (&mut self.s[i * m..(i + 1) * m], &self.c[i * m..(i + 1) * m]);
                 for (sv, cv) in s_row.iter_mut().zip(c_row) {
-                    *sv = sigma[b] * cv;
+                    *sv = sb * cv;
                 }
                 s_row[i] += 1.0;
             }
@@ -218,12 +218,10 @@ mod tests {
         a.add(0, n - 1, 1.0);
         let sym = |m: usize, rnd: &mut dyn FnMut() -> f64| {
             let mut s = vec![vec![0.0; m]; m];
-            for i in 0..m {
-                for j in 0..=i {
-                    let v = rnd() + if i == j { 2.0 } else { 0.0 };
-                    s[i][j] = v;
-                    s[j][i] = v;
-                }
+            for (i, j) in (0..m).flat_map(|i| (0..=i).map(move |j| (i, j))) {
+                let v = rnd() + if i == j { 2.0 } else { 0.0 };
+                s[i][j] = v;
+                s[j][i] = v;
             }
             s
         };
