@@ -29,6 +29,19 @@ pub const T_MAX: f64 = 2000.0;
 /// Raw h(T_REF) and phi(T_REF) of air (checked against the polynomial in a test).
 const AIR_H_REF: f64 = 288546.38218843646;
 const AIR_PHI_REF: f64 = -1207.6859188389083;
+/// Raw h(T_REF) and phi(T_REF) of the products correction alone (weight 1): the raw
+/// values are linear in the weight f/(1+f), so [`Gas::products`] needs no polynomial
+/// (checked against the polynomial in a test).
+const FUEL_H_REF: f64 = 55457.36099115707;
+const FUEL_PHI_REF: f64 = 2877.6550791710633;
+
+/// Newton step, K, after which the inversions stop. Newton's error after a step
+/// `dt` is at most `c dt^2` with `c = max |f''| / (2 min |f'|)`: for h(T),
+/// `c = max |cp'| / (2 cp) < 1.4e-4 /K`; for phi(T), `c = max |cp'/cp - 1/T| / 2
+/// < 2.6e-3 /K` (200-2000 K, fuel-air ratio 0-0.05; both bounds checked in a test).
+/// A step below 5e-5 K therefore leaves less than 7e-12 K (5e-15 relative at
+/// 1 400 K), as accurate as the previous test on a further step, one step sooner.
+const CONVERGED_STEP: f64 = 5e-5;
 
 /// Walsh & Fletcher F3.23, dry air, kJ/(kg K) per power of Tz.
 const A: [f64; 9] = [
@@ -59,14 +72,12 @@ impl Gas {
 
     /// Products of burning kerosene at fuel-air ratio `far` (mass of fuel per mass of air).
     pub fn products(far: f64) -> Gas {
-        let mut gas = Gas {
-            weight: far / (1.0 + far),
-            h_ref: 0.0,
-            phi_ref: 0.0,
-        };
-        gas.h_ref = gas.h_raw(T_REF);
-        gas.phi_ref = gas.phi_raw(T_REF);
-        gas
+        let weight = far / (1.0 + far);
+        Gas {
+            weight,
+            h_ref: AIR_H_REF + weight * FUEL_H_REF,
+            phi_ref: AIR_PHI_REF + weight * FUEL_PHI_REF,
+        }
     }
 
     /// Specific heat at constant pressure, J/(kg K).
@@ -104,7 +115,7 @@ impl Gas {
         for _ in 0..30 {
             let dt = (self.enthalpy(t) - h) / self.cp(t);
             t -= dt;
-            if dt.abs() < 1e-10 * t {
+            if dt.abs() < CONVERGED_STEP {
                 break;
             }
         }
@@ -117,7 +128,7 @@ impl Gas {
         for _ in 0..30 {
             let dt = (self.entropy_function(t) - phi) * t / self.cp(t);
             t -= dt;
-            if dt.abs() < 1e-10 * t {
+            if dt.abs() < CONVERGED_STEP {
                 break;
             }
         }
@@ -126,21 +137,9 @@ impl Gas {
 
     /// Temperature after an isentropic change of pressure by `ratio` (out/in) from `t_in`, K.
     pub fn isentropic_temperature(&self, t_in: f64, ratio: f64) -> f64 {
-        self.isentropic_temperature_from(t_in, self.entropy_function(t_in), self.cp(t_in), ratio)
-    }
-
-    /// [`Self::isentropic_temperature`] with phi and cp at the inlet given (the same
-    /// arithmetic, for callers that expand from one inlet state many times).
-    pub fn isentropic_temperature_from(
-        &self,
-        t_in: f64,
-        phi_in: f64,
-        cp_in: f64,
-        ratio: f64,
-    ) -> f64 {
-        let phi = phi_in + GAS_CONSTANT * ratio.ln();
+        let phi = self.entropy_function(t_in) + GAS_CONSTANT * ratio.ln();
         // Start from the constant-cp law with cp at the inlet: Newton then needs 2-3 steps.
-        let guess = t_in * ratio.powf(GAS_CONSTANT / cp_in);
+        let guess = t_in * ratio.powf(GAS_CONSTANT / self.cp(t_in));
         self.temperature_from_entropy(phi, guess)
     }
 
@@ -219,9 +218,73 @@ mod tests {
 
     #[test]
     fn cached_reference_values_are_the_polynomial_values() {
-        let fresh = Gas::products(0.0);
-        assert!((fresh.h_ref - Gas::AIR.h_ref).abs() < 1e-9);
-        assert!((fresh.phi_ref - Gas::AIR.phi_ref).abs() < 1e-12);
+        // Rounding of a sum of ~10 terms of size 3e5 (h) and 3e3 (phi): ~1e-10, 1e-12.
+        for far in [0.0, 0.01, 0.022, 0.05] {
+            let gas = Gas::products(far);
+            assert!(
+                (gas.h_ref - gas.h_raw(T_REF)).abs() < 1e-9,
+                "h_ref at {far}"
+            );
+            assert!(
+                (gas.phi_ref - gas.phi_raw(T_REF)).abs() < 1e-11,
+                "phi_ref at {far}"
+            );
+        }
+        assert_eq!(Gas::products(0.0), Gas::AIR);
+    }
+
+    #[test]
+    fn newton_error_constants_bound_the_gas_polynomials() {
+        // The constants behind CONVERGED_STEP, on a 1 K grid over the fit's range;
+        // cp' by central differences (step 1e-3 K: error ~1e-9 of cp').
+        let (mut c_h, mut c_phi) = (0.0_f64, 0.0_f64);
+        for far in [0.0, 0.01, 0.02, 0.03, 0.04, 0.05] {
+            let gas = Gas::products(far);
+            for k in 0..=1800 {
+                let t = T_MIN + k as f64;
+                let cp = gas.cp(t);
+                let dcp = (gas.cp(t + 1e-3) - gas.cp(t - 1e-3)) / 2e-3;
+                c_h = c_h.max(dcp.abs() / (2.0 * cp));
+                c_phi = c_phi.max((dcp / cp - 1.0 / t).abs() / 2.0);
+            }
+        }
+        assert!(c_h < 1.4e-4 && c_phi < 2.6e-3, "c_h {c_h}, c_phi {c_phi}");
+    }
+
+    #[test]
+    fn inversions_agree_with_bisection_to_1e_11_kelvin() {
+        // Second method: bisection on the monotonic h(T) and phi(T) to the last bit,
+        // from cold guesses 300 K away and warm guesses 0.01 K away. The stated
+        // bound is 7e-12 K (CONVERGED_STEP); 1e-11 K adds the rounding of T.
+        let bisect = |f: &dyn Fn(f64) -> f64, target: f64| {
+            let (mut a, mut b) = (T_MIN - 50.0, T_MAX + 50.0);
+            for _ in 0..200 {
+                let m = 0.5 * (a + b);
+                if f(m) < target {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            0.5 * (a + b)
+        };
+        for far in [0.0, 0.015, 0.05] {
+            let gas = Gas::products(far);
+            for t in [210.0, 288.15, 717.0, 1123.6, 1479.0, 1990.0] {
+                let (h, phi) = (gas.enthalpy(t), gas.entropy_function(t));
+                let by_h = bisect(&|x| gas.enthalpy(x), h);
+                let by_phi = bisect(&|x| gas.entropy_function(x), phi);
+                for guess in [t - 300.0, t + 300.0, t - 0.01, t + 0.01] {
+                    let th = gas.temperature_from_enthalpy(h, guess);
+                    let tp = gas.temperature_from_entropy(phi, guess);
+                    assert!((th - by_h).abs() < 1e-11, "h: {th} vs {by_h} from {guess}");
+                    assert!(
+                        (tp - by_phi).abs() < 1e-11,
+                        "phi: {tp} vs {by_phi} from {guess}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -22,6 +22,7 @@ pub mod data;
 pub mod error;
 pub mod gas;
 pub mod integrate;
+mod interturbine;
 pub mod linear;
 pub mod maps;
 pub mod model;

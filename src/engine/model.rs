@@ -33,6 +33,7 @@ use std::cell::Cell;
 use super::data::EngineData;
 use super::error::EngineError;
 use super::gas::{Gas, GAS_CONSTANT};
+use super::interturbine::{self, Start};
 use super::maps::OffMap;
 
 /// Standard pressure of corrected flows, Pa.
@@ -181,29 +182,86 @@ pub struct Engine {
     pt_pr_scale: f64,
     pt_eff_scale: f64,
     hpt_capacity: f64,
-    /// P45/P4 of the last evaluation (the design value at first): both
-    /// turbines near choked keep it nearly constant, and consecutive calls of
-    /// an integrator are close, so it starts the next iteration.
-    last_interturbine_ratio: Cell<f64>,
+    /// Ambient air at the compressor inlet (constant: computed once).
+    inlet: Inflow,
+    /// Where the next evaluation starts its iterations.
+    warm: Cell<WarmStart>,
     gg_friction: f64,
     pt_friction: f64,
     exhaust_pressure: f64,
+    /// ln of `exhaust_pressure`.
+    ln_exhaust_pressure: f64,
 }
 
-/// Gas-generator turbine or power-turbine expansion from (t_in, p_in) to p_out.
-fn expand(gas: &Gas, t_in: f64, h_in: f64, ratio_out_in: f64, efficiency: f64) -> (f64, f64) {
-    let ts = gas.isentropic_temperature(t_in, ratio_out_in);
-    let h_out = h_in - efficiency * (h_in - gas.enthalpy(ts));
-    (gas.temperature_from_enthalpy(h_out, ts), h_out)
+/// The roots of the last successful evaluation (the design point's at first),
+/// the starting values of the next: consecutive calls of an integrator are
+/// close, so Newton and the secant start next to their answers. They change
+/// where the iterations start, not where they stop (to their tolerances:
+/// 7e-12 K, 1e-13 of the turbine flow).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct WarmStart {
+    /// ln(P45/P4): both turbines near choked keep it nearly constant.
+    ln_interturbine_ratio: f64,
+    /// d(flow mismatch)/d ln P45 at the last root (0: unknown).
+    interturbine_slope: f64,
+    /// Compressor isentropic and actual exit temperatures, K.
+    compressor: [f64; 2],
+    /// Gas-generator turbine isentropic exit temperature and T45, K.
+    gas_generator_turbine: [f64; 2],
+    /// Power-turbine isentropic exit temperature and T5, K.
+    power_turbine: [f64; 2],
 }
 
-/// Compressor exit temperature and enthalpy rise per kg for a pressure ratio and efficiency.
-fn compress(t2: f64, pressure_ratio: f64, efficiency: f64) -> (f64, f64) {
+/// A gas state entering a compression or expansion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Inflow {
+    t: f64,
+    h: f64,
+    phi: f64,
+}
+
+impl Inflow {
+    fn new(gas: &Gas, t: f64) -> Self {
+        Inflow {
+            t,
+            h: gas.enthalpy(t),
+            phi: gas.entropy_function(t),
+        }
+    }
+
+    /// Constant-cp estimate of the isentropic exit after ln(p_out/p_in) =
+    /// `ln_ratio`, for both exit temperatures: where Newton starts cold.
+    fn cold_guess(&self, gas: &Gas, ln_ratio: f64) -> [f64; 2] {
+        let ts = self.t * (GAS_CONSTANT * ln_ratio / gas.cp(self.t)).exp();
+        [ts, ts]
+    }
+}
+
+/// Turbine expansion by ln(p_out/p_in) = `ln_ratio` < 0 at an isentropic
+/// efficiency: ([isentropic exit, exit] temperatures, exit enthalpy), Newton
+/// started at `guess`.
+fn expand(
+    gas: &Gas,
+    inflow: &Inflow,
+    ln_ratio: f64,
+    efficiency: f64,
+    guess: [f64; 2],
+) -> ([f64; 2], f64) {
+    let ts = gas.temperature_from_entropy(inflow.phi + GAS_CONSTANT * ln_ratio, guess[0]);
+    let h_out = inflow.h - efficiency * (inflow.h - gas.enthalpy(ts));
+    ([ts, gas.temperature_from_enthalpy(h_out, guess[1])], h_out)
+}
+
+/// Compression of air by ln(pressure ratio) at an isentropic efficiency:
+/// ([isentropic exit, exit] temperatures, enthalpy rise per kg), Newton started at `guess`.
+fn compress(inflow: &Inflow, ln_ratio: f64, efficiency: f64, guess: [f64; 2]) -> ([f64; 2], f64) {
     let air = Gas::AIR;
-    let h2 = air.enthalpy(t2);
-    let ts = air.isentropic_temperature(t2, pressure_ratio);
-    let dh = (air.enthalpy(ts) - h2) / efficiency;
-    (air.temperature_from_enthalpy(h2 + dh, ts), dh)
+    let ts = air.temperature_from_entropy(inflow.phi + GAS_CONSTANT * ln_ratio, guess[0]);
+    let dh = (air.enthalpy(ts) - inflow.h) / efficiency;
+    (
+        [ts, air.temperature_from_enthalpy(inflow.h + dh, guess[1])],
+        dh,
+    )
 }
 
 /// Fuel-air ratio that heats air from t3 to t4: (1+f) h_p(T4, f) = h_a(T3) + f eta LHV,
@@ -232,7 +290,12 @@ impl Engine {
         if !(t4 < super::gas::T_MAX && t4 > 600.0) {
             return unreachable(format!("turbine inlet temperature {t4} K is outside the 600-2000 K range of the gas properties"));
         }
-        let (t3, dh_c) = compress(t2, d.pressure_ratio, data.compressor.efficiency);
+        let inlet = Inflow::new(&Gas::AIR, t2);
+        let ln_pr = d.pressure_ratio.ln();
+        let compressor_exit = inlet.cold_guess(&Gas::AIR, ln_pr);
+        let (compressor_exit, dh_c) =
+            compress(&inlet, ln_pr, data.compressor.efficiency, compressor_exit);
+        let t3 = compressor_exit[1];
         if t3 >= t4 {
             return unreachable(format!(
                 "compressor exit {t3:.1} K is not below the turbine inlet temperature {t4} K"
@@ -260,7 +323,20 @@ impl Engine {
         if pr_pt <= 1.05 {
             return unreachable(format!("the gas generator leaves a power-turbine pressure ratio of {pr_pt:.3}; raise the pressure ratio or the turbine inlet temperature"));
         }
-        let (_, h5) = expand(&gas, t45, h45, 1.0 / pr_pt, data.power_turbine.efficiency);
+        let pt_inflow = Inflow {
+            t: t45,
+            h: h45,
+            phi: gas.entropy_function(t45),
+        };
+        let ln_pr_pt = -pr_pt.ln();
+        let pt_exit = pt_inflow.cold_guess(&gas, ln_pr_pt);
+        let (pt_exit, h5) = expand(
+            &gas,
+            &pt_inflow,
+            ln_pr_pt,
+            data.power_turbine.efficiency,
+            pt_exit,
+        );
         let gross_per_air = (1.0 + far) * (h45 - h5);
         let shaft_per_air = gross_per_air * (1.0 - data.spools.power_turbine_friction);
         let w2 = d.power / shaft_per_air;
@@ -323,10 +399,18 @@ impl Engine {
             pt_pr_scale,
             pt_eff_scale,
             hpt_capacity: w4 * t4.sqrt() / p4,
-            last_interturbine_ratio: Cell::new(p45 / p4),
+            inlet,
+            warm: Cell::new(WarmStart {
+                ln_interturbine_ratio: (p45 / p4).ln(),
+                interturbine_slope: 0.0,
+                compressor: compressor_exit,
+                gas_generator_turbine: [t45s, t45],
+                power_turbine: pt_exit,
+            }),
             gg_friction,
             pt_friction,
             exhaust_pressure: p5,
+            ln_exhaust_pressure: p5.ln(),
             data,
         })
     }
@@ -384,7 +468,9 @@ impl Engine {
         let theta = t2 / T_STD;
         let delta = p2 / P_STD;
         let w2 = point.flow * self.comp_flow_scale * delta / theta.sqrt();
-        let (t3, dh_c) = compress(t2, pr, eta_c);
+        let warm = self.warm.get();
+        let (compressor_exit, dh_c) = compress(&self.inlet, pr.ln(), eta_c, warm.compressor);
+        let t3 = compressor_exit[1];
         let h3 = Gas::AIR.enthalpy(t3);
         let p_comp = w2 * dh_c;
 
@@ -400,37 +486,58 @@ impl Engine {
         let np = input.power_turbine_speed;
         let np_frac = np / self.design.power_turbine_speed;
         let t45_design = self.design.t45;
-        // Inlet properties of the HP-turbine expansion, the same for every trial p45.
-        let (phi4, cp4) = (gas.entropy_function(t4), gas.cp(t4));
-        let pt_point = |p45: f64| {
-            let ts = gas.isentropic_temperature_from(t4, phi4, cp4, p45 / p4);
-            let h45 = h4 - eta_hpt * (h4 - gas.enthalpy(ts));
-            let t45 = gas.temperature_from_enthalpy(h45, ts);
+        // Inlet of the HP-turbine expansion, the same for every trial P45 (tried as ln P45).
+        let inflow4 = Inflow {
+            t: t4,
+            h: h4,
+            phi: gas.entropy_function(t4),
+        };
+        let ln_p4 = p4.ln();
+        let pt_point = |ln_p45: f64, guess: [f64; 2]| {
+            let (exit, h45) = expand(&gas, &inflow4, ln_p45 - ln_p4, eta_hpt, guess);
+            let t45 = exit[1];
+            let p45 = ln_p45.exp();
             let pr_pt = p45 / self.exhaust_pressure;
             let map_speed = np_frac * (t45_design / t45).sqrt() * pm.map_design_speed;
             let tp = pm.map.at(map_speed, 1.0 + (pr_pt - 1.0) / self.pt_pr_scale);
             let flow = tp.flow * self.pt_flow_scale * p45 / t45.sqrt();
-            (flow - w4, t45, h45, tp)
+            (flow / w4 - 1.0, exit, h45, p45, tp)
         };
-        // The solver's last evaluation is at the root it returns: keep it, not recompute.
+        // The solver's last evaluation is at the root it returns: keep it, not
+        // recompute; each trial's Newton starts from the previous trial's temperatures.
         let last = Cell::new(None);
-        let residual = |p: f64| {
-            let point = pt_point(p);
-            last.set(Some((p, point)));
+        let residual = |ln_p45: f64| {
+            let guess = last.get().map_or(
+                warm.gas_generator_turbine,
+                |(_, p): (f64, (f64, [f64; 2], f64, f64, _))| p.1,
+            );
+            let point = pt_point(ln_p45, guess);
+            last.set(Some((ln_p45, point)));
             point.0
         };
-        let p45 = solve_pressure(residual, self.exhaust_pressure, p4, p4 * self.last_interturbine_ratio.get(), 1e-13 * w4).ok_or_else(|| EngineError::OffMap {
+        let start = Start {
+            ln_pressure: ln_p4 + warm.ln_interturbine_ratio,
+            slope: warm.interturbine_slope,
+        };
+        let (ln_p45, slope) = interturbine::solve(residual, self.ln_exhaust_pressure + 1e-9, ln_p4, start, 1e-13).ok_or_else(|| EngineError::OffMap {
             component: "power turbine",
             detail: format!("no pressure between the turbines passes the gas flow {w4:.4} kg/s (P4 {:.0} Pa, T4 {t4:.1} K, N_p {:.1} %)", p4, 100.0 * np_frac),
         })?;
-        self.last_interturbine_ratio.set(p45 / p4);
-        let (_, t45, h45, tp) = match last.get() {
-            Some((p, point)) if p == p45 => point,
-            _ => pt_point(p45),
+        let (_, hpt_exit, h45, p45, tp) = match last.get() {
+            Some((x, point)) if x == ln_p45 => point,
+            _ => pt_point(ln_p45, warm.gas_generator_turbine),
         };
+        let t45 = hpt_exit[1];
         let pr_pt = p45 / self.exhaust_pressure;
         let eta_pt = (tp.efficiency * self.pt_eff_scale).clamp(0.05, 1.0);
-        let (t5, h5) = expand(&gas, t45, h45, 1.0 / pr_pt, eta_pt);
+        let inflow45 = Inflow {
+            t: t45,
+            h: h45,
+            phi: gas.entropy_function(t45),
+        };
+        let ln_pr_pt = self.ln_exhaust_pressure - ln_p45;
+        let (pt_exit, h5) = expand(&gas, &inflow45, ln_pr_pt, eta_pt, warm.power_turbine);
+        let t5 = pt_exit[1];
         let p_hpt = w4 * (h4 - h45);
         let p_pt = w4 * (h45 - h5);
 
@@ -458,6 +565,13 @@ impl Engine {
         if rates.iter().any(|r| !r.is_finite()) || !torque.is_finite() {
             return Err(EngineError::NonFinite("engine rate"));
         }
+        self.warm.set(WarmStart {
+            ln_interturbine_ratio: ln_p45 - ln_p4,
+            interturbine_slope: slope,
+            compressor: compressor_exit,
+            gas_generator_turbine: hpt_exit,
+            power_turbine: pt_exit,
+        });
         Ok(Evaluation {
             rates,
             power_turbine_torque: torque,
@@ -488,59 +602,4 @@ impl Engine {
             },
         })
     }
-}
-
-/// Root of an increasing residual on (lo, hi), in ln p, to |residual| <= tol:
-/// secant steps from `guess` (a few suffice near the design ratio), and the
-/// bracketed Illinois method if they leave the interval or stall.
-fn solve_pressure(f: impl Fn(f64) -> f64, lo: f64, hi: f64, guess: f64, tol: f64) -> Option<f64> {
-    let (la, lb) = ((lo * (1.0 + 1e-9)).ln(), hi.ln());
-    if guess > lo && guess < hi {
-        let (mut x0, mut x1) = (guess.ln(), guess.ln() + 1e-5);
-        let (mut f0, mut f1) = (f(x0.exp()), f(x1.exp()));
-        for _ in 0..12 {
-            if f1.abs() <= tol {
-                return Some(x1.exp());
-            }
-            if f1 == f0 {
-                break;
-            }
-            let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
-            if !(x2 > la && x2 < lb) {
-                break;
-            }
-            (x0, f0) = (x1, f1);
-            x1 = x2;
-            f1 = f(x1.exp());
-        }
-    }
-    let (mut a, mut b) = (la, lb);
-    let (mut fa, mut fb) = (f(a.exp()), f(b.exp()));
-    if !(fa < 0.0 && fb > 0.0) {
-        return None;
-    }
-    let mut side = 0;
-    for _ in 0..200 {
-        let c = (a * fb - b * fa) / (fb - fa);
-        let fc = f(c.exp());
-        if fc.abs() <= tol || (b - a).abs() < 1e-15 {
-            return Some(c.exp());
-        }
-        if fc > 0.0 {
-            b = c;
-            fb = fc;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    None
 }
