@@ -52,6 +52,35 @@ const B: [f64; 8] = [
     -0.718874, 8.747481, -15.863157, 17.254096, -10.233795, 3.081778, -0.361112, -0.003919,
 ];
 
+/// A solved inversion of h(T) or phi(T), the start of the next one: the
+/// temperature, the value it inverted and dT/dvalue there. The next inversion
+/// starts at the first-order prediction `T + (value' - value) dT/dvalue`, whose
+/// error is `c (T' - T)^2` (see [`CONVERGED_STEP`]): for the millikelvin changes
+/// between the stages of an integrator step, one Newton step then converges.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inversion {
+    /// Temperature, K.
+    pub temperature: f64,
+    value: f64,
+    slope: f64,
+}
+
+impl Inversion {
+    /// A start at temperature `t` (clamped to the fit's range) with nothing known.
+    pub fn guess(t: f64) -> Self {
+        Inversion {
+            temperature: t.clamp(T_MIN, T_MAX),
+            value: 0.0,
+            slope: 0.0,
+        }
+    }
+
+    /// Where Newton starts for `value`, inside the fit's range.
+    fn predict(&self, value: f64) -> f64 {
+        (self.temperature + (value - self.value) * self.slope).clamp(T_MIN, T_MAX)
+    }
+}
+
 /// A gas of given fuel-air ratio: the factor of the products correction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gas {
@@ -104,35 +133,53 @@ impl Gas {
         self.phi_raw(t) - self.phi_ref
     }
 
-    /// Sensible internal energy u = h - R (T - T_REF), J/kg.
-    pub fn internal_energy(&self, t: f64) -> f64 {
-        self.enthalpy(t) - GAS_CONSTANT * (t - T_REF)
-    }
-
     /// Temperature with the given sensible enthalpy (Newton on cp), K.
     pub fn temperature_from_enthalpy(&self, h: f64, guess: f64) -> f64 {
-        let mut t = guess.clamp(T_MIN, T_MAX);
-        for _ in 0..30 {
-            let dt = (self.enthalpy(t) - h) / self.cp(t);
-            t -= dt;
-            if dt.abs() < CONVERGED_STEP {
-                break;
-            }
-        }
-        t
+        self.invert_enthalpy(h, Inversion::guess(guess)).temperature
     }
 
     /// Temperature with the given entropy function (Newton on cp/T), K.
     pub fn temperature_from_entropy(&self, phi: f64, guess: f64) -> f64 {
-        let mut t = guess.clamp(T_MIN, T_MAX);
+        self.invert_entropy(phi, Inversion::guess(guess))
+            .temperature
+    }
+
+    /// [`Self::temperature_from_enthalpy`] started from a nearby inversion.
+    pub fn invert_enthalpy(&self, h: f64, from: Inversion) -> Inversion {
+        let mut t = from.predict(h);
+        let mut slope = from.slope;
         for _ in 0..30 {
-            let dt = (self.entropy_function(t) - phi) * t / self.cp(t);
+            slope = 1.0 / self.cp(t);
+            let dt = (self.enthalpy(t) - h) * slope;
             t -= dt;
             if dt.abs() < CONVERGED_STEP {
                 break;
             }
         }
-        t
+        Inversion {
+            temperature: t,
+            value: h,
+            slope,
+        }
+    }
+
+    /// [`Self::temperature_from_entropy`] started from a nearby inversion.
+    pub fn invert_entropy(&self, phi: f64, from: Inversion) -> Inversion {
+        let mut t = from.predict(phi);
+        let mut slope = from.slope;
+        for _ in 0..30 {
+            slope = t / self.cp(t);
+            let dt = (self.entropy_function(t) - phi) * slope;
+            t -= dt;
+            if dt.abs() < CONVERGED_STEP {
+                break;
+            }
+        }
+        Inversion {
+            temperature: t,
+            value: phi,
+            slope,
+        }
     }
 
     /// Temperature after an isentropic change of pressure by `ratio` (out/in) from `t_in`, K.
@@ -295,6 +342,30 @@ mod tests {
             let phi = gas.entropy_function(t);
             assert!((gas.temperature_from_entropy(phi, 600.0) - t).abs() < 1e-8);
         }
+    }
+
+    /// From the inversion at 1 400 K, the one at 1 400.01 K.
+    fn predicts_the_next(value: &dyn Fn(f64) -> f64, invert: &dyn Fn(f64, Inversion) -> Inversion) {
+        let first = invert(value(1400.0), Inversion::guess(1000.0));
+        // The predictor's error is c dt^2 < 2.6e-3 /K * (0.01 K)^2 = 2.6e-7 K.
+        let predicted = first.predict(value(1400.01));
+        assert!((predicted - 1400.01).abs() < 2.6e-7, "{predicted}");
+        // Newton's first step is then below CONVERGED_STEP: one step, and the
+        // result agrees with a cold start to the stated 7e-12 K (+ rounding).
+        let next = invert(value(1400.01), first);
+        let cold = invert(value(1400.01), Inversion::guess(1000.0));
+        assert!((next.temperature - cold.temperature).abs() < 1e-11);
+    }
+
+    #[test]
+    fn a_nearby_inversion_predicts_the_next_within_one_newton_step() {
+        let gas = Gas::products(0.02);
+        predicts_the_next(&|t| gas.enthalpy(t), &|v, from| {
+            gas.invert_enthalpy(v, from)
+        });
+        predicts_the_next(&|t| gas.entropy_function(t), &|v, from| {
+            gas.invert_entropy(v, from)
+        });
     }
 
     #[test]

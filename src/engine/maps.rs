@@ -68,18 +68,21 @@ pub struct TurbineMap {
 
 /// Index `i` of the segment [x_i, x_i+1] holding `x` (edge segments outside) and the weight.
 fn segment(xs: &[f64], x: f64) -> (usize, f64) {
-    let n = xs.len();
-    let i = match xs.iter().position(|&v| v > x) {
-        Some(0) => 0,
-        Some(k) => k - 1,
-        None => n - 2,
-    }
-    .min(n - 2);
+    // xs rises strictly (checked on reading): binary search for the first value above x.
+    let i = xs.partition_point(|&v| v <= x).clamp(1, xs.len() - 1) - 1;
     (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
 }
 
 fn lerp(a: f64, b: f64, w: f64) -> f64 {
     a + (b - a) * w
+}
+
+/// Bilinear interpolation of table `m` ([speed][second]) in cell (i, j) with weights
+/// `ws` (speed) and `w` (second coordinate).
+#[inline]
+fn bilinear(m: &[Vec<f64>], (i, ws): (usize, f64), (j, w): (usize, f64)) -> f64 {
+    let (lo, hi) = (&m[i][j..j + 2], &m[i + 1][j..j + 2]);
+    lerp(lerp(lo[0], lo[1], w), lerp(hi[0], hi[1], w), ws)
 }
 
 impl CompressorMap {
@@ -160,11 +163,18 @@ impl CompressorMap {
     pub fn at(&self, speed: f64, beta: f64) -> CompressorPoint {
         let (i, ws) = segment(&self.speeds, speed);
         let (j, wb) = segment(&self.betas, beta);
-        let value = |m: &Vec<Vec<f64>>| {
-            let lo = lerp(m[i][j], m[i][j + 1], wb);
-            let hi = lerp(m[i + 1][j], m[i + 1][j + 1], wb);
-            lerp(lo, hi, ws)
-        };
+        self.interpolate(speed, (i, ws), beta, (j, wb))
+    }
+
+    /// The map at `speed` in speed segment `i` (weight `ws`) and `beta` in beta segment `j` (weight `wb`).
+    fn interpolate(
+        &self,
+        speed: f64,
+        (i, ws): (usize, f64),
+        beta: f64,
+        (j, wb): (usize, f64),
+    ) -> CompressorPoint {
+        let value = |m: &[Vec<f64>]| bilinear(m, (i, ws), (j, wb));
         CompressorPoint {
             beta,
             flow: value(&self.flow),
@@ -192,7 +202,9 @@ impl CompressorMap {
         .min(n - 2);
         let w = (pressure_ratio - line(j)) / (line(j + 1) - line(j));
         let beta = lerp(self.betas[j], self.betas[j + 1], w);
-        self.at(speed, beta)
+        // Beta lies in segment j with weight w (outside the lines: the edge segment,
+        // extrapolated, as `segment` would choose).
+        self.interpolate(speed, (i, ws), beta, (j, w))
     }
 
     fn off_map(&self, speed: f64, beta: f64) -> Option<OffMap> {
@@ -268,11 +280,7 @@ impl TurbineMap {
     pub fn at(&self, speed: f64, pressure_ratio: f64) -> TurbinePoint {
         let (i, ws) = segment(&self.speeds, speed);
         let (j, wp) = segment(&self.pressure_ratios, pressure_ratio);
-        let value = |m: &Vec<Vec<f64>>| {
-            let lo = lerp(m[i][j], m[i][j + 1], wp);
-            let hi = lerp(m[i + 1][j], m[i + 1][j + 1], wp);
-            lerp(lo, hi, ws)
-        };
+        let value = |m: &[Vec<f64>]| bilinear(m, (i, ws), (j, wp));
         let (s_lo, s_hi) = (self.speeds[0], self.speeds[self.speeds.len() - 1]);
         let (p_lo, p_hi) = (
             self.pressure_ratios[0],

@@ -32,7 +32,7 @@ use std::cell::Cell;
 
 use super::data::EngineData;
 use super::error::EngineError;
-use super::gas::{Gas, GAS_CONSTANT};
+use super::gas::{Gas, Inversion, GAS_CONSTANT, T_REF};
 use super::interturbine::{self, Start};
 use super::maps::OffMap;
 
@@ -191,6 +191,8 @@ pub struct Engine {
     exhaust_pressure: f64,
     /// ln of `exhaust_pressure`.
     ln_exhaust_pressure: f64,
+    /// ln(P4 / PR) = ln((1 - combustor loss) P2).
+    ln_compressor_exit_per_p4: f64,
 }
 
 /// The roots of the last successful evaluation (the design point's at first),
@@ -204,12 +206,12 @@ struct WarmStart {
     ln_interturbine_ratio: f64,
     /// d(flow mismatch)/d ln P45 at the last root (0: unknown).
     interturbine_slope: f64,
-    /// Compressor isentropic and actual exit temperatures, K.
-    compressor: [f64; 2],
-    /// Gas-generator turbine isentropic exit temperature and T45, K.
-    gas_generator_turbine: [f64; 2],
-    /// Power-turbine isentropic exit temperature and T5, K.
-    power_turbine: [f64; 2],
+    /// Compressor isentropic and actual exit temperatures.
+    compressor: [Inversion; 2],
+    /// Gas-generator turbine isentropic exit temperature and T45.
+    gas_generator_turbine: [Inversion; 2],
+    /// Power-turbine isentropic exit temperature and T5.
+    power_turbine: [Inversion; 2],
 }
 
 /// A gas state entering a compression or expansion.
@@ -231,37 +233,40 @@ impl Inflow {
 
     /// Constant-cp estimate of the isentropic exit after ln(p_out/p_in) =
     /// `ln_ratio`, for both exit temperatures: where Newton starts cold.
-    fn cold_guess(&self, gas: &Gas, ln_ratio: f64) -> [f64; 2] {
+    fn cold_guess(&self, gas: &Gas, ln_ratio: f64) -> [Inversion; 2] {
         let ts = self.t * (GAS_CONSTANT * ln_ratio / gas.cp(self.t)).exp();
-        [ts, ts]
+        [Inversion::guess(ts); 2]
     }
 }
 
 /// Turbine expansion by ln(p_out/p_in) = `ln_ratio` < 0 at an isentropic
-/// efficiency: ([isentropic exit, exit] temperatures, exit enthalpy), Newton
-/// started at `guess`.
+/// efficiency: (the [isentropic exit, exit] temperature inversions, exit
+/// enthalpy), Newton started from `from`.
 fn expand(
     gas: &Gas,
     inflow: &Inflow,
     ln_ratio: f64,
     efficiency: f64,
-    guess: [f64; 2],
-) -> ([f64; 2], f64) {
-    let ts = gas.temperature_from_entropy(inflow.phi + GAS_CONSTANT * ln_ratio, guess[0]);
-    let h_out = inflow.h - efficiency * (inflow.h - gas.enthalpy(ts));
-    ([ts, gas.temperature_from_enthalpy(h_out, guess[1])], h_out)
+    from: [Inversion; 2],
+) -> ([Inversion; 2], f64) {
+    let ts = gas.invert_entropy(inflow.phi + GAS_CONSTANT * ln_ratio, from[0]);
+    let h_out = inflow.h - efficiency * (inflow.h - gas.enthalpy(ts.temperature));
+    ([ts, gas.invert_enthalpy(h_out, from[1])], h_out)
 }
 
-/// Compression of air by ln(pressure ratio) at an isentropic efficiency:
-/// ([isentropic exit, exit] temperatures, enthalpy rise per kg), Newton started at `guess`.
-fn compress(inflow: &Inflow, ln_ratio: f64, efficiency: f64, guess: [f64; 2]) -> ([f64; 2], f64) {
+/// Compression of air by ln(pressure ratio) at an isentropic efficiency: (the
+/// [isentropic exit, exit] temperature inversions, enthalpy rise per kg),
+/// Newton started from `from`.
+fn compress(
+    inflow: &Inflow,
+    ln_ratio: f64,
+    efficiency: f64,
+    from: [Inversion; 2],
+) -> ([Inversion; 2], f64) {
     let air = Gas::AIR;
-    let ts = air.temperature_from_entropy(inflow.phi + GAS_CONSTANT * ln_ratio, guess[0]);
-    let dh = (air.enthalpy(ts) - inflow.h) / efficiency;
-    (
-        [ts, air.temperature_from_enthalpy(inflow.h + dh, guess[1])],
-        dh,
-    )
+    let ts = air.invert_entropy(inflow.phi + GAS_CONSTANT * ln_ratio, from[0]);
+    let dh = (air.enthalpy(ts.temperature) - inflow.h) / efficiency;
+    ([ts, air.invert_enthalpy(inflow.h + dh, from[1])], dh)
 }
 
 /// Fuel-air ratio that heats air from t3 to t4: (1+f) h_p(T4, f) = h_a(T3) + f eta LHV,
@@ -295,7 +300,7 @@ impl Engine {
         let compressor_exit = inlet.cold_guess(&Gas::AIR, ln_pr);
         let (compressor_exit, dh_c) =
             compress(&inlet, ln_pr, data.compressor.efficiency, compressor_exit);
-        let t3 = compressor_exit[1];
+        let t3 = compressor_exit[1].temperature;
         if t3 >= t4 {
             return unreachable(format!(
                 "compressor exit {t3:.1} K is not below the turbine inlet temperature {t4} K"
@@ -404,13 +409,14 @@ impl Engine {
                 ln_interturbine_ratio: (p45 / p4).ln(),
                 interturbine_slope: 0.0,
                 compressor: compressor_exit,
-                gas_generator_turbine: [t45s, t45],
+                gas_generator_turbine: [Inversion::guess(t45s), Inversion::guess(t45)],
                 power_turbine: pt_exit,
             }),
             gg_friction,
             pt_friction,
             exhaust_pressure: p5,
             ln_exhaust_pressure: p5.ln(),
+            ln_compressor_exit_per_p4: ((1.0 - c.pressure_loss) * p2).ln(),
             data,
         })
     }
@@ -469,8 +475,11 @@ impl Engine {
         let delta = p2 / P_STD;
         let w2 = point.flow * self.comp_flow_scale * delta / theta.sqrt();
         let warm = self.warm.get();
-        let (compressor_exit, dh_c) = compress(&self.inlet, pr.ln(), eta_c, warm.compressor);
-        let t3 = compressor_exit[1];
+        // ln PR = ln P4 - ln((1 - loss) P2): one logarithm for both uses of ln P4.
+        let ln_p4 = p4.ln();
+        let ln_pr = ln_p4 - self.ln_compressor_exit_per_p4;
+        let (compressor_exit, dh_c) = compress(&self.inlet, ln_pr, eta_c, warm.compressor);
+        let t3 = compressor_exit[1].temperature;
         let h3 = Gas::AIR.enthalpy(t3);
         let p_comp = w2 * dh_c;
 
@@ -492,10 +501,9 @@ impl Engine {
             h: h4,
             phi: gas.entropy_function(t4),
         };
-        let ln_p4 = p4.ln();
-        let pt_point = |ln_p45: f64, guess: [f64; 2]| {
-            let (exit, h45) = expand(&gas, &inflow4, ln_p45 - ln_p4, eta_hpt, guess);
-            let t45 = exit[1];
+        let pt_point = |ln_p45: f64, from: [Inversion; 2]| {
+            let (exit, h45) = expand(&gas, &inflow4, ln_p45 - ln_p4, eta_hpt, from);
+            let t45 = exit[1].temperature;
             let p45 = ln_p45.exp();
             let pr_pt = p45 / self.exhaust_pressure;
             let map_speed = np_frac * (t45_design / t45).sqrt() * pm.map_design_speed;
@@ -509,7 +517,7 @@ impl Engine {
         let residual = |ln_p45: f64| {
             let guess = last.get().map_or(
                 warm.gas_generator_turbine,
-                |(_, p): (f64, (f64, [f64; 2], f64, f64, _))| p.1,
+                |(_, p): (f64, (f64, [Inversion; 2], f64, f64, _))| p.1,
             );
             let point = pt_point(ln_p45, guess);
             last.set(Some((ln_p45, point)));
@@ -527,7 +535,7 @@ impl Engine {
             Some((x, point)) if x == ln_p45 => point,
             _ => pt_point(ln_p45, warm.gas_generator_turbine),
         };
-        let t45 = hpt_exit[1];
+        let t45 = hpt_exit[1].temperature;
         let pr_pt = p45 / self.exhaust_pressure;
         let eta_pt = (tp.efficiency * self.pt_eff_scale).clamp(0.05, 1.0);
         let inflow45 = Inflow {
@@ -537,7 +545,7 @@ impl Engine {
         };
         let ln_pr_pt = self.ln_exhaust_pressure - ln_p45;
         let (pt_exit, h5) = expand(&gas, &inflow45, ln_pr_pt, eta_pt, warm.power_turbine);
-        let t5 = pt_exit[1];
+        let t5 = pt_exit[1].temperature;
         let p_hpt = w4 * (h4 - h45);
         let p_pt = w4 * (h45 - h5);
 
@@ -557,7 +565,9 @@ impl Engine {
         let cv = gas.cp(t4) - GAS_CONSTANT;
         let enthalpy_in = w2 * h3;
         let enthalpy_out = w4 * h4;
-        let dt4 = (enthalpy_in + heat - enthalpy_out - gas.internal_energy(t4) * dm) / (mass * cv);
+        // Sensible internal energy u = h - R (T - T_REF).
+        let u4 = h4 - GAS_CONSTANT * (t4 - T_REF);
+        let dt4 = (enthalpy_in + heat - enthalpy_out - u4 * dm) / (mass * cv);
         let dp4 = GAS_CONSTANT / volume * (t4 * dm + mass * dt4);
         let dwf = (input.fuel_command.max(0.0) - wf) / data.governor.actuator_time_constant;
         let torque = p_pt / np - self.pt_friction * np;
