@@ -82,9 +82,12 @@ pub(super) fn load_power(scenario: &Scenario, t: f64, nominal: &[f64]) -> f64 {
 fn node_motion(integ: &Integrator<'_>, st: &State, node: usize) -> (f64, f64) {
     // This node's coefficient alone: all of them (`coefficients`) cost a Vec and a
     // powf per node, 9 % of a coupled run, for one value.
-    integ.system.coefficient(node, st.t).map_or((0.0, 0.0), |(q, c, cd)| {
-        (c * st.v[q], c * st.vd[q] + cd * st.v[q])
-    })
+    integ
+        .system
+        .coefficient(node, st.t)
+        .map_or((0.0, 0.0), |(q, c, cd)| {
+            (c * st.v[q], c * st.vd[q] + cd * st.v[q])
+        })
 }
 
 impl Unit {
