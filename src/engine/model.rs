@@ -34,7 +34,11 @@ use super::data::EngineData;
 use super::error::EngineError;
 use super::gas::{Gas, Inversion, GAS_CONSTANT, T_REF};
 use super::interturbine::{self, Start};
-use super::maps::OffMap;
+use super::maps::{OffMap, TurbinePoint};
+
+/// One trial of the interturbine solve: (residual, HP-turbine exit inversions,
+/// h45, P45, power-turbine map point).
+type Trial = (f64, [Inversion; 2], f64, f64, TurbinePoint);
 
 /// Standard pressure of corrected flows, Pa.
 const P_STD: f64 = 101_325.0;
@@ -513,12 +517,9 @@ impl Engine {
         };
         // The solver's last evaluation is at the root it returns: keep it, not
         // recompute; each trial's Newton starts from the previous trial's temperatures.
-        let last = Cell::new(None);
+        let last: Cell<Option<(f64, Trial)>> = Cell::new(None);
         let residual = |ln_p45: f64| {
-            let guess = last.get().map_or(
-                warm.gas_generator_turbine,
-                |(_, p): (f64, (f64, [Inversion; 2], f64, f64, _))| p.1,
-            );
+            let guess = last.get().map_or(warm.gas_generator_turbine, |(_, p)| p.1);
             let point = pt_point(ln_p45, guess);
             last.set(Some((ln_p45, point)));
             point.0
