@@ -3,13 +3,18 @@
 //!
 //! The rotor speed is varied as a ratio x of the model's reference speed;
 //! every node keeps its speed ratio, so the whole drive train scales with it
-//! (centrifugal stiffening of the blades follows their own speed). Speeds
-//! are solved in parallel (rayon), each by the chosen method.
+//! (centrifugal stiffening of the blades follows their own speed).
+//!
+//! [`campbell`] solves every speed on reduced parametric models where the
+//! model allows it ([`super::fan`]: one Rayleigh-Ritz model per family,
+//! bounded error) and falls back to [`campbell_exact`], which solves each
+//! speed in full by the chosen method (in parallel, rayon).
 
 use rayon::prelude::*;
 
+use super::fan::{fast_steps, ReducedFan};
 use super::modes::{AnalysisError, Method, ModalParams, Selection};
-use super::tracking::{entries, track, Line};
+use super::tracking::{entries, track, Entry, Line};
 use crate::model::Model;
 
 /// One crossing of a mode with an n/rev line.
@@ -25,6 +30,15 @@ pub struct Crossing {
     pub line: usize,
 }
 
+/// How a fan plot was computed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FanSolver {
+    /// On reduced models ([`super::fan`]).
+    Reduced(ReducedFan),
+    /// Every speed in full; the reason the reduced path was not used.
+    PerSpeed(String),
+}
+
 /// A fan plot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Campbell {
@@ -38,10 +52,13 @@ pub struct Campbell {
     pub harmonics: Vec<u32>,
     /// Every crossing, by speed ratio.
     pub crossings: Vec<Crossing>,
+    /// How the speeds were solved.
+    pub solver: FanSolver,
 }
 
 /// The fan plot of `model` over `speed_ratio` (each > 0), modes selected per
-/// speed by `selection`, crossings with the given harmonics.
+/// speed by `selection`, crossings with the given harmonics: on reduced
+/// models where possible (see the module docs), else as [`campbell_exact`].
 pub fn campbell(
     model: &Model,
     method: Method,
@@ -49,9 +66,33 @@ pub fn campbell(
     selection: Selection,
     harmonics: &[u32],
 ) -> Result<Campbell, AnalysisError> {
-    if let Some(&bad) = speed_ratio.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
-        return Err(AnalysisError::BadSpeedRatio(bad));
+    check_speeds(speed_ratio)?;
+    match fast_steps(model, method, speed_ratio, selection)? {
+        Ok((steps, reduced)) => Ok(assemble(
+            model,
+            speed_ratio,
+            harmonics,
+            &steps,
+            FanSolver::Reduced(reduced),
+        )),
+        Err(why) => {
+            let mut c = campbell_exact(model, method, speed_ratio, selection, harmonics)?;
+            c.solver = FanSolver::PerSpeed(why);
+            Ok(c)
+        }
     }
+}
+
+/// [`campbell`] with every speed solved in full by `method` (the reference
+/// the reduced path is tested against).
+pub fn campbell_exact(
+    model: &Model,
+    method: Method,
+    speed_ratio: &[f64],
+    selection: Selection,
+    harmonics: &[u32],
+) -> Result<Campbell, AnalysisError> {
+    check_speeds(speed_ratio)?;
     let params = ModalParams {
         selection,
         ..ModalParams::default()
@@ -64,12 +105,36 @@ pub fn campbell(
             super::modes(&m, method, &params).map(|r| entries(&m, &r))
         })
         .collect::<Result<Vec<_>, _>>()?;
+    Ok(assemble(
+        model,
+        speed_ratio,
+        harmonics,
+        &steps,
+        FanSolver::PerSpeed("requested".to_string()),
+    ))
+}
+
+fn check_speeds(speed_ratio: &[f64]) -> Result<(), AnalysisError> {
+    match speed_ratio.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+        Some(&bad) => Err(AnalysisError::BadSpeedRatio(bad)),
+        None => Ok(()),
+    }
+}
+
+/// Lines and crossings from the modes of each speed.
+fn assemble(
+    model: &Model,
+    speed_ratio: &[f64],
+    harmonics: &[u32],
+    steps: &[Vec<Entry>],
+    solver: FanSolver,
+) -> Campbell {
     let nominal = speed_ratio
         .iter()
         .enumerate()
         .min_by(|a, b| (a.1 - 1.0).abs().total_cmp(&(b.1 - 1.0).abs()))
         .map_or(0, |(i, _)| i);
-    let lines = track(&steps, nominal);
+    let lines = track(steps, nominal);
     let f_ref = model.reference_frequency_hz();
     let mut crossings = Vec::new();
     for (l, line) in lines.iter().enumerate() {
@@ -95,11 +160,12 @@ pub fn campbell(
         }
     }
     crossings.sort_by(|a, b| a.speed_ratio.total_cmp(&b.speed_ratio));
-    Ok(Campbell {
+    Campbell {
         speed_ratio: speed_ratio.to_vec(),
         reference_frequency_hz: f_ref,
         lines,
         harmonics: harmonics.to_vec(),
         crossings,
-    })
+        solver,
+    }
 }

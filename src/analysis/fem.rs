@@ -206,7 +206,7 @@ fn solve_sparse(
 
 /// The rigid-body motion in generalized coordinates: every physical angle
 /// proportional to its own speed ratio, theta = c q, so q = s / c.
-fn rigid_mode(model: &Model, system: &ConstrainedSystem) -> Vec<f64> {
+pub(crate) fn rigid_mode(model: &Model, system: &ConstrainedSystem) -> Vec<f64> {
     let mut speed: Vec<f64> = model.speed_ratio.clone();
     speed.resize(system.physical_to_q.len(), 0.0);
     for (shaft, interior) in model.shafts.iter().zip(&system.interior) {
@@ -410,15 +410,28 @@ fn physical(system: &ConstrainedSystem, q: &[f64]) -> Vec<f64> {
 }
 
 fn make_mode(model: &Model, system: &ConstrainedSystem, q: &[f64], rigid: bool) -> Mode {
-    let theta = physical(system, q);
     let omega = if rigid {
         0.0
     } else {
-        rayleigh_quotient(system, &theta)
+        rayleigh_quotient(system, &physical(system, q))
             .unwrap_or(0.0)
             .max(0.0)
             .sqrt()
     };
+    mode_at(model, system, q, rigid, omega)
+}
+
+/// The mode of generalized vector `q` at natural frequency `omega` (rad/s).
+/// Uses only the speed-independent parts of `system` (mass, mapping,
+/// shaft elements), so a system assembled at any rotor speed serves.
+pub(crate) fn mode_at(
+    model: &Model,
+    system: &ConstrainedSystem,
+    q: &[f64],
+    rigid: bool,
+    omega: f64,
+) -> Mode {
+    let theta = physical(system, q);
     let n_nodes = model.nodes.len();
     let mut shape: Vec<f64> = (0..n_nodes)
         .map(|i| theta[i] / model.speed_ratio[i])

@@ -54,6 +54,28 @@ impl Dense {
             .collect()
     }
 
+    /// n x n matrix with entries f(i, j).
+    pub fn from_fn(n: usize, f: impl Fn(usize, usize) -> f64) -> Self {
+        Dense {
+            n,
+            data: (0..n * n).map(|k| f(k / n, k % n)).collect(),
+        }
+    }
+
+    /// y = A x.
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        self.data
+            .chunks_exact(self.n.max(1))
+            .take(self.n)
+            .map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum())
+            .collect()
+    }
+
+    /// Largest |entry| (0 for an empty matrix).
+    pub fn max_abs(&self) -> f64 {
+        self.data.iter().fold(0.0, |m, v| m.max(v.abs()))
+    }
+
     fn to_faer(&self) -> Mat<f64> {
         Mat::from_fn(self.n, self.n, |i, j| self.data[i * self.n + j])
     }
@@ -179,6 +201,85 @@ fn standard_form(k: &Dense, m: &Dense) -> Result<Mat<f64>, LinalgError> {
     let mut a = y.transpose().to_owned();
     solve_lower_triangular_in_place(l, a.as_mut(), Par::Seq);
     Ok(Mat::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)])))
+}
+
+/// Eigenvalues (ascending) and orthonormal eigenvectors of a dense
+/// symmetric matrix. Used on small projected matrices and, for basis
+/// vectors only, on problems of a few hundred DOF (see the module note on
+/// vector accuracy: values from these vectors are recomputed by
+/// Rayleigh-Ritz and checked by a residual bound).
+pub fn symmetric_eigen(a: &Dense) -> Result<(Vec<f64>, Vec<Vec<f64>>), LinalgError> {
+    let n = a.n();
+    if n == 0 {
+        return Ok((Vec::new(), Vec::new()));
+    }
+    let f = Mat::from_fn(n, n, |i, j| 0.5 * (a.get(i, j) + a.get(j, i)));
+    let evd = f
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| LinalgError::NoConvergence)?;
+    let values = (0..n).map(|i| evd.S()[i]).collect();
+    let vectors = (0..n)
+        .map(|c| (0..n).map(|r| evd.U()[(r, c)]).collect())
+        .collect();
+    Ok((values, vectors))
+}
+
+/// Eigenvalues (ascending) of a dense symmetric matrix (value-only path).
+pub fn symmetric_eigenvalues(a: &Dense) -> Result<Vec<f64>, LinalgError> {
+    let n = a.n();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    Mat::from_fn(n, n, |i, j| 0.5 * (a.get(i, j) + a.get(j, i)))
+        .self_adjoint_eigenvalues(Side::Lower)
+        .map_err(|_| LinalgError::NoConvergence)
+}
+
+/// The Cholesky factor M = L L^T of a mass matrix, taking pencils
+/// K x = lambda M x to standard form A u = lambda u, A = L^-1 K L^-T,
+/// u = L^T x. Euclidean norms of standard-form vectors are M norms of
+/// the physical ones, and of standard-form residuals M^-1 norms.
+pub struct StandardForm {
+    l: Mat<f64>,
+}
+
+impl StandardForm {
+    /// Factorise `m` (symmetric positive definite).
+    pub fn new(m: &Dense) -> Result<Self, LinalgError> {
+        let llt = m
+            .to_faer()
+            .llt(Side::Lower)
+            .map_err(|_| LinalgError::NotPositiveDefinite)?;
+        Ok(StandardForm {
+            l: llt.L().to_owned(),
+        })
+    }
+
+    /// A = L^-1 K L^-T, symmetrised.
+    pub fn transform(&self, k: &Dense) -> Dense {
+        let n = k.n();
+        let mut y = k.to_faer();
+        solve_lower_triangular_in_place(self.l.as_ref(), y.as_mut(), Par::Seq);
+        let mut a = y.transpose().to_owned();
+        solve_lower_triangular_in_place(self.l.as_ref(), a.as_mut(), Par::Seq);
+        Dense::from_fn(n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]))
+    }
+
+    /// The physical vector x = L^-T u of a standard-form vector u.
+    pub fn recover(&self, u: &[f64]) -> Vec<f64> {
+        let n = u.len();
+        let mut x = Mat::from_fn(n, 1, |i, _| u[i]);
+        solve_upper_triangular_in_place(self.l.transpose(), x.as_mut(), Par::Seq);
+        (0..n).map(|i| x[(i, 0)]).collect()
+    }
+
+    /// The standard-form vector u = L^T x of a physical vector x.
+    pub fn forward(&self, x: &[f64]) -> Vec<f64> {
+        let n = x.len();
+        (0..n)
+            .map(|j| (j..n).map(|i| self.l[(i, j)] * x[i]).sum())
+            .collect()
+    }
 }
 
 /// A sparse square matrix factorised by LU with partial pivoting, for

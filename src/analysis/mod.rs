@@ -4,16 +4,20 @@
 //! - [`tmm`]: Transfer Matrix Method (Riccati form, Wittrick-Williams counting);
 //! - [`fem`]: lumped finite elements, the independent cross-check;
 //! - [`reduction`]: every element's value at its own and at the reference speed;
-//! - [`critical_speeds`]: bending critical speeds of bearing-supported drive shafts.
+//! - [`critical_speeds`]: bending critical speeds of bearing-supported drive shafts;
+//! - [`fan`], [`ritz`]: the fast fan plot on reduced parametric models with error bounds.
 
 pub mod campbell;
 pub mod condense;
 pub mod critical_speeds;
+pub mod fan;
+pub mod fan_correction;
 pub mod fem;
 mod lanczos;
 pub(crate) mod linalg;
 pub mod modes;
 pub mod reduction;
+pub mod ritz;
 pub mod rotor;
 mod sturm;
 pub mod sweep;

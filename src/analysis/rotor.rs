@@ -54,6 +54,58 @@ pub fn complete(
     selection: Selection,
     result: &mut ModalResult,
 ) -> Result<(), AnalysisError> {
+    complete_with(
+        model,
+        selection,
+        result,
+        &mut |rotor, motion, speed, limit, count| {
+            held_hub_family(method, &model.rotors[rotor], motion, speed, limit, count)
+        },
+    )
+}
+
+/// Held-hub frequencies (rad/s) of one blade family of a rotor: every one
+/// below `limit` (rad/s), or the first `count`. Arguments: rotor index,
+/// motion, rotor speed (rad/s), limit, count.
+pub(crate) type FamilySolver<'a> =
+    dyn FnMut(usize, BladeMotion, f64, Option<f64>, usize) -> Result<Vec<f64>, AnalysisError> + 'a;
+
+/// The blade families of a rotor by the standard per-speed solvers.
+fn held_hub_family(
+    method: Method,
+    rotor: &crate::model::Rotor,
+    motion: BladeMotion,
+    speed: f64,
+    limit: Option<f64>,
+    count: usize,
+) -> Result<Vec<f64>, AnalysisError> {
+    match motion {
+        BladeMotion::Lag => {
+            bending_family(method, &rotor.beams.lag, Bending::Lag, speed, limit, count)
+        }
+        BladeMotion::Flap => bending_family(
+            method,
+            &rotor.beams.flap,
+            Bending::Flap,
+            speed,
+            limit,
+            count,
+        ),
+        BladeMotion::Torsion => Ok(match &rotor.beams.torsion {
+            Some(beam) => torsion_family(beam, speed, limit, count),
+            None => Vec::new(),
+        }),
+    }
+}
+
+/// [`complete`] with the blade families from `families` (the fast fan
+/// plot supplies its reduced-model frequencies here).
+pub(crate) fn complete_with(
+    model: &Model,
+    selection: Selection,
+    result: &mut ModalResult,
+    solve_family: &mut FamilySolver<'_>,
+) -> Result<(), AnalysisError> {
     classify_coupled(model, &mut result.modes);
     if model.rotors.is_empty() {
         return Ok(());
@@ -79,23 +131,7 @@ pub fn complete(
             if copies == 0 {
                 continue;
             }
-            let omegas = match motion {
-                BladeMotion::Lag => {
-                    bending_family(method, &rotor.beams.lag, Bending::Lag, speed, limit, count)?
-                }
-                BladeMotion::Flap => bending_family(
-                    method,
-                    &rotor.beams.flap,
-                    Bending::Flap,
-                    speed,
-                    limit,
-                    count,
-                )?,
-                BladeMotion::Torsion => match &rotor.beams.torsion {
-                    Some(beam) => torsion_family(beam, speed, limit, count),
-                    None => Vec::new(),
-                },
-            };
+            let omegas = solve_family(index, motion, speed, limit, count)?;
             for (k, omega) in omegas.iter().enumerate() {
                 if !omega.is_finite() {
                     return Err(AnalysisError::NonFinite {
@@ -189,7 +225,12 @@ fn bending_family(
 
 /// Torsion frequencies (rad/s): Sturm bisection on two meshes and
 /// Richardson extrapolation (linear elements converge as h^2).
-fn torsion_family(beam: &TorsionBeam, speed: f64, limit: Option<f64>, count: usize) -> Vec<f64> {
+pub(crate) fn torsion_family(
+    beam: &TorsionBeam,
+    speed: f64,
+    limit: Option<f64>,
+    count: usize,
+) -> Vec<f64> {
     let pencil = |n: usize| {
         let (kd, ko, md, mo) = torsion_matrices(beam, speed, n);
         Tridiagonal {

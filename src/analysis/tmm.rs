@@ -39,6 +39,7 @@ use super::modes::{
     Selection, SolverInfo,
 };
 use crate::assembly::reduced::{ReducedTree, NO_PARENT};
+use crate::elements::rotating_beam::frequencies::Trial;
 use crate::elements::rotating_beam::{Bending, BladeBranch};
 use crate::elements::shaft::{clamped_modes_below, dynamic_mass, dynamic_stiffness};
 use crate::model::{Model, ShaftKind};
@@ -92,6 +93,20 @@ impl<'a> Tmm<'a> {
     /// Number of natural frequencies (rigid ones included) strictly below `omega` rad/s.
     pub fn count_below(&mut self, omega: f64, ws: &mut Workspace) -> usize {
         self.sweep(omega, ws).below
+    }
+
+    /// One evaluation at `omega` as a frequency-equation [`Trial`]: the
+    /// count below, the poles (J0), and sign and ln|det D|.
+    pub fn trial(&mut self, omega: f64, ws: &mut Workspace) -> Trial {
+        self.with_determinant = true;
+        let s = self.sweep(omega, ws);
+        self.with_determinant = false;
+        Trial {
+            count: s.below,
+            poles: s.poles,
+            negative: s.negative_pivots % 2 == 1,
+            log_abs: s.log_det,
+        }
     }
 
     /// Factorise D(omega) in post-order; pivots and links stay in `ws`.

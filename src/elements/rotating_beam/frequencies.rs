@@ -78,6 +78,76 @@ fn isolate(
     isolate(eval, (mid, tm), hi, target, out);
 }
 
+/// The root with number `index` (0-based, with multiplicity, in the
+/// order of `eval`'s count) near `estimate` (rad/s): a bracket of relative
+/// half-width `spread` around the estimate, widened until the count puts
+/// the root in it, narrowed by bisection on the count until it holds that
+/// root alone and no pole, then refined as in [`find_frequencies`]. `None`
+/// if no bracket within a factor of two of the estimate holds the root.
+pub fn root_number(
+    mut eval: impl FnMut(f64) -> Trial,
+    index: usize,
+    estimate: f64,
+    spread: f64,
+) -> Option<f64> {
+    let mut d = spread;
+    let (mut lo, mut hi) = loop {
+        let (a, b) = (estimate * (1.0 - d), estimate * (1.0 + d));
+        let (ta, tb) = (eval(a), eval(b));
+        if ta.count <= index && tb.count > index {
+            break ((a, ta), (b, tb));
+        }
+        d *= 4.0;
+        if !(d < 0.5 && estimate > 0.0) {
+            return None;
+        }
+    };
+    loop {
+        let ((a, ta), (b, tb)) = (lo, hi);
+        if ta.count == index && tb.count == index + 1 && ta.poles == tb.poles {
+            return Some(refine(&mut eval, lo, hi));
+        }
+        let mid = 0.5 * (a + b);
+        if b - a <= 4.0 * f64::EPSILON * b {
+            return Some(mid);
+        }
+        let tm = eval(mid);
+        if tm.count > index {
+            hi = (mid, tm);
+        } else {
+            lo = (mid, tm);
+        }
+    }
+}
+
+/// Root number `index` of `blade`'s held-hub frequency equation (as in
+/// [`blade_frequencies`]) near `estimate` rad/s; see [`root_number`].
+pub fn blade_root_number(
+    blade: &Blade,
+    bending: Bending,
+    omega_rot: f64,
+    index: usize,
+    estimate: f64,
+    spread: f64,
+) -> Option<f64> {
+    let scale = blade.frequency_scale().max(estimate);
+    let mut branch = BladeBranch::new(blade, bending, omega_rot, scale);
+    root_number(
+        |omega| {
+            let c = branch.characteristic(omega);
+            Trial {
+                count: c.below,
+                poles: 0,
+                negative: c.negative,
+                log_abs: c.log_det,
+            }
+        },
+        index,
+        estimate,
+        spread,
+    )
+}
+
 /// Illinois on sign * exp(ln|f| - ref) for the single root in (a, b),
 /// with a bisection step whenever the bracket shrinks by less than half.
 fn refine(eval: &mut impl FnMut(f64) -> Trial, lo: (f64, Trial), hi: (f64, Trial)) -> f64 {

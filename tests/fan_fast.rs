@@ -1,0 +1,117 @@
+//! The fast fan plot (reduced parametric models, `analysis::fan`) against
+//! the per-speed exact solves (`campbell_exact`) at every speed of a fan.
+
+use rotordrive::analysis::campbell::{campbell, campbell_exact, Campbell, FanSolver};
+use rotordrive::analysis::{Method, Selection};
+
+fn load(name: &str) -> rotordrive::model::Model {
+    let path = format!("{}/models/{name}", env!("CARGO_MANIFEST_DIR"));
+    rotordrive::input::load_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Same lines (label, motion, symmetry, rotor, multiplicity, presence at
+/// every speed), every frequency within `tolerance` (relative), the same
+/// crossings (line, harmonic) at speed ratios within `tolerance` x 10
+/// (a crossing moves by df / (d(f - n x f_ref)/dx), and the slopes of the
+/// n/rev lines exceed a tenth of the frequencies' slope differences here).
+fn assert_same(fast: &Campbell, exact: &Campbell, tolerance: f64) {
+    assert_eq!(fast.lines.len(), exact.lines.len());
+    let mut worst: f64 = 0.0;
+    for (a, b) in fast.lines.iter().zip(&exact.lines) {
+        assert_eq!(
+            (
+                &a.label,
+                a.blade_motion,
+                a.symmetry,
+                a.rotor,
+                a.multiplicity
+            ),
+            (
+                &b.label,
+                b.blade_motion,
+                b.symmetry,
+                b.rotor,
+                b.multiplicity
+            )
+        );
+        for (s, (x, y)) in a.frequency_hz.iter().zip(&b.frequency_hz).enumerate() {
+            assert_eq!(x.is_some(), y.is_some(), "{} at step {s}", a.label);
+            if let (Some(x), Some(y)) = (x, y) {
+                let e = (x - y).abs() / y;
+                assert!(
+                    e <= tolerance,
+                    "{} at step {s}: {x} vs {y} ({e:e})",
+                    a.label
+                );
+                worst = worst.max(e);
+            }
+        }
+    }
+    assert_eq!(fast.crossings.len(), exact.crossings.len());
+    for (a, b) in fast.crossings.iter().zip(&exact.crossings) {
+        assert_eq!((a.line, a.harmonic), (b.line, b.harmonic));
+        assert!((a.speed_ratio - b.speed_ratio).abs() <= 10.0 * tolerance);
+    }
+    eprintln!("worst relative frequency difference {worst:e}");
+}
+
+/// UH-60A coupled rotor-drivetrain, 0.75..1.10 in 1 % steps, every mode
+/// below 8.2/rev, TMM. Tolerance 2e-7: the reduced models carry bounds
+/// below 1e-9 (on omega^2) and the interpolated TMM correction is checked
+/// to 1e-8; the rest is the per-speed TMM reference's own scatter (its
+/// F1 at x = 0.9425 sits 8e-8 off a curve smooth to 1e-11 elsewhere,
+/// measured on the 141-speed fan; the fast path follows the smooth curve).
+#[test]
+fn uh60a_fast_fan_matches_per_speed_tmm() {
+    let model = load("uh60a_elastic.toml");
+    let speeds: Vec<f64> = (0..=35).map(|i| 0.75 + 0.01 * i as f64).collect();
+    let limit = Selection::MaxFrequency(8.2 * model.reference_frequency_hz());
+    let harmonics: Vec<u32> = (1..=8).collect();
+    let fast = campbell(&model, Method::Tmm, &speeds, limit, &harmonics).unwrap();
+    let FanSolver::Reduced(report) = &fast.solver else {
+        panic!("reduced path not taken: {:?}", fast.solver);
+    };
+    for f in &report.families {
+        assert!(f.worst_relative_bound <= 1e-9, "{f:?}");
+        assert!(f.tmm_check_error.unwrap() <= 1e-8, "{f:?}");
+        assert!(f.dimension < f.order, "{f:?}");
+    }
+    let exact = campbell_exact(&model, Method::Tmm, &speeds, limit, &harmonics).unwrap();
+    assert!(!exact.crossings.is_empty());
+    assert_same(&fast, &exact, 2e-7);
+}
+
+/// The same fan by the FEM: the reduced models reproduce the FEM pencil
+/// (same mesh) to their bound, 1e-9 on omega^2. Tolerance 2e-7: the
+/// per-speed FEM's held-hub blade families are raw dense eigenvalues
+/// (no Rayleigh refinement), accurate to about eps ||A|| / lambda = 1e-7
+/// on these stiff pencils (measured 8.9e-8 on L1 at x = 0.75).
+#[test]
+fn uh60a_fast_fan_matches_per_speed_fem() {
+    let model = load("uh60a_elastic.toml");
+    let speeds: Vec<f64> = (0..=7).map(|i| 0.75 + 0.05 * i as f64).collect();
+    let limit = Selection::MaxFrequency(8.2 * model.reference_frequency_hz());
+    let harmonics: Vec<u32> = (1..=8).collect();
+    let fast = campbell(&model, Method::Fem, &speeds, limit, &harmonics).unwrap();
+    assert!(
+        matches!(fast.solver, FanSolver::Reduced(_)),
+        "{:?}",
+        fast.solver
+    );
+    let exact = campbell_exact(&model, Method::Fem, &speeds, limit, &harmonics).unwrap();
+    assert_same(&fast, &exact, 2e-7);
+}
+
+/// Bo105 (hingeless): whichever path `campbell` takes, it agrees with the
+/// per-speed TMM (the reduced path falls back when it cannot certify).
+#[test]
+fn bo105_fan_matches_per_speed_tmm() {
+    let model = load("bo105_elastic.toml");
+    let speeds: Vec<f64> = (0..=14).map(|i| 0.75 + 0.025 * i as f64).collect();
+    let limit = Selection::MaxFrequency(8.2 * model.reference_frequency_hz());
+    let harmonics: Vec<u32> = (1..=8).collect();
+    let fast = campbell(&model, Method::Tmm, &speeds, limit, &harmonics).unwrap();
+    eprintln!("bo105 solver: {:?}", fast.solver);
+    let exact = campbell_exact(&model, Method::Tmm, &speeds, limit, &harmonics).unwrap();
+    assert_same(&fast, &exact, 2e-7);
+}
