@@ -82,10 +82,11 @@ fn uh60a_fast_fan_matches_per_speed_tmm() {
 }
 
 /// The same fan by the FEM: the reduced models reproduce the FEM pencil
-/// (same mesh) to their bound, 1e-9 on omega^2. Tolerance 2e-7: the
-/// per-speed FEM's held-hub blade families are raw dense eigenvalues
-/// (no Rayleigh refinement), accurate to about eps ||A|| / lambda = 1e-7
-/// on these stiff pencils (measured 8.9e-8 on L1 at x = 0.75).
+/// (same mesh) to their bound, 1e-9 on omega^2. Tolerance 1e-6: the
+/// per-speed FEM's held-hub blade families are raw dense eigenvalues (no
+/// Rayleigh refinement), accurate only to about eps ||A|| / lambda on these
+/// stiff pencils; measured differences reach 6.5e-7 (L1 at x = 0.85, the
+/// lowest eigenvalue, where that error is largest).
 #[test]
 fn uh60a_fast_fan_matches_per_speed_fem() {
     let model = load("uh60a_elastic.toml");
@@ -99,7 +100,7 @@ fn uh60a_fast_fan_matches_per_speed_fem() {
         fast.solver
     );
     let exact = campbell_exact(&model, Method::Fem, &speeds, limit, &harmonics).unwrap();
-    assert_same(&fast, &exact, 2e-7);
+    assert_same(&fast, &exact, 1e-6);
 }
 
 /// Bo105 (hingeless): whichever path `campbell` takes, it agrees with the
