@@ -107,6 +107,9 @@ struct Family {
     skip: usize,
 }
 
+/// The entries of every speed with the report, or why the fast path does not apply.
+pub type FastFan = Result<(Vec<Vec<Entry>>, ReducedFan), String>;
+
 /// The modes of every speed by the reduced models, or (`Err` inside) why
 /// the fast path does not apply to this model (see the module docs).
 pub fn fast_steps(
@@ -114,7 +117,7 @@ pub fn fast_steps(
     method: Method,
     speed_ratio: &[f64],
     selection: Selection,
-) -> Result<Result<(Vec<Vec<Entry>>, ReducedFan), String>, AnalysisError> {
+) -> Result<FastFan, AnalysisError> {
     let Selection::MaxFrequency(f) = selection else {
         return Ok(Err(
             "modes are selected by count, not below a frequency".into()
@@ -218,7 +221,7 @@ pub fn fast_steps(
                 MAX_SOLVES,
             )
             .map_err(fail)?;
-            if !(c.worst <= TOLERANCE) {
+            if c.worst.is_nan() || c.worst > TOLERANCE {
                 return Err(format!(
                     "{}: reduced model reached a relative bound of {:.1e} only (dimension {})",
                     fam.name,

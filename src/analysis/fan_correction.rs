@@ -201,7 +201,7 @@ impl Correction {
             });
         }
         let mut n = 5;
-        if x.len() <= 2 * n - 1 {
+        if x.len() < 2 * n {
             let all: Vec<usize> = (0..x.len()).collect();
             let values = transpose(by_node(&all, &None)?);
             return Some(Correction {

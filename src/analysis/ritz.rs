@@ -293,6 +293,7 @@ pub struct Converged {
 /// eigenvectors at the worst x are added. Stops when the tolerance is met,
 /// when nothing new enters the span, or after `max_solves` exact solves;
 /// the caller reads [`Converged::worst`].
+#[allow(clippy::too_many_arguments)]
 pub fn converge(
     pencil: &AffinePencil,
     reduced: &mut ReducedPencil,
@@ -457,11 +458,10 @@ mod tests {
         assert!(reduced.dimension() < 60);
         for (s, &xs) in x.iter().enumerate() {
             let exact = reduced.exact(xs).unwrap();
-            for k in 0..6 {
-                let p = &c.pairs[s][k];
-                let err = (p.value - exact[k]).abs();
+            for (p, &e) in c.pairs[s].iter().zip(&exact).take(6) {
+                let err = (p.value - e).abs();
                 assert!(err <= p.bound * (1.0 + 1e-9) + 1e-13);
-                assert!(err <= 1e-10 * exact[k]);
+                assert!(err <= 1e-10 * e);
             }
         }
     }
