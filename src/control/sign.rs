@@ -217,7 +217,8 @@ pub(crate) fn lyapunov_sign(f: &Matrix, w: &Matrix) -> Result<(Matrix, usize), C
     for i in 0..n {
         off[(i, i)] += 1.0;
     }
-    if !(off.norm_fro() < 1.0) {
+    let off_norm = off.norm_fro();
+    if off_norm.is_nan() || off_norm >= 1.0 {
         return Err(ControlError::NoStabilizingSolution {
             detail: "the closed-loop matrix of a refinement step is not Hurwitz".into(),
             re: f64::NAN,
