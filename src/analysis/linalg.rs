@@ -164,14 +164,7 @@ pub fn tridiagonal_eigen(
             0.0
         }
     });
-    let evd = t
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| LinalgError::NoConvergence)?;
-    let values = (0..n).map(|i| evd.S()[i]).collect();
-    let vectors = (0..n)
-        .map(|c| (0..n).map(|r| evd.U()[(r, c)]).collect())
-        .collect();
-    Ok((values, vectors))
+    eigen_pairs(&t)
 }
 
 /// Eigenvalues only of K x = lambda M x, ascending (faer's eigenvalue-only
@@ -214,7 +207,13 @@ pub fn symmetric_eigen(a: &Dense) -> Result<(Vec<f64>, Vec<Vec<f64>>), LinalgErr
         return Ok((Vec::new(), Vec::new()));
     }
     let f = Mat::from_fn(n, n, |i, j| 0.5 * (a.get(i, j) + a.get(j, i)));
-    let evd = f
+    eigen_pairs(&f)
+}
+
+/// Ascending eigenvalues and the eigenvectors (as columns) of a symmetric faer matrix.
+fn eigen_pairs(a: &Mat<f64>) -> Result<(Vec<f64>, Vec<Vec<f64>>), LinalgError> {
+    let n = a.nrows();
+    let evd = a
         .self_adjoint_eigen(Side::Lower)
         .map_err(|_| LinalgError::NoConvergence)?;
     let values = (0..n).map(|i| evd.S()[i]).collect();

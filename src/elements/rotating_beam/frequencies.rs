@@ -120,6 +120,18 @@ pub fn root_number(
     }
 }
 
+/// One trial of a held-hub blade branch at `omega`: the number of its
+/// frequencies below and its characteristic determinant.
+fn branch_trial(branch: &mut BladeBranch, omega: f64) -> Trial {
+    let c = branch.characteristic(omega);
+    Trial {
+        count: c.below,
+        poles: 0,
+        negative: c.negative,
+        log_abs: c.log_det,
+    }
+}
+
 /// Root number `index` of `blade`'s held-hub frequency equation (as in
 /// [`blade_frequencies`]) near `estimate` rad/s; see [`root_number`].
 pub fn blade_root_number(
@@ -133,15 +145,7 @@ pub fn blade_root_number(
     let scale = blade.frequency_scale().max(estimate);
     let mut branch = BladeBranch::new(blade, bending, omega_rot, scale);
     root_number(
-        |omega| {
-            let c = branch.characteristic(omega);
-            Trial {
-                count: c.below,
-                poles: 0,
-                negative: c.negative,
-                log_abs: c.log_det,
-            }
-        },
+        |omega| branch_trial(&mut branch, omega),
         index,
         estimate,
         spread,
@@ -219,19 +223,7 @@ pub fn blade_frequencies(
 ) -> Vec<f64> {
     let scale = blade.frequency_scale();
     let mut branch = BladeBranch::new(blade, bending, omega_rot, scale);
-    find_frequencies(
-        |omega| {
-            let c = branch.characteristic(omega);
-            Trial {
-                count: c.below,
-                poles: 0,
-                negative: c.negative,
-                log_abs: c.log_det,
-            }
-        },
-        count,
-        scale,
-    )
+    find_frequencies(|omega| branch_trial(&mut branch, omega), count, scale)
 }
 
 /// The first `count` collective lag frequencies (rad/s) of `blades`
