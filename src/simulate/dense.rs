@@ -125,8 +125,20 @@ impl Lu {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+
+    /// Reproducible pseudo-random numbers in [-0.5, 0.5) (Knuth's MMIX linear
+    /// congruential generator) for test matrices.
+    pub(crate) fn uniform_sequence(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
 
     #[test]
     fn solves_a_saddle_point_system_that_needs_pivoting() {
@@ -159,13 +171,7 @@ mod tests {
         // Residual check on a diagonally weighted pseudo-random 40 x 40 system: backward
         // stable LU leaves |A x - b| / (|A| |x|) near machine precision (1e-12 allows n eps).
         let n = 40;
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = uniform_sequence(12345);
         let mut a = Matrix::zeros(n);
         for i in 0..n {
             for j in 0..n {

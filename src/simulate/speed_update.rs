@@ -169,6 +169,7 @@ fn updated(a: &Matrix, blades: &[BladeCoords], sigma: &[f64]) -> Matrix {
 
 #[cfg(test)]
 mod tests {
+    use super::super::dense::tests::uniform_sequence;
     use super::*;
     use crate::simulate::blades::ReducedBlade;
 
@@ -201,13 +202,7 @@ mod tests {
         // constraint row and column (as the saddle matrix), two blade blocks of 3 and 2
         // coordinates with symmetric K_cf. Reference: LU of the updated matrix itself.
         let n = 9;
-        let mut seed = 7u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = uniform_sequence(7);
         let mut a = Matrix::zeros(n);
         for i in 0..n - 1 {
             for j in 0..n - 1 {
