@@ -4,6 +4,8 @@
 use rotordrive::analysis::campbell::{campbell, campbell_exact, Campbell, FanSolver};
 use rotordrive::analysis::{Method, Selection};
 
+mod common;
+
 fn load(name: &str) -> rotordrive::model::Model {
     let path = format!("{}/models/{name}", env!("CARGO_MANIFEST_DIR"));
     rotordrive::input::load_file(&path).unwrap_or_else(|e| panic!("{e}"))
@@ -115,4 +117,34 @@ fn bo105_fan_matches_per_speed_tmm() {
     eprintln!("bo105 solver: {:?}", fast.solver);
     let exact = campbell_exact(&model, Method::Tmm, &speeds, limit, &harmonics).unwrap();
     assert_same(&fast, &exact, 2e-7);
+}
+
+/// The JSON says which path ran; on the reduced path every family's bound
+/// meets the documented tolerances (TOLERANCE on omega^2, the TMM
+/// correction's check error on frequency).
+#[test]
+fn campbell_json_reports_the_solver_and_its_bounds() {
+    let (code, out, err) = common::rotordrive(&[
+        "campbell",
+        "models/uh60a_elastic.toml",
+        "--speed",
+        "0.9:1.1:0.01",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let solver = &v["solver"];
+    assert_eq!(solver["kind"], "reduced", "{solver}");
+    let families = solver["families"].as_array().unwrap();
+    assert!(!families.is_empty());
+    for f in families {
+        let bound = f["worst_relative_bound_omega2"].as_f64().unwrap();
+        assert!(bound <= rotordrive::analysis::fan::TOLERANCE, "{f}");
+        let check = f["tmm_check_error"].as_f64().unwrap();
+        assert!(
+            check <= rotordrive::analysis::fan_correction::CORRECTION_TOLERANCE,
+            "{f}"
+        );
+    }
 }

@@ -4,7 +4,7 @@ use serde_json::{json, Value};
 
 use super::chart::{Chart, Series, Stroke};
 use super::number::{sig, table};
-use crate::analysis::campbell::Campbell;
+use crate::analysis::campbell::{Campbell, FanSolver};
 use crate::analysis::tracking::Line;
 use crate::model::Model;
 
@@ -125,7 +125,26 @@ pub fn to_json(model: &Model, c: &Campbell) -> Value {
         "harmonics": c.harmonics,
         "modes": lines,
         "crossings": crossings,
+        "solver": solver_json(&c.solver),
     })
+}
+
+/// Which path computed the speeds, with its error bounds (docs/campbell.md).
+fn solver_json(solver: &FanSolver) -> Value {
+    match solver {
+        FanSolver::Reduced(r) => json!({
+            "kind": "reduced",
+            "families": r.families.iter().map(|f| json!({
+                "name": f.name,
+                "order": f.order,
+                "basis_dimension": f.dimension,
+                "exact_solves": f.exact_solves,
+                "worst_relative_bound_omega2": f.worst_relative_bound,
+                "tmm_check_error": f.tmm_check_error,
+            })).collect::<Vec<_>>(),
+        }),
+        FanSolver::PerSpeed(why) => json!({ "kind": "per_speed", "reason": why }),
+    }
 }
 
 /// CSV: one row per speed, one column per tracked mode.
