@@ -2,6 +2,11 @@
 
 use super::error::AeroError;
 
+/// Sea-level ISA air density, kg/m^3.
+pub const SEA_LEVEL_DENSITY: f64 = 1.225;
+/// Sea-level ISA speed of sound, m/s.
+pub const SEA_LEVEL_SPEED_OF_SOUND: f64 = 340.294;
+
 /// Air and rotor speed at one operating point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlightCondition {
@@ -21,8 +26,8 @@ impl FlightCondition {
     /// Sea-level standard air (rho = 1.225 kg/m^3, a = 340.29 m/s, ISA) at `omega`, in hover.
     pub fn sea_level(omega: f64) -> Self {
         FlightCondition {
-            density: 1.225,
-            speed_of_sound: 340.294,
+            density: SEA_LEVEL_DENSITY,
+            speed_of_sound: SEA_LEVEL_SPEED_OF_SOUND,
             omega,
             advance_ratio: 0.0,
             climb_ratio: 0.0,

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
+use rotordrive::aero::condition::{SEA_LEVEL_DENSITY, SEA_LEVEL_SPEED_OF_SOUND};
 use rotordrive::aero::{optimum_map, power_sweep, AeroError, ReferenceState, Settings};
 use rotordrive::input::aero::load_aero_file;
 use rotordrive::report::performance as report;
@@ -33,10 +34,10 @@ pub struct PerformanceArgs {
     #[arg(long)]
     pub map: bool,
     /// Air density, kg/m^3.
-    #[arg(long, default_value_t = 1.225)]
+    #[arg(long, default_value_t = SEA_LEVEL_DENSITY)]
     pub density: f64,
     /// Speed of sound, m/s.
-    #[arg(long, default_value_t = 340.294)]
+    #[arg(long, default_value_t = SEA_LEVEL_SPEED_OF_SOUND)]
     pub speed_of_sound: f64,
     /// Rotor to use, by name (default: the first with aerodynamics).
     #[arg(long)]

@@ -15,6 +15,7 @@ use std::sync::Arc;
 
 use toml::de::{DeTable, DeValue};
 
+use crate::aero::condition::{SEA_LEVEL_DENSITY, SEA_LEVEL_SPEED_OF_SOUND};
 use crate::aero::{ReferenceState, Settings as AeroSettings, TorqueLoad};
 use crate::input::aero::load_aero_text;
 use crate::input::fields::{number_of, Fields};
@@ -44,9 +45,6 @@ const KEYS: &[&str] = &[
 const DEFAULT_RANGE: [f64; 2] = [0.7, 1.15];
 /// Default table spacing (the torque is linear in Omega between trims).
 const DEFAULT_STEP: f64 = 0.01;
-/// Sea-level ISA density and speed of sound, the `rotordrive performance` defaults.
-const ISA_DENSITY: f64 = 1.225;
-const ISA_SPEED_OF_SOUND: f64 = 340.294;
 
 /// Where a `[[aero_torque]]` acts.
 pub(super) enum AeroTarget {
@@ -100,10 +98,10 @@ impl Reader<'_, '_> {
         }
         let density = f
             .positive(&mut self.sink, "density", Quantity::Density)
-            .map_or(ISA_DENSITY, |x| x.0);
+            .map_or(SEA_LEVEL_DENSITY, |x| x.0);
         let speed_of_sound = f
             .positive(&mut self.sink, "speed_of_sound", Quantity::Velocity)
-            .map_or(ISA_SPEED_OF_SOUND, |x| x.0);
+            .map_or(SEA_LEVEL_SPEED_OF_SOUND, |x| x.0);
         let range = self.speed_range(&mut f, &element);
         let step = f
             .positive(&mut self.sink, "speed_step", Quantity::Dimensionless)
