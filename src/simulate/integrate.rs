@@ -150,7 +150,7 @@ impl<'a> Integrator<'a> {
                 order,
                 of,
                 phase,
-            } => amplitude * (order * self.angle_at(*of, t, state) + phase).cos(),
+            } => amplitude * (order * self.angle_speed_at(*of, t, state).0 + phase).cos(),
             TorqueLaw::Sine {
                 amplitude,
                 frequency,
@@ -163,8 +163,8 @@ impl<'a> Integrator<'a> {
         })
     }
 
-    /// Angle (as [`Self::angle_at`]) and speed of a node at `t`: the prescribed speed, or
-    /// the speed of `state` (explicit over the step, as the harmonic phases).
+    /// Angle and speed of a node at `t >= state.t`: exact for a prescribed node; else the
+    /// angle extrapolated with the speed of `state`, and that speed (explicit over the step).
     fn angle_speed_at(&self, node: usize, t: f64, state: &State) -> (f64, f64) {
         if let Some(c) = self.constraints.iter().find(|c| c.dof == node) {
             let profile = &self.scenario.speeds[c.speed].profile;
@@ -291,15 +291,6 @@ impl<'a> Integrator<'a> {
             .map(|(&q, &row)| 0.5 * force[q] * st.s[row])
             .sum();
         kinetic + springs + blades
-    }
-
-    /// Angle of a node at `t >= state.t`: exact for a prescribed node, else extrapolated.
-    fn angle_at(&self, node: usize, t: f64, state: &State) -> f64 {
-        if let Some(c) = self.constraints.iter().find(|c| c.dof == node) {
-            return self.scenario.speeds[c.speed].profile.integral(t);
-        }
-        let row = self.angle_row(node);
-        state.s[row] + (t - state.t) * state.sd[row]
     }
 
     /// Row index of a node's angle.
