@@ -81,14 +81,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .position(|x| x.name == shaft)
         .ok_or("shaft")?;
     let row = system
-        .rows
-        .iter()
-        .position(|r| {
-            r.owner
-                == Owner::Shaft {
-                    shaft: s,
-                    element: 0,
-                }
+        .row_of(Owner::Shaft {
+            shaft: s,
+            element: 0,
         })
         .ok_or("row")?;
     let mut torque_row = vec![0.0; n];

@@ -8,7 +8,7 @@ use super::alpha::AlphaParams;
 use super::dense::{Lu, Matrix};
 use super::scenario::{ramp_share, Scenario, TorqueLaw, TorqueSource};
 use super::speed_update::SpeedUpdate;
-use super::system::{Coefficient, Matrices, Owner, System};
+use super::system::{Coefficient, Matrices, System};
 use super::SimulateError;
 
 /// State at one time: velocities, strains and their rates.
@@ -694,11 +694,6 @@ impl<'a> Integrator<'a> {
         }
         let r = &self.system.rows[k];
         r.stiffness * st.s[k] + r.damping * st.sd[k]
-    }
-
-    /// The first row of an owner.
-    pub fn row_of(&self, owner: Owner) -> Option<usize> {
-        self.system.rows.iter().position(|r| r.owner == owner)
     }
 }
 

@@ -111,14 +111,9 @@ pub fn prepare<'a>(
     let mut clutches = Vec::new();
     for f in &scenario.freewheels {
         let row = system
-            .rows
-            .iter()
-            .position(|r| {
-                r.owner
-                    == Owner::Shaft {
-                        shaft: f.shaft,
-                        element: 0,
-                    }
+            .row_of(Owner::Shaft {
+                shaft: f.shaft,
+                element: 0,
             })
             .ok_or_else(|| SimulateError::setup("freewheel shaft has no row", "report this"))?;
         if clutches.iter().any(|c: &Clutch| c.row == row) {
@@ -463,6 +458,7 @@ impl Prepared<'_> {
             .map(|&s| {
                 names.push(format!("{}.torque", model.shafts[s].name));
                 self.integrator
+                    .system
                     .row_of(Owner::Shaft {
                         shaft: s,
                         element: 0,
@@ -475,7 +471,7 @@ impl Prepared<'_> {
             .iter()
             .map(|&g| {
                 names.push(format!("{}.torque", model.gears[g].name));
-                self.integrator.row_of(Owner::Gear(g)).unwrap_or(0)
+                self.integrator.system.row_of(Owner::Gear(g)).unwrap_or(0)
             })
             .collect();
         let drive: Vec<usize> = out

@@ -134,6 +134,11 @@ pub struct Matrices {
 }
 
 impl System {
+    /// The first row of an owner (for a shaft, `element: 0` is its element at the first node).
+    pub fn row_of(&self, owner: Owner) -> Option<usize> {
+        self.rows.iter().position(|r| r.owner == owner)
+    }
+
     /// Assemble with `elements[i]` linear elements for continuous shaft i and the
     /// reduced blades of the model's rotors.
     pub fn new(
