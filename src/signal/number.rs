@@ -23,7 +23,12 @@ pub fn push_number(out: &mut String, x: f64) {
     // "1e16"), with a trailing ".0" on integers; otherwise `d.ddde+NN` / `de-NN`.
     let mut digits = zmij::Buffer::new();
     let text = digits.format_finite(x);
-    match text.find('e') {
+    if (1e-5..1e16).contains(&x.abs()) {
+        // No exponent in this range: skip the search for one (a third of the cost).
+        out.push_str(text.strip_suffix(".0").unwrap_or(text));
+        return;
+    }
+    match text.bytes().position(|b| b == b'e') {
         None => out.push_str(text.strip_suffix(".0").unwrap_or(text)),
         Some(i) => {
             out.push_str(&text[..=i]);
