@@ -332,3 +332,59 @@ fn one_model_file_carries_the_structural_and_the_aerodynamic_rotor() {
     let mean = late.iter().sum::<f64>() / late.len() as f64;
     assert!((mean - q).abs() < 5e-3 * q, "{mean} vs {q}");
 }
+
+#[test]
+fn shipped_isolated_rotor_spectrum_shows_4_and_8_per_rev_moving_left() {
+    use rotordrive::signal::{amplitude_spectrum, find_peaks, PeakOptions, Window};
+    let path = models()
+        .join("scenarios")
+        .join("uh60a_isolated_rotor_slowdown.toml");
+    let (model, sc) = rotordrive::simulate::load_scenario(&path).unwrap();
+    let r = prepare(&model, &sc).unwrap().run(&mut |_| {}).unwrap();
+    let (rotor, state) = uh60a_state();
+    let load = TorqueLoad::new(&rotor, &state, &[0.8, 1.0], &Settings::default()).unwrap();
+    let (t, drive) = (col(&r, "time"), col(&r, "rotor.drive_torque"));
+    // Steady windows at 100 % (before the change at 10 s) and 80 % (after it ends at 12 s):
+    // the drive torque there is Q(Omega, psi) alone (no acceleration), so its spectrum must
+    // show the trim table's blade-passage harmonics at k N_b Omega / 2 pi.
+    for (t0, t1, omega) in [(6.0, 10.0, 27.0), (14.0, 20.0, 21.6)] {
+        let x: Vec<f64> = t
+            .iter()
+            .zip(drive)
+            .filter(|(t, _)| **t >= t0 && **t < t1)
+            .map(|(_, q)| *q)
+            .collect();
+        // The mean (27 kN m) is removed: its Hann leakage would bias the 0.5 N m 8/rev.
+        let mean = x.iter().sum::<f64>() / x.len() as f64;
+        let x: Vec<f64> = x.iter().map(|q| q - mean).collect();
+        let spectrum = amplitude_spectrum(&x, 1e-3, Window::Hann).unwrap();
+        let options = PeakOptions {
+            threshold: 1e-4,
+            ..PeakOptions::default()
+        };
+        let peaks = find_peaks(&spectrum, &options).unwrap();
+        for k in 1..=2 {
+            let f = (4 * k) as f64 * omega / (2.0 * std::f64::consts::PI);
+            let want = load.harmonic_amplitude(omega, k);
+            let got = peaks
+                .iter()
+                .min_by(|a, b| (a.frequency - f).abs().total_cmp(&(b.frequency - f).abs()))
+                .unwrap();
+            // The matched Hann estimator is exact for an isolated tone; what is left is the
+            // leakage of the other harmonic and of the images (Hann sidelobes fall as 1/d^3,
+            // d >= 69 bins here): measured 6e-8 Hz and 5e-6 relative. Bounds 1e-5 Hz and
+            // 1e-4, far below the resolution (0.25 Hz) and the change they show (4/rev
+            // falls by 3.4 Hz, its amplitude by 43 %, 8/rev rises 3.5-fold).
+            assert!(
+                (got.frequency - f).abs() < 1e-5,
+                "{k}x4/rev at {omega}: {} Hz vs {f}",
+                got.frequency
+            );
+            assert!(
+                (got.amplitude - want).abs() < 1e-4 * want,
+                "{k}x4/rev at {omega}: {} N m vs table {want}",
+                got.amplitude
+            );
+        }
+    }
+}
