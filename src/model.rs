@@ -127,6 +127,8 @@ pub struct EngineMount {
     pub node: NodeId,
     /// Engine data file (read by `engine::load_engine_file`).
     pub file: std::path::PathBuf,
+    /// Offset of its governor's speed reference (fraction; an ECU's tolerance or rigging).
+    pub speed_reference_offset: f64,
 }
 
 /// Spanwise blade properties at one radius, as given (SI), linear to the next station.

@@ -473,3 +473,106 @@ speed = 27.0
         "{err}"
     );
 }
+
+/// models/uh60a.toml with engine 2's governed speed offset by `offset`, written with
+/// absolute include paths to a temporary file; returns its path.
+fn offset_model(tag: &str, offset: f64) -> PathBuf {
+    let models = root().join("models");
+    let text = std::fs::read_to_string(models.join("uh60a.toml"))
+        .unwrap()
+        .replace(
+            "file = \"uh60a/drivetrain.toml\"",
+            &format!("file = {:?}", models.join("uh60a/drivetrain.toml")),
+        )
+        .replace(
+            "file = \"engines/t700.toml\"",
+            &format!("file = {:?}", models.join("engines/t700.toml")),
+        )
+        .replace(
+            "name = \"engine_2\"\nnode = \"engine_2\"",
+            &format!("name = \"engine_2\"\nnode = \"engine_2\"\nspeed_reference_offset = {offset}"),
+        );
+    assert!(
+        text.contains("speed_reference_offset"),
+        "models/uh60a.toml changed its engine block"
+    );
+    let dir = std::env::temp_dir().join(format!("rotordrive-share-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("model.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn load_sharing_matches_torques_to_the_offset_over_the_gain() {
+    use rotordrive::engine::{load_engine_file, Engine};
+    // Engine 2's ECU holds 0.5 % more speed (a rigging offset, assumption of the test).
+    // Two isochronous governors on one shaft cannot both hold their references: without
+    // load sharing, engine 2 takes the load until its limiters hold it. With torque
+    // matching, engine 1's reference rises by k (q_2 - q_1) (torques as fractions of design
+    // torque), and at steady state both hold the same speed, so
+    // k (q_2 - q_1) = b: q_2 - q_1 = b / k exactly, and the rotor runs at (1 + b) 100 %.
+    let b = 0.005;
+    let data = load_engine_file(root().join("models/engines/t700.toml")).unwrap();
+    let k = data.governor.load_sharing_gain;
+    assert!(
+        b / k < data.governor.load_sharing_authority,
+        "trim inside the authority"
+    );
+    let engine = Engine::new(data).unwrap();
+    let q_design = engine.design.power / engine.design.power_turbine_speed;
+    let model = offset_model("on", b);
+    let run = |sharing: bool| {
+        let path = model.with_file_name(format!("scenario_{sharing}.toml"));
+        std::fs::write(
+            &path,
+            format!(
+                "model = {:?}\n[simulation]\nduration = 30.0\nstep = 1.0e-3\nsubsteps = 1\n\
+                 [[torque]]\nnode = \"blades\"\nvalue = -79585.18518518518\n\
+                 [[freewheel]]\nshaft = \"engine 1 output shaft\"\n\
+                 [[freewheel]]\nshaft = \"engine 2 output shaft\"\n\
+                 [engines]\nload_sharing = {sharing}\n[initial]\nspeed = 27.0\n\
+                 [output]\nnodes = [\"hub\"]\nengines = [\"engine_1\", \"engine_2\"]\n",
+                model.to_string_lossy()
+            ),
+        )
+        .unwrap();
+        run_file(&path)
+    };
+    let last = |r: &SimResult, c: &str| *col(r, c).last().unwrap();
+    let shared = run(true);
+    all_finite(&shared);
+    let dq = (last(&shared, "engine_2.torque") - last(&shared, "engine_1.torque")) / q_design;
+    // After 30 s the split has settled (time constant about 1 s; it moved by 3e-6 of
+    // design torque over the last 10 s): measured 0.0499999, 1.1e-6 from b / k.
+    assert!(
+        (dq - b / k).abs() < 1e-4 * (b / k),
+        "q2 - q1 = {dq} vs b/k = {}",
+        b / k
+    );
+    let hub = last(&shared, "hub.speed");
+    // Measured 2.8e-6 below (1 + b) 27 rad/s: the governors' slow integral mode.
+    assert!((hub / 27.0 - (1.0 + b)).abs() < 1e-5, "hub at {hub} rad/s");
+    let unshared = run(false);
+    let dq_off =
+        (last(&unshared, "engine_2.torque") - last(&unshared, "engine_1.torque")) / q_design;
+    // Without it engine 2 ends on its limiters carrying most of the load (measured 0.67).
+    assert!(dq_off > 5.0 * dq, "without load sharing q2 - q1 = {dq_off}");
+}
+
+#[test]
+fn an_offset_that_is_not_a_small_fraction_is_refused() {
+    // 0.5 meant as 0.5 %: refused at the model file, with the line and the fix.
+    let model = offset_model("bad", 0.5);
+    let (code, out, err) = rotordrive(&["modes", model.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty());
+    for e in [
+        "speed_reference_offset = 0.5 is not a small fraction",
+        "model.toml:",
+        "[[engine]]",
+        "e.g. 0.005",
+    ] {
+        assert!(err.contains(e), "`{e}` not in\n{err}");
+    }
+}

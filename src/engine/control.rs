@@ -129,6 +129,10 @@ pub struct Governor {
     feedforward: Option<Vec<(f64, f64)>>,
     /// Fuel held when there is no anticipation, kg/s.
     base_fuel: f64,
+    load_sharing_gain: f64,
+    load_sharing_authority: f64,
+    /// Load-sharing rise of the reference (fraction), set by [`Governor::share_load`].
+    trim: f64,
     integral: f64,
     command: f64,
     active: Limiter,
@@ -162,6 +166,9 @@ impl Governor {
             deceleration: g.deceleration_limit.clone(),
             feedforward,
             base_fuel: initial_fuel,
+            load_sharing_gain: g.load_sharing_gain,
+            load_sharing_authority: g.load_sharing_authority,
+            trim: 0.0,
             integral: 0.0,
             command: initial_fuel,
             active: Limiter::Governor,
@@ -170,9 +177,31 @@ impl Governor {
         gov
     }
 
-    /// The power-turbine speed the governor holds, rad/s.
+    /// The same governor holding `1 + offset` times its reference (an ECU's reference
+    /// tolerance or rigging; `offset` a fraction).
+    pub fn with_reference_offset(mut self, offset: f64) -> Self {
+        self.speed_reference *= 1.0 + offset;
+        self
+    }
+
+    /// The power-turbine speed the governor holds, rad/s, load-sharing rise included.
     pub fn speed_reference(&self) -> f64 {
-        self.speed_reference
+        self.speed_reference * (1.0 + self.trim)
+    }
+
+    /// Load sharing (the T700 ECU's torque matching, literature-and-data.md 2.2): raise the
+    /// reference by the gain times `deficit`, this engine's torque below the most loaded
+    /// engine's (fractions of design torque), within the authority. Two isochronous
+    /// governors on one shaft leave the split of the load undetermined (any split holds the
+    /// speed); this makes the lower engine take up load until the deficit times the gain
+    /// equals the difference of the references.
+    pub fn share_load(&mut self, deficit: f64) {
+        self.trim = (self.load_sharing_gain * deficit).clamp(0.0, self.load_sharing_authority);
+    }
+
+    /// Whether [`Governor::share_load`] acts (a positive gain and authority).
+    pub fn shares_load(&self) -> bool {
+        self.load_sharing_gain > 0.0 && self.load_sharing_authority > 0.0
     }
 
     /// The loop that set the last command.
@@ -199,7 +228,7 @@ impl Governor {
 
     /// Fuel command for the next `dt` seconds.
     pub fn update(&mut self, dt: f64, m: &Measurement, demand: f64) -> f64 {
-        let error = (self.speed_reference - m.power_turbine_speed) / self.speed_reference;
+        let error = (self.speed_reference() - m.power_turbine_speed) / self.speed_reference;
         let ff = self.anticipation(demand);
         let integral = self.integral + self.ki * error * dt;
         let governor = ff + self.design_fuel * (self.kp * error + integral);

@@ -109,6 +109,12 @@ pub struct GovernorData {
     pub acceleration_limit: Vec<(f64, f64)>,
     /// Deceleration limit, same layout.
     pub deceleration_limit: Vec<(f64, f64)>,
+    /// Load sharing (ECU torque matching): the governed-speed reference rises by this
+    /// fraction per unit of the torque deficit against the most loaded engine (torques as
+    /// fractions of design torque); 0 switches it off.
+    pub load_sharing_gain: f64,
+    /// Largest load-sharing rise of the governed-speed reference, fraction.
+    pub load_sharing_authority: f64,
 }
 
 /// Limits reported as events (and acted on by the governor).
@@ -364,6 +370,8 @@ pub fn parse_engine(label: &str, text: &str, dir: &Path) -> Result<EngineData, E
             ("integral_gain", Positive(Q::Dimensionless), None),
             ("temperature_limiter_gain", Positive(Q::Dimensionless), None),
             ("speed_limiter_gain", Positive(Q::Dimensionless), None),
+            ("load_sharing_gain", Fraction, Some(0.0)),
+            ("load_sharing_authority", Fraction, Some(0.0)),
         ],
     );
     let lim = get(
@@ -463,6 +471,8 @@ pub fn parse_engine(label: &str, text: &str, dir: &Path) -> Result<EngineData, E
             integral_gain: gov[2],
             temperature_limiter_gain: gov[3],
             speed_limiter_gain: gov[4],
+            load_sharing_gain: gov[5],
+            load_sharing_authority: gov[6],
             acceleration_limit: accel,
             deceleration_limit: decel,
         },

@@ -82,6 +82,8 @@ pub struct RawEngine {
     pub node: RawName,
     /// Engine data file, relative to the current directory (joined to the model file's folder).
     pub file: PathBuf,
+    /// Offset of its governor's speed reference, fraction (0 unless given).
+    pub speed_reference_offset: f64,
 }
 
 /// The `[reference]` block.
@@ -527,7 +529,32 @@ fn read_engine(
             "add file = \"<engine data file, relative to this file>\"",
         );
     }
-    f.finish(sink, &["name", "node", "file", "source", "note"]);
+    // A rigging or tolerance offset of the ECU's governed speed: small by nature; larger
+    // values are a unit slip (0.5 meant as 0.5 %).
+    let offset = match f.quantity(sink, "speed_reference_offset", Quantity::Dimensionless) {
+        Some((x, span)) if x.abs() >= 0.1 => {
+            sink.error(
+                span,
+                Some("[[engine]]"),
+                format!("speed_reference_offset = {x} is not a small fraction"),
+                "give the governed-speed offset as a fraction below 0.1, e.g. 0.005 or \"0.5 %\"",
+            );
+            0.0
+        }
+        Some((x, _)) => x,
+        None => 0.0,
+    };
+    f.finish(
+        sink,
+        &[
+            "name",
+            "node",
+            "file",
+            "speed_reference_offset",
+            "source",
+            "note",
+        ],
+    );
     let (node, node_span) = node?;
     let base = model_path.parent().unwrap_or(Path::new(""));
     Some(RawEngine {
@@ -538,5 +565,6 @@ fn read_engine(
             span: node_span,
         },
         file: base.join(data?.0),
+        speed_reference_offset: offset,
     })
 }

@@ -123,6 +123,7 @@ pub fn resolve(raw: &mut RawModel) -> Option<Model> {
                 name: e.name.clone().unwrap_or_else(|| e.node.text.clone()),
                 node,
                 file: e.file.clone(),
+                speed_reference_offset: e.speed_reference_offset,
             }),
             None => {
                 let hint = suggest(&e.node.text, &names);

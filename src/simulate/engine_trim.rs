@@ -112,7 +112,8 @@ pub(super) fn start(
             table,
             point.state.fuel_flow,
             load / total_design_power,
-        );
+        )
+        .with_reference_offset(mount.speed_reference_offset);
         held[mount.node] = point.evaluation.power_turbine_torque;
         units.push(Unit {
             mount,

@@ -186,6 +186,9 @@ impl Engines {
     ) -> Result<(), SimulateError> {
         let t = st.t;
         let demand_power = load_power(scenario, t, &self.nominal).max(0.0);
+        if scenario.engines.load_sharing {
+            self.share_load();
+        }
         for u in &mut self.units {
             let node = u.mount.node;
             if u.stopped {
@@ -279,6 +282,32 @@ impl Engines {
             };
         }
         Ok(())
+    }
+
+    /// Torque matching (docs/engine.md, "Load sharing"): each running engine's governor
+    /// sees its torque deficit against the most loaded running engine, torques measured
+    /// at the step start as fractions of each engine's design torque.
+    fn share_load(&mut self) {
+        let fractions: Vec<Option<f64>> = self
+            .units
+            .iter()
+            .map(|u| {
+                let design = &u.engine.design;
+                u.now
+                    .as_ref()
+                    .filter(|_| !u.failed && u.governor.shares_load())
+                    .map(|e| e.power_turbine_torque * design.power_turbine_speed / design.power)
+            })
+            .collect();
+        let highest = fractions
+            .iter()
+            .flatten()
+            .fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        for (u, q) in self.units.iter_mut().zip(fractions) {
+            if let Some(q) = q {
+                u.governor.share_load(highest - q);
+            }
+        }
     }
 
     /// Output column names for the engines `which` (indices into the model's engines).

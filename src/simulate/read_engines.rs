@@ -42,7 +42,7 @@ impl Reader<'_, '_> {
         None
     }
 
-    /// `[engines]`: `enabled` and `anticipation` (both true by default).
+    /// `[engines]`: `enabled`, `anticipation` and `load_sharing` (all true by default).
     pub(super) fn engine_options(&mut self, doc: &DeTable<'_>) -> EngineOptions {
         let mut out = EngineOptions::default();
         let Some((t, span)) = self.table(doc, "engines") else {
@@ -55,7 +55,10 @@ impl Reader<'_, '_> {
         if let Some(b) = f.boolean(&mut self.sink, "anticipation") {
             out.anticipation = b;
         }
-        f.finish(&mut self.sink, &["enabled", "anticipation"]);
+        if let Some(b) = f.boolean(&mut self.sink, "load_sharing") {
+            out.load_sharing = b;
+        }
+        f.finish(&mut self.sink, &["enabled", "anticipation", "load_sharing"]);
         out
     }
 

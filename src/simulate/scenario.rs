@@ -179,6 +179,8 @@ pub struct EngineOptions {
     pub enabled: bool,
     /// Feed the load demand (collective) forward into each governor.
     pub anticipation: bool,
+    /// Let the governors match torques (engine files' `load_sharing_gain`).
+    pub load_sharing: bool,
 }
 
 impl Default for EngineOptions {
@@ -186,6 +188,7 @@ impl Default for EngineOptions {
         EngineOptions {
             enabled: true,
             anticipation: true,
+            load_sharing: true,
         }
     }
 }
