@@ -15,6 +15,7 @@
 //! segment and say so in [`OffMap`], so a transient can report surge or
 //! choke as an event instead of failing.
 
+use super::axis::Axis;
 use super::error::EngineError;
 
 /// Where a lookup left the table.
@@ -50,8 +51,8 @@ pub struct CompressorPoint {
 /// Compressor map on beta lines.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CompressorMap {
-    speeds: Vec<f64>,
-    betas: Vec<f64>,
+    speeds: Axis,
+    betas: Axis,
     flow: Vec<Vec<f64>>,
     pressure_ratio: Vec<Vec<f64>>,
     efficiency: Vec<Vec<f64>>,
@@ -60,17 +61,10 @@ pub struct CompressorMap {
 /// Power-turbine map on a speed x pressure-ratio grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TurbineMap {
-    speeds: Vec<f64>,
-    pressure_ratios: Vec<f64>,
+    speeds: Axis,
+    pressure_ratios: Axis,
     flow: Vec<Vec<f64>>,
     efficiency: Vec<Vec<f64>>,
-}
-
-/// Index `i` of the segment [x_i, x_i+1] holding `x` (edge segments outside) and the weight.
-fn segment(xs: &[f64], x: f64) -> (usize, f64) {
-    // xs rises strictly (checked on reading): binary search for the first value above x.
-    let i = xs.partition_point(|&v| v <= x).clamp(1, xs.len() - 1) - 1;
-    (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
 }
 
 fn lerp(a: f64, b: f64, w: f64) -> f64 {
@@ -101,8 +95,8 @@ impl CompressorMap {
         let rows = read_table(path, text, &columns)?;
         let grid = Grid::build(path, &rows, "beta")?;
         let map = CompressorMap {
-            speeds: grid.speeds,
-            betas: grid.second,
+            speeds: Axis::new(grid.speeds),
+            betas: Axis::new(grid.second),
             flow: grid.values[0].clone(),
             pressure_ratio: grid.values[1].clone(),
             efficiency: grid.values[2].clone(),
@@ -161,8 +155,8 @@ impl CompressorMap {
 
     /// The map at corrected speed `speed` and `beta`.
     pub fn at(&self, speed: f64, beta: f64) -> CompressorPoint {
-        let (i, ws) = segment(&self.speeds, speed);
-        let (j, wb) = segment(&self.betas, beta);
+        let (i, ws) = self.speeds.segment(speed);
+        let (j, wb) = self.betas.segment(beta);
         self.interpolate(speed, (i, ws), beta, (j, wb))
     }
 
@@ -187,7 +181,7 @@ impl CompressorMap {
     /// The point of speed line `speed` with pressure ratio `pressure_ratio`
     /// (exact inverse of the piecewise-linear interpolation).
     pub fn at_pressure_ratio(&self, speed: f64, pressure_ratio: f64) -> CompressorPoint {
-        let (i, ws) = segment(&self.speeds, speed);
+        let (i, ws) = self.speeds.segment(speed);
         let (lo, hi) = (&self.pressure_ratio[i], &self.pressure_ratio[i + 1]);
         let line = |j: usize| lerp(lo[j], hi[j], ws);
         // Along this interpolated line pressure ratio rises strictly with beta; the
@@ -250,8 +244,8 @@ impl TurbineMap {
         let rows = read_table(path, text, &columns)?;
         let grid = Grid::build(path, &rows, "pressure_ratio")?;
         let map = TurbineMap {
-            speeds: grid.speeds,
-            pressure_ratios: grid.second,
+            speeds: Axis::new(grid.speeds),
+            pressure_ratios: Axis::new(grid.second),
             flow: grid.values[0].clone(),
             efficiency: grid.values[1].clone(),
         };
@@ -278,8 +272,8 @@ impl TurbineMap {
 
     /// The map at corrected speed `speed` and pressure ratio `pressure_ratio`.
     pub fn at(&self, speed: f64, pressure_ratio: f64) -> TurbinePoint {
-        let (i, ws) = segment(&self.speeds, speed);
-        let (j, wp) = segment(&self.pressure_ratios, pressure_ratio);
+        let (i, ws) = self.speeds.segment(speed);
+        let (j, wp) = self.pressure_ratios.segment(pressure_ratio);
         let value = |m: &[Vec<f64>]| bilinear(m, (i, ws), (j, wp));
         let (s_lo, s_hi) = (self.speeds[0], self.speeds[self.speeds.len() - 1]);
         let (p_lo, p_hi) = (

@@ -17,6 +17,7 @@
 //! by the caller: the drive-train integrator while the freewheel is engaged)
 //! and returns the state rates and the net power-turbine torque.
 
+mod axis;
 pub mod control;
 pub mod data;
 pub mod error;
