@@ -549,12 +549,16 @@ impl<'a> Integrator<'a> {
 
     /// Relative speed across a clutch row (first minus second), whether open or closed.
     fn slip_speed(&self, clutch: &Clutch, st: &State, use_rates: bool) -> f64 {
-        let coeff = self.system.coefficients(st.t);
         let x = if use_rates { &st.vd } else { &st.v };
+        // The row's own coefficients only: called twice per clutch and step.
         self.system.rows[clutch.row]
             .terms
             .iter()
-            .map(|&(dof, c)| coeff[dof].map_or(0.0, |(q, cq, _)| c * cq * x[q]))
+            .map(|&(dof, c)| {
+                self.system
+                    .coefficient(dof, st.t)
+                    .map_or(0.0, |(q, cq, _)| c * cq * x[q])
+            })
             .sum()
     }
 
