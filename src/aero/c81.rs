@@ -186,12 +186,7 @@ pub fn parse_c81(file: &str, text: &str) -> Result<AirfoilTable, C81Error> {
     let moment = blocks.pop().unwrap_or_else(|| unreachable!());
     let drag = blocks.pop().unwrap_or_else(|| unreachable!());
     let lift = blocks.pop().unwrap_or_else(|| unreachable!());
-    Ok(AirfoilTable {
-        name,
-        lift,
-        drag,
-        moment,
-    })
+    Ok(AirfoilTable::new(name, lift, drag, moment))
 }
 
 fn header_counts(text: &str) -> Option<[usize; 6]> {
