@@ -39,7 +39,8 @@ use super::fem::{mode_at, rigid_mode};
 use super::linalg::{Dense, LinalgError};
 use super::modes::{AnalysisError, BladeMotion, Method, ModalResult, Selection, SolverInfo};
 use super::ritz::{converge, AffinePencil, Converged, ReducedPencil};
-use super::rotor::{complete_with, torsion_family};
+use super::rotor::complete_with;
+use super::torsion_fan::TorsionFan;
 use super::tracking::{entries, Entry};
 use crate::assembly::constrained::{ConstrainedSystem, BLADE_ELEMENTS};
 use crate::elements::rotating_beam::{assemble_blade, Bending, Blade};
@@ -198,14 +199,20 @@ pub fn fast_steps(
             }
             // Modes to follow: every one below 1.01 x the limit at the first,
             // middle and last speed, and one more as a guard.
+            // Their exact eigenvalues seed the basis too (`known`).
             let mut wanted = 0;
+            let mut known = Vec::new();
             for s in [0, speed_ratio.len() / 2, speed_ratio.len() - 1] {
+                if known.iter().any(|(k, _)| *k == s) {
+                    continue;
+                }
                 let values = reduced.exact(speed_ratio[s]).map_err(fail)?;
                 let below = values
                     .iter()
                     .filter(|&&v| v < (1.01 * limit).powi(2))
                     .count();
                 wanted = wanted.max(below + 1);
+                known.push((s, values));
             }
             if wanted > reduced.order() {
                 return Err(format!("{}: more modes wanted than the FEM has", fam.name));
@@ -214,6 +221,7 @@ pub fn fast_steps(
                 &fam.pencil,
                 &mut reduced,
                 speed_ratio,
+                &known,
                 &vec![wanted; speed_ratio.len()],
                 fam.skip,
                 TOLERANCE,
@@ -240,8 +248,9 @@ pub fn fast_steps(
     let corrections: Vec<Option<Correction>> = match method {
         Method::Fem => families.iter().map(|_| None).collect(),
         Method::Tmm => {
+            // Families in parallel, and the speeds of each (nested).
             let built: Result<Vec<Correction>, String> = families
-                .iter()
+                .par_iter()
                 .zip(&solved)
                 .map(|(fam, (_, c, wanted))| {
                     let ritz = |s: usize, p: usize| c.pairs[s][p].value.max(0.0).sqrt();
@@ -310,6 +319,19 @@ pub fn fast_steps(
     let listed = |k: usize, s: usize| -> Vec<f64> {
         all[s][k].iter().copied().filter(|&w| w < limit).collect()
     };
+    // Torsion pencils of each rotor, assembled once for every speed.
+    let torsion: Vec<Option<TorsionFan>> = model
+        .rotors
+        .iter()
+        .enumerate()
+        .map(|(r, rotor)| {
+            rotor
+                .beams
+                .torsion
+                .as_ref()
+                .map(|beam| TorsionFan::new(beam, hub_speed(r)))
+        })
+        .collect();
     let steps = (0..speed_ratio.len())
         .into_par_iter()
         .map(|s| {
@@ -357,10 +379,9 @@ pub fn fast_steps(
                     Ok(match motion {
                         BladeMotion::Lag => find("lag").map_or_else(Vec::new, |k| listed(k, s)),
                         BladeMotion::Flap => find("flap").map_or_else(Vec::new, |k| listed(k, s)),
-                        BladeMotion::Torsion => match &m.rotors[r].beams.torsion {
-                            Some(beam) => torsion_family(beam, speed, lim, count),
-                            None => Vec::new(),
-                        },
+                        BladeMotion::Torsion => torsion[r]
+                            .as_ref()
+                            .map_or_else(Vec::new, |t| t.family(speed, lim, count)),
                     })
                 },
             )?;

@@ -6,7 +6,7 @@
 //! modes (docs/campbell.md), far above the fan plot's tolerance, but it is
 //! a smooth function of the speed ratio x for each root. So the TMM root of
 //! each listed mode is found exactly (root number by Wittrick-Williams
-//! count, Illinois refinement: [`root_number`]) at Chebyshev-Lobatto speeds
+//! count, Brent refinement: [`root_number`]) at Chebyshev-Lobatto speeds
 //! of the fan, c(x) = omega_tmm / omega_ritz - 1 is interpolated
 //! (barycentric Lagrange), and the interpolant is checked against exact
 //! roots at the speeds halfway between (in angle); the check speeds join

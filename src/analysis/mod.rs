@@ -22,6 +22,7 @@ pub mod rotor;
 mod sturm;
 pub mod sweep;
 pub mod tmm;
+mod torsion_fan;
 pub mod tracking;
 
 pub use modes::{

@@ -82,6 +82,10 @@ pub struct ReducedPencil {
     /// A0 u and A2 u for each basis vector.
     a0u: Vec<Vec<f64>>,
     a2u: Vec<Vec<f64>>,
+    /// Projections U^T A0 U and U^T A2 U, row by row (kept as the basis
+    /// grows, so a solve at one x forms P(x) in O(m^2), not O(m^2 n)).
+    g0: Vec<Vec<f64>>,
+    g2: Vec<Vec<f64>>,
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -101,6 +105,8 @@ impl ReducedPencil {
             basis: Vec::new(),
             a0u: Vec::new(),
             a2u: Vec::new(),
+            g0: Vec::new(),
+            g2: Vec::new(),
         })
     }
 
@@ -199,36 +205,63 @@ impl ReducedPencil {
                 continue;
             }
             w.iter_mut().for_each(|wi| *wi /= norm);
-            self.a0u.push(self.a0.apply(&w));
-            self.a2u.push(self.a2.apply(&w));
+            let (a0w, a2w) = (self.a0.apply(&w), self.a2.apply(&w));
+            // New row and column of the projections (u_i^T A w, A symmetric).
+            for (i, u) in self.basis.iter().enumerate() {
+                let (p0, p2) = (dot(u, &a0w), dot(u, &a2w));
+                self.g0[i].push(p0);
+                self.g2[i].push(p2);
+            }
+            let mut row0: Vec<f64> = self.g0.iter().map(|r| r[r.len() - 1]).collect();
+            let mut row2: Vec<f64> = self.g2.iter().map(|r| r[r.len() - 1]).collect();
+            row0.push(dot(&w, &a0w));
+            row2.push(dot(&w, &a2w));
+            self.g0.push(row0);
+            self.g2.push(row2);
+            self.a0u.push(a0w);
+            self.a2u.push(a2w);
             self.basis.push(w);
             added += 1;
         }
         added
     }
 
-    /// Every Ritz pair at x, ascending, with residuals and bounds.
-    pub fn solve(&self, x: f64) -> Result<Vec<RitzPair>, LinalgError> {
+    /// Every Ritz pair at x, ascending; the first `needed` with their
+    /// residuals and bounds. The pairs above carry an infinite residual and
+    /// bound (not computed: their residuals cost O(m n) each and no caller
+    /// reads them); the bound of pair `needed - 1` then falls back to its
+    /// residual, so a caller wanting pairs `..k` with Kato-Temple bounds
+    /// asks for `k + 1`.
+    pub fn solve(&self, x: f64, needed: usize) -> Result<Vec<RitzPair>, LinalgError> {
         let m = self.dimension();
         let x2 = x * x;
-        let p = Dense::from_fn(m, |i, j| {
-            dot(&self.basis[i], &self.a0u[j]) + x2 * dot(&self.basis[i], &self.a2u[j])
-        });
+        let p = Dense::from_fn(m, |i, j| self.g0[i][j] + x2 * self.g2[i][j]);
         let (values, vectors) = symmetric_eigen(&p)?;
         let n = self.order();
+        // A(x) U, once per x.
+        let au: Vec<Vec<f64>> = self
+            .a0u
+            .iter()
+            .zip(&self.a2u)
+            .map(|(a0u, a2u)| a0u.iter().zip(a2u).map(|(a, b)| a + x2 * b).collect())
+            .collect();
         let mut pairs: Vec<RitzPair> = values
             .iter()
             .zip(vectors)
-            .map(|(&theta, s)| {
-                // r = (A0 U + x^2 A2 U) s - theta U s.
-                let mut r = vec![0.0; n];
-                for (k, &sk) in s.iter().enumerate() {
-                    let (a0u, a2u, u) = (&self.a0u[k], &self.a2u[k], &self.basis[k]);
-                    for i in 0..n {
-                        r[i] += sk * (a0u[i] + x2 * a2u[i] - theta * u[i]);
+            .enumerate()
+            .map(|(index, (&theta, s))| {
+                let residual = if index < needed {
+                    // r = A(x) U s - theta U s.
+                    let mut r = vec![0.0; n];
+                    for ((&sk, au), u) in s.iter().zip(&au).zip(&self.basis) {
+                        for ((ri, ai), ui) in r.iter_mut().zip(au).zip(u) {
+                            *ri += sk * (ai - theta * ui);
+                        }
                     }
-                }
-                let residual = dot(&r, &r).sqrt();
+                    dot(&r, &r).sqrt()
+                } else {
+                    f64::INFINITY
+                };
                 RitzPair {
                     value: theta,
                     residual,
@@ -292,12 +325,15 @@ pub struct Converged {
 /// eigenvalue there); while a wanted pair misses the tolerance, the exact
 /// eigenvectors at the worst x are added. Stops when the tolerance is met,
 /// when nothing new enters the span, or after `max_solves` exact solves;
-/// the caller reads [`Converged::worst`].
+/// the caller reads [`Converged::worst`]. `known` holds exact eigenvalues
+/// (of [`ReducedPencil::exact`]) the caller already has, by speed index:
+/// they are not solved again.
 #[allow(clippy::too_many_arguments)]
 pub fn converge(
     pencil: &AffinePencil,
     reduced: &mut ReducedPencil,
     x: &[f64],
+    known: &[(usize, Vec<f64>)],
     wanted: &[usize],
     skip: usize,
     tolerance: f64,
@@ -305,7 +341,10 @@ pub fn converge(
     max_solves: usize,
 ) -> Result<Converged, LinalgError> {
     let add_exact = |reduced: &mut ReducedPencil, s: usize| -> Result<usize, LinalgError> {
-        let values = reduced.exact(x[s])?;
+        let values = match known.iter().find(|(k, _)| *k == s) {
+            Some((_, v)) => v.clone(),
+            None => reduced.exact(x[s])?,
+        };
         let top = values
             .get(wanted[s].max(1) - 1)
             .copied()
@@ -337,7 +376,8 @@ pub fn converge(
     loop {
         let pairs = x
             .par_iter()
-            .map(|&xs| reduced.solve(xs))
+            .zip(wanted)
+            .map(|(&xs, &w)| reduced.solve(xs, w + 1))
             .collect::<Result<Vec<_>, _>>()?;
         let (worst_s, worst) = pairs
             .iter()
@@ -416,7 +456,7 @@ mod tests {
         let mut checked = 0;
         for x in [0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 2.0] {
             let exact = reduced.exact(x).unwrap();
-            let pairs = reduced.solve(x).unwrap();
+            let pairs = reduced.solve(x, usize::MAX).unwrap();
             for (k, p) in pairs.iter().enumerate() {
                 let nearest = exact
                     .iter()
@@ -459,7 +499,7 @@ mod tests {
         let mut reduced = ReducedPencil::new(&pencil).unwrap();
         let x: Vec<f64> = (0..30).map(|i| 0.5 + 0.05 * i as f64).collect();
         let wanted = vec![6; x.len()];
-        let c = converge(&pencil, &mut reduced, &x, &wanted, 0, 1e-10, 2.0, 20).unwrap();
+        let c = converge(&pencil, &mut reduced, &x, &[], &wanted, 0, 1e-10, 2.0, 20).unwrap();
         assert!(c.worst <= 1e-10, "worst {:e}", c.worst);
         for (s, &xs) in x.iter().enumerate() {
             let exact = reduced.exact(xs).unwrap();
@@ -480,7 +520,7 @@ mod tests {
         let values = reduced.exact(1.0).unwrap();
         let vectors = reduced.exact_vectors(&pencil, 1.0, &values, 0, 5).unwrap();
         reduced.enrich(&vectors);
-        let pairs = reduced.solve(1.3).unwrap();
+        let pairs = reduced.solve(1.3, usize::MAX).unwrap();
         let p = &pairs[0];
         let y = reduced.vector(p);
         let my = pencil.m.apply(&y);

@@ -44,7 +44,7 @@ pub const BLADE_SHARE: f64 = 0.01;
 pub const DEFORMATION: f64 = 0.05;
 
 /// Linear torsion elements of the coarse mesh; the fine one has twice as many.
-const TORSION_ELEMENTS: usize = 200;
+pub(crate) const TORSION_ELEMENTS: usize = 200;
 
 /// Add the blade families of every rotor to `result`, classify and label
 /// every mode, and sort by frequency.
@@ -231,16 +231,32 @@ pub(crate) fn torsion_family(
     limit: Option<f64>,
     count: usize,
 ) -> Vec<f64> {
-    let pencil = |n: usize| {
-        let (kd, ko, md, mo) = torsion_matrices(beam, speed, n);
-        Tridiagonal {
-            k_diagonal: kd,
-            k_off: ko,
-            m_diagonal: md,
-            m_off: mo,
-        }
-    };
-    let (coarse, fine) = (pencil(TORSION_ELEMENTS), pencil(2 * TORSION_ELEMENTS));
+    let (coarse, fine) = (
+        torsion_pencil(beam, speed, TORSION_ELEMENTS),
+        torsion_pencil(beam, speed, 2 * TORSION_ELEMENTS),
+    );
+    torsion_frequencies(&coarse, &fine, limit, count)
+}
+
+/// The torsion pencil of `beam` at rotor speed `speed` on `elements` linear elements.
+pub(crate) fn torsion_pencil(beam: &TorsionBeam, speed: f64, elements: usize) -> Tridiagonal {
+    let (kd, ko, md, mo) = torsion_matrices(beam, speed, elements);
+    Tridiagonal {
+        k_diagonal: kd,
+        k_off: ko,
+        m_diagonal: md,
+        m_off: mo,
+    }
+}
+
+/// [`torsion_family`] from its two pencils: `coarse` on
+/// [`TORSION_ELEMENTS`] elements, `fine` on twice as many.
+pub(crate) fn torsion_frequencies(
+    coarse: &Tridiagonal,
+    fine: &Tridiagonal,
+    limit: Option<f64>,
+    count: usize,
+) -> Vec<f64> {
     // FE eigenvalues lie above the exact ones: count on the fine mesh a
     // little above the limit, then filter the extrapolated values.
     let wanted = match limit {
@@ -249,7 +265,7 @@ pub(crate) fn torsion_family(
     };
     let (a, b) = (coarse.lowest(wanted), fine.lowest(wanted));
     a.iter()
-        .zip(&b)
+        .zip(b)
         .map(|(c, f)| ((4.0 * f - c) / 3.0).max(0.0).sqrt())
         .filter(|&o| limit.map_or(true, |w| o < w))
         .collect()

@@ -1,7 +1,9 @@
-//! Eigenvalues of a symmetric tridiagonal pencil (K, M) by Sturm counts
-//! and bisection: the number of negative pivots of K - lambda M (its
+//! Eigenvalues of a symmetric tridiagonal pencil (K, M) by Sturm counts,
+//! bisection and Brent refinement: the number of negative pivots of K - lambda M (its
 //! inertia, Sylvester) is the number of eigenvalues below lambda. Used for
 //! blade torsion, whose linear elements give tridiagonal matrices.
+
+use crate::elements::rotating_beam::frequencies::{refine, Trial};
 
 /// A symmetric tridiagonal pencil: diagonals and first off-diagonals.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,6 +22,13 @@ impl Tridiagonal {
     /// Eigenvalues of K x = lambda M x strictly below `lambda`.
     pub fn count_below(&self, lambda: f64) -> usize {
         let mut negative = 0;
+        self.pivots(lambda, |d| negative += usize::from(d < 0.0));
+        negative
+    }
+
+    /// The LDL^T pivots d_i of K - lambda M, in order, to `f` (an exactly
+    /// zero pivot is moved to a tiny negative one).
+    fn pivots(&self, lambda: f64, mut f: impl FnMut(f64)) {
         let mut d_prev = 1.0;
         let mut b_prev = 0.0;
         for i in 0..self.k_diagonal.len() {
@@ -28,17 +37,48 @@ impl Tridiagonal {
             if d == 0.0 {
                 d = -f64::EPSILON * (a.abs() + b_prev.abs()).max(f64::MIN_POSITIVE);
             }
-            negative += usize::from(d < 0.0);
+            f(d);
             d_prev = d;
             b_prev = self
                 .k_off
                 .get(i)
                 .map_or(0.0, |k| k - lambda * self.m_off[i]);
         }
-        negative
     }
 
-    /// The lowest `count` eigenvalues, ascending, each to a relative 1e-15.
+    /// The count below `lambda` (negative pivots, Sylvester) with the sign
+    /// of det(K - lambda M) = prod d_i and ln |det|: the product is kept
+    /// as mantissa x 1e150^k, so one logarithm serves every pivot.
+    fn trial(&self, lambda: f64) -> Trial {
+        const SCALE: f64 = 1e150;
+        let mut negative = 0;
+        let mut mantissa = 1.0_f64;
+        let mut power = 0i32;
+        self.pivots(lambda, |d| {
+            negative += usize::from(d < 0.0);
+            mantissa *= d.abs();
+            while mantissa > SCALE {
+                mantissa /= SCALE;
+                power += 1;
+            }
+            while mantissa < 1.0 / SCALE && mantissa > 0.0 {
+                mantissa *= SCALE;
+                power -= 1;
+            }
+        });
+        Trial {
+            count: negative,
+            poles: 0,
+            negative: negative % 2 == 1,
+            log_abs: mantissa.ln() + f64::from(power) * SCALE.ln(),
+        }
+    }
+
+    /// The lowest `count` eigenvalues, ascending, each to a relative 1e-15:
+    /// bisection on the count until the bracket holds that eigenvalue
+    /// alone, then Brent's method on det(K - lambda M), which changes sign
+    /// there only (the refinement of the blade TMM; superlinear where
+    /// bisection gains one bit per count).
     pub fn lowest(&self, count: usize) -> Vec<f64> {
         let count = count.min(self.k_diagonal.len());
         if count == 0 {
@@ -56,24 +96,59 @@ impl Tridiagonal {
         while self.count_below(hi) < count && hi.is_finite() {
             hi *= 2.0;
         }
-        (0..count)
-            .map(|j| {
-                let (mut a, mut b) = (0.0_f64, hi);
-                // The smallest lambda with more than j eigenvalues below it.
-                for _ in 0..200 {
-                    let mid = 0.5 * (a + b);
-                    if mid <= a || mid >= b || b - a <= 1e-15 * b {
-                        break;
-                    }
-                    if self.count_below(mid) > j {
-                        b = mid;
-                    } else {
-                        a = mid;
-                    }
+        // Brackets carry their trials; the bisection needs only counts
+        // (the ln |det| of a bisection point is filled in when it becomes a
+        // refinement end).
+        let with_count = |l: f64| {
+            (
+                l,
+                Trial {
+                    count: self.count_below(l),
+                    poles: 0,
+                    negative: false,
+                    log_abs: f64::NAN,
+                },
+            )
+        };
+        let full = |p: (f64, Trial)| {
+            if p.1.log_abs.is_nan() {
+                (p.0, self.trial(p.0))
+            } else {
+                p
+            }
+        };
+        let top = with_count(hi);
+        let mut floor = with_count(0.0);
+        let mut out = Vec::with_capacity(count);
+        for j in 0..count {
+            // Invariant: count(a) <= j < count(b), i.e. lambda_j in [a, b).
+            let (mut a, mut b) = (floor, top);
+            let value = loop {
+                let width = b.0 - a.0;
+                if width <= 1e-15 * b.0 {
+                    break 0.5 * (a.0 + b.0);
                 }
-                0.5 * (a + b)
-            })
-            .collect()
+                if a.1.count == j && b.1.count == j + 1 {
+                    let (fa, fb) = (full(a), full(b));
+                    break refine(&mut |l| self.trial(l), fa, fb);
+                }
+                let mid = 0.5 * (a.0 + b.0);
+                if mid <= a.0 || mid >= b.0 {
+                    break mid;
+                }
+                let t = with_count(mid);
+                if t.1.count > j {
+                    b = t;
+                } else {
+                    a = t;
+                }
+            };
+            // Bisection points below lambda_{j+1} serve the next start:
+            // the upper end b (count j + 1) if it holds no more.
+            floor = if b.1.count == j + 1 { b } else { a };
+            out.push(value);
+        }
+        out
     }
 }
 
@@ -101,5 +176,67 @@ mod tests {
             assert!((l - exact).abs() < 1e-13 * exact, "{j}: {l} vs {exact}");
         }
         assert_eq!(p.count_below(got[3] * (1.0 + 1e-9)), 4);
+    }
+
+    /// A non-uniform consistent-mass pencil (40 linear elements of varying
+    /// stiffness and mass, one end fixed) against the dense generalized
+    /// eigenvalues (faer, through `linalg`): the lowest 12 agree to 1e-10
+    /// relative (the dense solver's error is ~eps lambda_max / lambda, about
+    /// 1e-11 on the first here; the bisection's is 1e-15), and the counts
+    /// just below and above each are exact.
+    #[test]
+    fn nonuniform_pencil_matches_dense_solver() {
+        use crate::analysis::linalg::{symmetric_definite_eigenvalues, Dense};
+        let n = 40;
+        let k_e: Vec<f64> = (0..n)
+            .map(|e| 3.0e4 * (1.0 + 0.6 * (e as f64 * 0.37).sin()))
+            .collect();
+        let m_e: Vec<f64> = (0..n)
+            .map(|e| 0.8 + 0.5 * (e as f64 * 0.21).cos())
+            .collect();
+        let (mut kd, mut ko, mut md, mut mo) = (
+            vec![0.0; n + 1],
+            vec![0.0; n],
+            vec![0.0; n + 1],
+            vec![0.0; n],
+        );
+        for e in 0..n {
+            kd[e] += k_e[e];
+            kd[e + 1] += k_e[e];
+            ko[e] -= k_e[e];
+            md[e] += m_e[e] / 3.0;
+            md[e + 1] += m_e[e] / 3.0;
+            mo[e] += m_e[e] / 6.0;
+        }
+        // Node 0 fixed.
+        let p = Tridiagonal {
+            k_diagonal: kd[1..].to_vec(),
+            k_off: ko[1..].to_vec(),
+            m_diagonal: md[1..].to_vec(),
+            m_off: mo[1..].to_vec(),
+        };
+        let mut kt = Vec::new();
+        let mut mt = Vec::new();
+        for i in 0..n {
+            kt.push((i, i, p.k_diagonal[i]));
+            mt.push((i, i, p.m_diagonal[i]));
+            if i + 1 < n {
+                for (r, c) in [(i, i + 1), (i + 1, i)] {
+                    kt.push((r, c, p.k_off[i]));
+                    mt.push((r, c, p.m_off[i]));
+                }
+            }
+        }
+        let dense = symmetric_definite_eigenvalues(
+            &Dense::from_triplets(n, &kt),
+            &Dense::from_triplets(n, &mt),
+        )
+        .unwrap();
+        let got = p.lowest(12);
+        for (j, (a, b)) in got.iter().zip(&dense).enumerate() {
+            assert!((a - b).abs() <= 1e-10 * b, "{j}: {a} vs {b}");
+            assert_eq!(p.count_below(a * (1.0 - 1e-9)), j);
+            assert_eq!(p.count_below(a * (1.0 + 1e-9)), j + 1);
+        }
     }
 }

@@ -40,6 +40,9 @@ pub struct BladeBlock {
     pub stations: Vec<f64>,
     /// N (I0 + I_inboard): the blades' inertia about the axis, lumped on the hub.
     pub rigid_inertia: f64,
+    /// Columns of row i of `stiffness` and `mass` outside `band[i]` are
+    /// zero (the element matrices are banded): quadratic forms skip them.
+    pub band: Vec<std::ops::Range<usize>>,
 }
 
 /// One row of the incidence matrix: strain = sum coeff * theta[dof], stiffness k.
@@ -141,14 +144,27 @@ impl ConstrainedSystem {
             // Blade inertia about the axis (N I0) and the rigid inboard part.
             let rigid_inertia = c.mass[hub_q][hub_q] + nb * rotor.beams.inboard_inertia;
             lumped[rotor.hub] += rigid_inertia;
+            let stiffness: Vec<Vec<f64>> = (0..hub_q)
+                .map(|i| c.stiffness[i][..hub_q].to_vec())
+                .collect();
+            let mass: Vec<Vec<f64>> = (0..hub_q).map(|i| c.mass[i][..hub_q].to_vec()).collect();
+            let band = stiffness
+                .iter()
+                .zip(&mass)
+                .map(|(k, m)| {
+                    let nonzero = |j: &usize| k[*j] != 0.0 || m[*j] != 0.0;
+                    let first = (0..hub_q).find(nonzero).unwrap_or(0);
+                    let last = (0..hub_q).rev().find(nonzero).map_or(0, |j| j + 1);
+                    first..last.max(first)
+                })
+                .collect();
             blades.push(BladeBlock {
                 rotor: index,
                 hub: rotor.hub,
                 dofs,
-                stiffness: (0..hub_q)
-                    .map(|i| c.stiffness[i][..hub_q].to_vec())
-                    .collect(),
-                mass: (0..hub_q).map(|i| c.mass[i][..hub_q].to_vec()).collect(),
+                stiffness,
+                mass,
+                band,
                 coupling: (0..hub_q).map(|i| c.mass[i][hub_q]).collect(),
                 stations: c.nodes.clone(),
                 rigid_inertia,
@@ -264,7 +280,7 @@ impl ConstrainedSystem {
             })
             .sum();
         for b in &self.blades {
-            e += quadratic(&b.stiffness, &b.dofs, theta);
+            e += quadratic(&b.stiffness, &b.band, &b.dofs, theta);
         }
         e
     }
@@ -293,21 +309,28 @@ impl ConstrainedSystem {
             .zip(&b.coupling)
             .map(|(&d, c)| c * theta[d])
             .sum();
-        quadratic(&b.mass, &b.dofs, theta) + 2.0 * h * coupling + b.rigid_inertia * h * h
+        quadratic(&b.mass, &b.band, &b.dofs, theta) + 2.0 * h * coupling + b.rigid_inertia * h * h
     }
 }
 
-/// x^T A x over the entries `dofs` of `theta`.
-fn quadratic(a: &[Vec<f64>], dofs: &[usize], theta: &[f64]) -> f64 {
-    dofs.iter()
-        .enumerate()
-        .map(|(i, &di)| {
-            theta[di]
-                * dofs
-                    .iter()
-                    .enumerate()
-                    .map(|(j, &dj)| a[i][j] * theta[dj])
-                    .sum::<f64>()
+/// x^T A x over the entries `dofs` of `theta`; row i of A is zero outside `band[i]`.
+fn quadratic(
+    a: &[Vec<f64>],
+    band: &[std::ops::Range<usize>],
+    dofs: &[usize],
+    theta: &[f64],
+) -> f64 {
+    // Gathered once: the inner products then run on contiguous slices.
+    let x: Vec<f64> = dofs.iter().map(|&d| theta[d]).collect();
+    a.iter()
+        .zip(band)
+        .zip(&x)
+        .map(|((row, cols), xi)| {
+            xi * row[cols.clone()]
+                .iter()
+                .zip(&x[cols.clone()])
+                .map(|(aij, xj)| aij * xj)
+                .sum::<f64>()
         })
         .sum()
 }

@@ -1,6 +1,6 @@
 //! Natural frequencies from a count and a characteristic function:
 //! bisection on the Wittrick-Williams count isolates each root (and its
-//! multiplicity), the Illinois method on the signed characteristic refines
+//! multiplicity), Brent's method on the signed characteristic refines
 //! it. Used for the blade alone (hub fixed) and for the collective modes of
 //! N blades on a free hub; the torsional TMM does the same on its tree.
 
@@ -152,10 +152,19 @@ pub fn blade_root_number(
     )
 }
 
-/// Illinois on sign * exp(ln|f| - ref) for the single root in (a, b),
-/// with a bisection step whenever the bracket shrinks by less than half.
-fn refine(eval: &mut impl FnMut(f64) -> Trial, lo: (f64, Trial), hi: (f64, Trial)) -> f64 {
-    let ((mut a, ta), (mut b, tb)) = (lo, hi);
+/// Brent's method (Brent 1973, "zeroin": inverse quadratic interpolation
+/// and secant steps, bisection whenever they do not shrink the bracket
+/// fast enough) on sign * exp(ln|f| - ref) for the single root in (a, b);
+/// returns once the bracket is within 4 ulps of the root. It replaced the
+/// Illinois method here, which needed about twice the evaluations: a
+/// regula falsi keeps one end fixed until its weight is halved enough, and
+/// every evaluation is a full blade (or tree) transfer.
+pub(crate) fn refine(
+    eval: &mut impl FnMut(f64) -> Trial,
+    lo: (f64, Trial),
+    hi: (f64, Trial),
+) -> f64 {
+    let ((a0, ta), (b0, tb)) = (lo, hi);
     let reference = ta.log_abs.max(tb.log_abs);
     let value = |t: &Trial| {
         let v = (t.log_abs - reference).clamp(-700.0, 700.0).exp();
@@ -165,50 +174,69 @@ fn refine(eval: &mut impl FnMut(f64) -> Trial, lo: (f64, Trial), hi: (f64, Trial
             v
         }
     };
-    let (mut fa, mut fb) = (value(&ta), value(&tb));
-    let mut side = 0i8;
-    for _ in 0..200 {
-        if b - a <= 2.0 * f64::EPSILON * b {
-            break;
-        }
-        let width = b - a;
-        let mut x = (a * fb - b * fa) / (fb - fa);
-        if !(x > a && x < b) {
-            x = 0.5 * (a + b);
-        }
-        let fx = value(&eval(x));
-        if fx == 0.0 {
-            return x;
-        }
-        if (fx < 0.0) == (fa < 0.0) {
-            a = x;
-            fa = fx;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        } else {
-            b = x;
-            fb = fx;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        }
-        if b - a > 0.5 * width {
-            let m = 0.5 * (a + b);
-            let fm = value(&eval(m));
-            if (fm < 0.0) == (fa < 0.0) {
-                a = m;
-                fa = fm;
-            } else {
-                b = m;
-                fb = fm;
-            }
-            side = 0;
-        }
+    let (mut a, mut fa) = (a0, value(&ta));
+    let (mut b, mut fb) = (b0, value(&tb));
+    if (fa < 0.0) == (fb < 0.0) {
+        // No sign change to follow (the counts said one root): the middle.
+        return 0.5 * (a + b);
     }
-    0.5 * (a + b)
+    // b: best estimate; c: the other end of the bracket; a: previous b.
+    let (mut c, mut fc) = (a, fa);
+    let mut d = b - a;
+    let mut e = d;
+    for _ in 0..200 {
+        if (fb < 0.0) == (fc < 0.0) {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol = 2.0 * f64::EPSILON * b.abs();
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol || fb == 0.0 {
+            return b;
+        }
+        if e.abs() < tol || fa.abs() <= fb.abs() {
+            d = m;
+            e = m;
+        } else {
+            let s = fb / fa;
+            let (mut p, mut q) = if a == c {
+                (2.0 * m * s, 1.0 - s)
+            } else {
+                let (qa, r) = (fa / fc, fb / fc);
+                (
+                    s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0)),
+                    (qa - 1.0) * (r - 1.0) * (s - 1.0),
+                )
+            };
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol { d } else { tol.copysign(m) };
+        fb = value(&eval(b));
+    }
+    b
 }
 
 /// The first `count` natural frequencies (rad/s) of `blade` with a fixed
@@ -259,4 +287,53 @@ pub fn collective_frequencies(
         count,
         scale,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A trial of a plain function f: sign and ln |f|, no count.
+    fn trial_of(f: f64) -> Trial {
+        Trial {
+            count: 0,
+            poles: 0,
+            negative: f < 0.0,
+            log_abs: f.abs().ln(),
+        }
+    }
+
+    /// Brent's refinement finds closed-form roots to 4 ulps: a cubic
+    /// (root 2^(1/3)), cos (pi/2) and a steep exponential ramp with a root
+    /// near one end (e^(40 (x - 1)) - e^(-4), root 0.9); the bracket width
+    /// it stops at (4 ulps) is the tolerance. Evaluations are counted too:
+    /// far fewer than the ~52 of a bisection to the same width.
+    #[test]
+    fn refine_finds_closed_form_roots() {
+        type Case = (fn(f64) -> f64, f64, f64, f64);
+        let cases: [Case; 3] = [
+            (|x| x * x * x - 2.0, 1.0, 2.0, 2f64.cbrt()),
+            (f64::cos, 1.0, 2.5, std::f64::consts::FRAC_PI_2),
+            (
+                |x| (40.0 * (x - 1.0)).exp() - (-4.0f64).exp(),
+                0.0,
+                1.5,
+                0.9,
+            ),
+        ];
+        for (f, a, b, root) in cases {
+            let mut evaluations = 0;
+            let mut eval = |x: f64| {
+                evaluations += 1;
+                trial_of(f(x))
+            };
+            let (ta, tb) = (trial_of(f(a)), trial_of(f(b)));
+            let got = refine(&mut eval, (a, ta), (b, tb));
+            assert!(
+                (got - root).abs() <= 4.0 * f64::EPSILON * root,
+                "{got} vs {root}"
+            );
+            assert!(evaluations < 30, "{evaluations} evaluations");
+        }
+    }
 }

@@ -9,7 +9,7 @@
 //! | `blade.rs` | sections, root attachment, tension T(x), mass moments |
 //! | `transfer.rs` | field transfer over a span (Taylor series; collocation as reference) |
 //! | `branch.rs` | segment dynamic stiffness; tip-to-root elimination: root reaction, hub dynamic stiffness and mass, J0 |
-//! | `frequencies.rs` | count bisection + Illinois refinement; blade alone, collective on a free hub |
+//! | `frequencies.rs` | count bisection + Brent refinement; blade alone, collective on a free hub |
 //! | `fem.rs` | rotating cubic-Hermite element; blade and collective assembly |
 //! | `gauss.rs`, `dense.rs` | Gauss-Legendre rules; small dense kernels |
 //! | `benchmarks.rs`, `sturm.rs` | tests against `benchmarks.md` B1-B5, B7; test-only Sturm eigen solver |
