@@ -200,13 +200,13 @@ mod tests {
             vec![0.0; n + 1],
             vec![0.0; n],
         );
-        for e in 0..n {
-            kd[e] += k_e[e];
-            kd[e + 1] += k_e[e];
-            ko[e] -= k_e[e];
-            md[e] += m_e[e] / 3.0;
-            md[e + 1] += m_e[e] / 3.0;
-            mo[e] += m_e[e] / 6.0;
+        for (e, (&k, &m)) in k_e.iter().zip(&m_e).enumerate() {
+            kd[e] += k;
+            kd[e + 1] += k;
+            ko[e] -= k;
+            md[e] += m / 3.0;
+            md[e + 1] += m / 3.0;
+            mo[e] += m / 6.0;
         }
         // Node 0 fixed.
         let p = Tridiagonal {
@@ -217,14 +217,14 @@ mod tests {
         };
         let mut kt = Vec::new();
         let mut mt = Vec::new();
-        for i in 0..n {
-            kt.push((i, i, p.k_diagonal[i]));
-            mt.push((i, i, p.m_diagonal[i]));
-            if i + 1 < n {
-                for (r, c) in [(i, i + 1), (i + 1, i)] {
-                    kt.push((r, c, p.k_off[i]));
-                    mt.push((r, c, p.m_off[i]));
-                }
+        for (i, (&k, &m)) in p.k_diagonal.iter().zip(&p.m_diagonal).enumerate() {
+            kt.push((i, i, k));
+            mt.push((i, i, m));
+        }
+        for (i, (&k, &m)) in p.k_off.iter().zip(&p.m_off).enumerate() {
+            for (r, c) in [(i, i + 1), (i + 1, i)] {
+                kt.push((r, c, k));
+                mt.push((r, c, m));
             }
         }
         let dense = symmetric_definite_eigenvalues(
