@@ -23,14 +23,27 @@ pub struct SimulateArgs {
     /// No progress bar even on a terminal.
     #[arg(long)]
     pub quiet: bool,
+    /// Run the scenario's `[controller]` with its machines at zero torque (open loop).
+    #[arg(long)]
+    pub open_loop: bool,
 }
 
 /// Run the scenario and write its CSV.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
-    let (model, scenario) = simulate::load_scenario(&args.scenario)?;
+    let (model, mut scenario) = simulate::load_scenario(&args.scenario)?;
+    if args.open_loop {
+        if let Some(c) = &mut scenario.controller {
+            c.enabled = false;
+        }
+    }
     let prepared = simulate::prepare(&model, &scenario)?;
     for w in prepared.warnings() {
         eprintln!("warning: {w}");
+    }
+    if !args.quiet {
+        for line in prepared.controller_summary() {
+            eprintln!("{line}");
+        }
     }
     let show = !args.quiet && std::io::stderr().is_terminal();
     let mut last = -1i64;

@@ -106,6 +106,9 @@ pub struct ReducedBlade {
     pub reference_speed: f64,
     /// Held-hub frequencies of the basis at the reference speed, Hz (ascending).
     pub basis_hz: Vec<f64>,
+    /// The Ritz basis on the DOFs of the [`BLADE_ELEMENTS`]-element blade mesh, one vector
+    /// per coordinate: the blade's FE deflection is `sum_j shapes[j] eta_j`.
+    pub shapes: Vec<Vec<f64>>,
 }
 
 impl ReducedBlade {
@@ -250,6 +253,7 @@ fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, Si
             .iter()
             .map(|l| l.sqrt() / (2.0 * std::f64::consts::PI))
             .collect(),
+        shapes: basis,
     })
 }
 

@@ -104,6 +104,8 @@ pub struct Integrator<'a> {
     pub factorizations: usize,
     /// Torques per model node held constant over the next step (the engines'), N m.
     pub held_torques: Vec<f64>,
+    /// Machine torques per model node held over the next step (the `[controller]`'s), N m.
+    pub control_torques: Vec<f64>,
     cache: Option<Factored>,
     work: Workspace,
     /// A state of an earlier step whose vectors the next step reuses.
@@ -131,6 +133,7 @@ impl<'a> Integrator<'a> {
             events: Vec::new(),
             factorizations: 0,
             held_torques: Vec::new(),
+            control_torques: Vec::new(),
             cache: None,
             work: Workspace::default(),
             spare: None,
@@ -138,7 +141,7 @@ impl<'a> Integrator<'a> {
     }
 
     /// Value of a source's law at `t`, `None` outside its window.
-    fn source_value(&self, src: &TorqueSource, t: f64, state: &State) -> Option<f64> {
+    pub(crate) fn source_value(&self, src: &TorqueSource, t: f64, state: &State) -> Option<f64> {
         if t < src.start || src.duration.is_some_and(|d| t >= src.start + d) {
             return None;
         }
@@ -197,9 +200,11 @@ impl<'a> Integrator<'a> {
                 b[q] += c * tau;
             }
         }
-        for (node, &tau) in self.held_torques.iter().enumerate() {
-            if let Some((q, c, _)) = coefficients[node] {
-                b[q] += c * tau;
+        for torques in [&self.held_torques, &self.control_torques] {
+            for (node, &tau) in torques.iter().enumerate() {
+                if let Some((q, c, _)) = coefficients[node] {
+                    b[q] += c * tau;
+                }
             }
         }
         for load in &self.scenario.blade_loads {

@@ -10,6 +10,8 @@
 //! - [`run`]: checks before the first step ([`prepare`]), the loop and the samples;
 //! - [`engines`]: the model's `[[engine]]`s in the time loop (trimmed at the start by
 //!   `engine_trim`).
+//! - [`controller`], [`controller_gains`]: the `[controller]`, a scheduled LQR on machine
+//!   torques, and its gains on the simulate state.
 //!
 //! ```
 //! use rotordrive::simulate::{self, scenario::*, profile::Profile};
@@ -40,6 +42,8 @@
 
 pub mod alpha;
 pub mod blades;
+pub mod controller;
+pub mod controller_gains;
 pub mod dense;
 mod engine_trim;
 pub mod engines;

@@ -23,6 +23,8 @@ use super::SimulateError;
 
 #[path = "read_aero.rs"]
 mod read_aero;
+#[path = "read_controller.rs"]
+mod read_controller;
 #[path = "read_engines.rs"]
 mod read_engines;
 
@@ -43,6 +45,7 @@ const TOP_KEYS: &[&str] = &[
     "output",
     "engines",
     "engine_event",
+    "controller",
 ];
 
 /// Most samples a run may ask for (memory guard: 50 columns of 1e8 samples is 40 GB).
@@ -166,6 +169,7 @@ pub fn load_scenario_text(
     }
     scenario.initial = r.initial(&doc);
     scenario.output = r.output(&doc);
+    scenario.controller = r.controller(&doc, &scenario);
     for key in &TOP_KEYS[5..] {
         top.raw(key);
     }

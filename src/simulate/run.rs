@@ -8,6 +8,7 @@ use crate::model::{Model, ShaftKind};
 
 use super::alpha::{oscillator_errors, AlphaParams};
 use super::blades::reduce_rotors;
+use super::controller::Controller;
 use super::engines::{EngineNote, Engines};
 use super::integrate::{Clutch, ClutchEvent, Constraint, Integrator, State};
 use super::scenario::{Scenario, AUTO_PERIOD_ERROR, MAX_AUTO_SUBSTEPS};
@@ -59,6 +60,7 @@ pub struct Prepared<'a> {
     highest_mode_hz: f64,
     substeps: usize,
     engines: Option<Engines>,
+    controller: Option<Controller>,
 }
 
 /// Check the scenario against the model and assemble the system (nothing is stepped).
@@ -145,6 +147,16 @@ pub fn prepare<'a>(
     let mut warnings = Vec::new();
     let (highest_mode_hz, substeps) =
         check_resolution(model, scenario, &system, &constraints, &mut warnings)?;
+    let controller = match &scenario.controller {
+        Some(spec) => Some(Controller::new(
+            model,
+            scenario,
+            spec,
+            &system,
+            &constraints,
+        )?),
+        None => None,
+    };
     let mut integrator = Integrator::new(model, scenario, system, constraints, clutches);
     let mut initial = initial_state(model, scenario, &integrator, &mut warnings)?;
     let engines = super::engine_trim::start(
@@ -175,6 +187,7 @@ pub fn prepare<'a>(
         highest_mode_hz,
         substeps,
         engines,
+        controller,
     })
 }
 
@@ -429,10 +442,25 @@ fn steady_speeds(model: &Model, system: &System, omega: f64) -> Vec<f64> {
     out
 }
 
-impl Prepared<'_> {
+impl<'a> Prepared<'a> {
     /// Warnings found while preparing.
     pub fn warnings(&self) -> &[String] {
         &self.warnings
+    }
+
+    /// The `[controller]`'s design at each scheduled speed, one line each (empty without one).
+    pub fn controller_summary(&self) -> &[String] {
+        self.controller.as_ref().map_or(&[], |c| c.summary())
+    }
+
+    /// The integrator, the initial state and the controller, for stepping by hand (tests,
+    /// benchmarks of one controller sample).
+    pub fn parts(&mut self) -> (&mut Integrator<'a>, &mut State, Option<&mut Controller>) {
+        (
+            &mut self.integrator,
+            &mut self.initial,
+            self.controller.as_mut(),
+        )
     }
 
     /// Run to the end; `progress` is called with the fraction done (0..=1) now and then.
@@ -506,6 +534,9 @@ impl Prepared<'_> {
         if out.energy {
             names.push("energy".into());
         }
+        if let Some(c) = &self.controller {
+            names.extend(c.column_names(model));
+        }
         let mut columns = vec![Vec::with_capacity(samples + 1); names.len()];
         let mut st = self.initial.clone();
         let mut steps = 0;
@@ -517,6 +548,9 @@ impl Prepared<'_> {
                     e.advance(scenario, &mut self.integrator, &st, set.step)?;
                 }
                 for _ in 0..self.substeps {
+                    if let Some(c) = &mut self.controller {
+                        c.before_step(&mut self.integrator, &st, h);
+                    }
                     st = self.integrator.advance(st, h)?;
                     self.integrator.observe(&st);
                     steps += 1;
@@ -549,10 +583,24 @@ impl Prepared<'_> {
             }
             if out.energy {
                 columns[col].push(self.integrator.energy(&st));
+                col += 1;
+            }
+            if let Some(c) = &mut self.controller {
+                if i == 0 {
+                    // The first sampling instant, so that row 0 shows its command.
+                    c.prime(&self.integrator, &st);
+                }
+                c.columns(&self.integrator, &st, &mut |x| {
+                    columns[col].push(x);
+                    col += 1;
+                });
             }
             if i % report_every == 0 {
                 progress(i as f64 / samples.max(1) as f64);
             }
+        }
+        if let Some(note) = self.controller.as_ref().and_then(Controller::clipping_note) {
+            self.warnings.push(note);
         }
         Ok(SimResult {
             names,

@@ -223,6 +223,8 @@ pub struct Scenario {
     pub engines: EngineOptions,
     /// Scheduled engine failures.
     pub engine_events: Vec<EngineEvent>,
+    /// The scheduled LQR on machine torques (`[controller]`).
+    pub controller: Option<super::controller::ControllerSpec>,
 }
 
 impl Settings {
@@ -256,6 +258,7 @@ impl Scenario {
             output: OutputSpec::default(),
             engines: EngineOptions::default(),
             engine_events: Vec::new(),
+            controller: None,
         }
     }
 }

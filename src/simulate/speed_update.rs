@@ -190,6 +190,7 @@ mod tests {
                 load: vec![0.0; m],
                 reference_speed: 1.0,
                 basis_hz: vec![],
+                shapes: vec![],
             },
             rows: (0..m).collect(),
             q,

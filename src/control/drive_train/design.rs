@@ -67,7 +67,8 @@ pub struct DesignSpec {
     pub input_weight: f64,
     /// One torque shared equally by all input nodes.
     pub equal_inputs: bool,
-    /// Nodes whose own speed is tracked (1 up to the number of independent inputs).
+    /// Nodes whose own speed is tracked (1 up to the number of independent inputs;
+    /// none for a model with a fixed node: a pure regulator without pre-gain).
     pub tracked: Vec<usize>,
     /// Elastic modes above this multiple of the targeted mode's frequency are
     /// left out of the design model (reduced-order design; they keep their
@@ -246,14 +247,15 @@ pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignErro
             rule: "a finite number >= 1",
         });
     }
-    if lin.rigid_body_modes == 0 {
+    // No tracked speed: a pure regulator (no pre-gain), which a clamped model allows.
+    if lin.rigid_body_modes == 0 && !spec.tracked.is_empty() {
         return Err(DesignError::NoRigidSpin);
     }
     let n = lin.dofs();
     let rigid = lin.rigid_body_modes;
     let m_inputs = lin.input_forces.first().map_or(0, Vec::len);
     let effective = if spec.equal_inputs { 1 } else { m_inputs };
-    if spec.tracked.is_empty() || spec.tracked.len() > effective {
+    if (spec.tracked.is_empty() && rigid > 0) || spec.tracked.len() > effective {
         return Err(DesignError::TrackCount {
             tracked: spec.tracked.len(),
             inputs: effective,
@@ -389,7 +391,14 @@ pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignErro
     let lq = lqr(&az.to_rows(), &bz.to_rows(), &qz.to_rows(), &rz.to_rows())?;
     let kz = Matrix::from_rows(&lq.k, nz);
     let acl = az.sub(&bz.mul(&kz));
-    let (pre_gain, feed_forward) = steady_gains(&acl, &bz, &cz, &ez)?;
+    let (pre_gain, feed_forward) = if spec.tracked.is_empty() {
+        (
+            Matrix::zeros(effective, 0),
+            Matrix::zeros(effective, n_dist),
+        )
+    } else {
+        steady_gains(&acl, &bz, &cz, &ez)?
+    };
     let expand = |m: &Matrix| -> Matrix {
         if spec.equal_inputs {
             Matrix::from_fn(m_inputs, m.cols(), |_, j| m[(0, j)])

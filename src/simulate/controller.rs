@@ -1,0 +1,339 @@
+//! The `[controller]` of a scenario: the scheduled drive-train LQR
+//! ([`crate::control::drive_train`]) acting on machine torques in the time loop.
+//!
+//! At every sampling instant (period `sample`, zero-order hold) the controller reads the
+//! simulate state through the sensors of [`super::controller_gains`] and commands
+//!
+//! ```text
+//! u = -K(sigma) (x - x_ss) = -G(sigma) y + H(sigma) f
+//! ```
+//!
+//! with x the linear model's state mapped from the simulate state y (`x = T y`,
+//! `G = K T`), x_ss the model's static equilibrium under the current external torques f
+//! at the current rigid spin (`K x_ss = H f`) and sigma the current rotor speed ratio;
+//! G and H are interpolated linearly between the scheduled speeds. In a steady state the
+//! simulated state is that equilibrium, so u = 0: the machine is a pure damper of the
+//! oscillation about the operating point and carries no steady torque (the speed is the
+//! business of the engines or of a prescribed speed). The command is clipped to
+//! `max_torque` and to `max_power / |omega|`, and the machine torque follows it with the
+//! first-order lag `time_constant` (exact over each integration step: the step receives
+//! the lag's mean torque over the step, so its impulse is exact).
+//! Derivation and validation: docs/control.md, "Closed loop in time".
+
+use crate::control::drive_train::ScheduledController;
+use crate::model::{Model, NodeId, Origin};
+
+use super::controller_gains::{scheduled_gains, RigidSpin, Sensor};
+use super::integrate::{Constraint, Integrator, State};
+use super::scenario::Scenario;
+use super::system::System;
+use super::SimulateError;
+
+/// The `[controller]` block, validated and in SI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControllerSpec {
+    /// Name, the prefix of its output columns.
+    pub name: String,
+    /// Nodes where a machine torque acts (one machine each).
+    pub inputs: Vec<NodeId>,
+    /// One torque shared equally by all machines.
+    pub equal_torques: bool,
+    /// Targeted elastic mode (1 = lowest) of the design.
+    pub target_mode: usize,
+    /// Weight on twice the targeted mode's energy.
+    pub target_weight: f64,
+    /// Weight on twice every other kept mode's energy.
+    pub other_weight: f64,
+    /// Weight on the rigid spin (free drive trains only).
+    pub speed_weight: f64,
+    /// R = input_weight I.
+    pub input_weight: f64,
+    /// Modes above this multiple of the target frequency are left out of the design.
+    pub max_frequency_ratio: f64,
+    /// Scheduled rotor speeds, ratios of the reference speed, ascending.
+    pub speeds: Vec<f64>,
+    /// Controller period, s (`None`: the output step).
+    pub sample: Option<f64>,
+    /// Torque limit of each machine, N m (`None`: none).
+    pub max_torque: Option<f64>,
+    /// Power limit of each machine, W (`None`: none).
+    pub max_power: Option<f64>,
+    /// First-order time constant of the machine torque, s (0: immediate).
+    pub time_constant: f64,
+    /// Electric efficiency of each machine, 0 < eta <= 1.
+    pub efficiency: f64,
+    /// Switch-on time, s: no torque before it.
+    pub start: f64,
+    /// False: the machines stay at zero torque (open loop), columns still written.
+    pub enabled: bool,
+    /// Where `[controller]` was written.
+    pub origin: Origin,
+}
+
+impl ControllerSpec {
+    /// The defaults of `rotordrive control-design` on these input nodes.
+    pub fn new(inputs: Vec<NodeId>) -> Self {
+        ControllerSpec {
+            name: "controller".into(),
+            inputs,
+            equal_torques: true,
+            target_mode: 1,
+            target_weight: 1.0,
+            other_weight: 1e-3,
+            speed_weight: 1e-2,
+            input_weight: 1e-2,
+            max_frequency_ratio: 10.0,
+            speeds: vec![1.0],
+            sample: None,
+            max_torque: None,
+            max_power: None,
+            time_constant: 0.0,
+            efficiency: 1.0,
+            start: 0.0,
+            enabled: true,
+            origin: Origin::default(),
+        }
+    }
+}
+
+/// The controller in the time loop.
+pub struct Controller {
+    spec: ControllerSpec,
+    /// `None` when disabled.
+    gains: Option<ScheduledController>,
+    sensors: Vec<Sensor>,
+    rigid: RigidSpin,
+    reference_speed: f64,
+    period: f64,
+    next_sample: f64,
+    values: Vec<f64>,
+    command: Vec<f64>,
+    torque: Vec<f64>,
+    sigma: f64,
+    clipped_now: bool,
+    clipped_torque: usize,
+    clipped_power: usize,
+    samples: usize,
+    summary: Vec<String>,
+    maps: Vec<Vec<Vec<f64>>>,
+}
+
+impl Controller {
+    /// Design the schedule (when enabled) and lay out the sensors.
+    ///
+    /// # Errors
+    /// [`SimulateError::Setup`] naming the `[controller]` when an input's speed is
+    /// prescribed, the model cannot be linearized or a design fails.
+    pub fn new(
+        model: &Model,
+        scenario: &Scenario,
+        spec: &ControllerSpec,
+        system: &System,
+        constraints: &[Constraint],
+    ) -> Result<Self, SimulateError> {
+        for &node in &spec.inputs {
+            if let Some(c) = constraints
+                .iter()
+                .find(|c| Some(c.q) == system.q_of(node))
+            {
+                return Err(SimulateError::setup(
+                    format!(
+                        "[controller] at {}: input node `{}` turns with node `{}`, whose speed is \
+                         prescribed: a machine torque there does nothing",
+                        spec.origin, model.nodes[node].name, model.nodes[c.dof].name
+                    ),
+                    "put the machine on a node that is free to move",
+                ));
+            }
+        }
+        let rigid = RigidSpin::new(model, system, constraints);
+        let (gains, sensors, summary, maps) = if spec.enabled {
+            let s = scheduled_gains(model, scenario, spec, system)?;
+            (Some(s.controller), s.sensors, s.summary, s.maps)
+        } else {
+            (None, Vec::new(), Vec::new(), Vec::new())
+        };
+        let m = spec.inputs.len();
+        Ok(Controller {
+            period: spec.sample.unwrap_or(scenario.settings.step),
+            next_sample: 0.0,
+            values: vec![0.0; sensors.len()],
+            command: vec![0.0; m],
+            torque: vec![0.0; m],
+            sigma: 1.0,
+            clipped_now: false,
+            clipped_torque: 0,
+            clipped_power: 0,
+            samples: 0,
+            reference_speed: model.reference.speed,
+            spec: spec.clone(),
+            gains,
+            sensors,
+            rigid,
+            summary,
+            maps,
+        })
+    }
+
+    /// The linear model's state x = T y mapped from the simulate state with the map of
+    /// scheduled speed number `point` (`None` when disabled or out of range): the
+    /// perturbation about the rigid spin, angles up to a rigid rotation.
+    pub fn mapped_state(&self, integ: &Integrator<'_>, st: &State, point: usize) -> Option<Vec<f64>> {
+        let t = self.maps.get(point)?;
+        let omega_ref = self.rigid.reference_speed(integ, st);
+        let y: Vec<f64> = self
+            .sensors
+            .iter()
+            .take(t.first()?.len())
+            .map(|s| s.read(integ, st, &self.rigid, omega_ref))
+            .collect();
+        Some(
+            t.iter()
+                .map(|row| row.iter().zip(&y).map(|(a, b)| a * b).sum())
+                .collect(),
+        )
+    }
+
+    /// The command u of the last sample (before the machine lag), N m per input.
+    pub fn command(&self) -> &[f64] {
+        &self.command
+    }
+
+    /// One line per scheduled speed: the design's open- and closed-loop targeted pole.
+    pub fn summary(&self) -> &[String] {
+        &self.summary
+    }
+
+    /// The scheduled speed ratio of the last sample.
+    pub fn scheduled_speed(&self) -> f64 {
+        self.sigma
+    }
+
+    /// Take the first sample at the start of the run (the next one is a period later).
+    pub fn prime(&mut self, integ: &Integrator<'_>, st: &State) {
+        self.sample(integ, st);
+        self.next_sample = st.t + self.period;
+    }
+
+    /// Sample the state when a sampling instant is due and set the machine torques of
+    /// the next integration step of length `h` (`integ.control_torques`).
+    pub fn before_step(&mut self, integ: &mut Integrator<'_>, st: &State, h: f64) {
+        if st.t >= self.next_sample - 1e-9 * h {
+            self.sample(integ, st);
+            while self.next_sample <= st.t + 1e-9 * h {
+                self.next_sample += self.period;
+            }
+        }
+        if !self.spec.enabled {
+            return;
+        }
+        let n_nodes = integ.model.nodes.len();
+        integ.control_torques.resize(n_nodes, 0.0);
+        integ.control_torques.iter_mut().for_each(|x| *x = 0.0);
+        let tc = self.spec.time_constant;
+        for (i, &node) in self.spec.inputs.iter().enumerate() {
+            let (u, tau0) = (self.command[i], self.torque[i]);
+            let (mean, end) = if tc > 0.0 {
+                let decay = (-h / tc).exp();
+                // Mean of u + (tau0 - u) e^(-t/T) over the step, and its end value.
+                (
+                    u + (tau0 - u) * tc / h * (1.0 - decay),
+                    u + (tau0 - u) * decay,
+                )
+            } else {
+                (u, u)
+            };
+            integ.control_torques[node] += mean;
+            self.torque[i] = end;
+        }
+    }
+
+    /// Read the sensors and compute the clipped command (zero before `start`).
+    pub fn sample(&mut self, integ: &Integrator<'_>, st: &State) {
+        let omega_ref = self.rigid.reference_speed(integ, st);
+        self.sigma = omega_ref / self.reference_speed;
+        self.samples += 1;
+        self.clipped_now = false;
+        let Some(gains) = &self.gains else {
+            return;
+        };
+        if st.t < self.spec.start {
+            self.command.iter_mut().for_each(|u| *u = 0.0);
+            return;
+        }
+        for (value, sensor) in self.values.iter_mut().zip(&self.sensors) {
+            *value = sensor.read(integ, st, &self.rigid, omega_ref);
+        }
+        gains.control(self.sigma.abs(), &self.values, &mut self.command);
+        let (mut by_torque, mut by_power) = (false, false);
+        for (i, &node) in self.spec.inputs.iter().enumerate() {
+            let u = self.command[i];
+            let mut limit = self.spec.max_torque.unwrap_or(f64::INFINITY);
+            let mut power_bound = false;
+            if let Some(p) = self.spec.max_power {
+                let omega = node_speed(integ, st, node).abs();
+                if omega > 0.0 && p / omega < limit {
+                    limit = p / omega;
+                    power_bound = true;
+                }
+            }
+            if u.abs() > limit {
+                self.command[i] = limit.copysign(u);
+                by_power |= power_bound;
+                by_torque |= !power_bound;
+            }
+        }
+        self.clipped_torque += usize::from(by_torque);
+        self.clipped_power += usize::from(by_power);
+        self.clipped_now = by_torque || by_power;
+    }
+
+    /// Output column names.
+    pub fn column_names(&self, model: &Model) -> Vec<String> {
+        let c = &self.spec.name;
+        let mut names = vec![format!("{c}.speed")];
+        for &node in &self.spec.inputs {
+            let n = &model.nodes[node].name;
+            names.push(format!("{c}.{n}.torque"));
+            names.push(format!("{c}.{n}.power"));
+            names.push(format!("{c}.{n}.electric_power"));
+        }
+        names.push(format!("{c}.clipped"));
+        names
+    }
+
+    /// This sample's values of [`Self::column_names`].
+    pub fn columns(&self, integ: &Integrator<'_>, st: &State, push: &mut dyn FnMut(f64)) {
+        push(self.sigma);
+        let eta = self.spec.efficiency;
+        for (i, &node) in self.spec.inputs.iter().enumerate() {
+            // + 0.0: no "-0" in the CSV.
+            let torque = self.torque[i] + 0.0;
+            let power = torque * node_speed(integ, st, node);
+            push(torque);
+            push(power);
+            // Motoring draws P / eta from the bus, generating returns P eta.
+            push(if power > 0.0 { power / eta } else { power * eta });
+        }
+        push(if self.clipped_now { 1.0 } else { 0.0 });
+    }
+
+    /// How often the limits clipped the command, for the run's notes (`None`: never).
+    pub fn clipping_note(&self) -> Option<String> {
+        (self.clipped_torque + self.clipped_power > 0).then(|| {
+            format!(
+                "controller `{}`: the command was clipped at {} of {} samples by max_torque and \
+                 at {} by max_power",
+                self.spec.name, self.clipped_torque, self.samples, self.clipped_power
+            )
+        })
+    }
+}
+
+/// A node's own speed in the state, rad/s.
+pub(crate) fn node_speed(integ: &Integrator<'_>, st: &State, node: NodeId) -> f64 {
+    integ
+        .system
+        .coefficient(node, st.t)
+        .map_or(0.0, |(q, c, _)| c * st.v[q])
+}

@@ -1,0 +1,278 @@
+//! `[controller]` of a scenario file: the scheduled LQR on machine torques
+//! ([`crate::simulate::controller`]). Every value is checked here, before the run, with
+//! the file, line and element of the problem; the speed schedule must cover the rotor
+//! speeds the scenario's own laws reach.
+
+use std::ops::Range;
+
+use toml::de::{DeTable, DeValue};
+
+use crate::input::fields::{number_of, Fields};
+use crate::units::Quantity;
+
+use super::Reader;
+use crate::simulate::controller::ControllerSpec;
+use crate::simulate::controller_gains::scenario_speed_range;
+use crate::simulate::scenario::Scenario;
+
+/// Keys of `[controller]`.
+const KEYS: &[&str] = &[
+    "name",
+    "inputs",
+    "equal_torques",
+    "target_mode",
+    "target_weight",
+    "other_weight",
+    "speed_weight",
+    "input_weight",
+    "max_frequency_ratio",
+    "speeds",
+    "sample",
+    "max_torque",
+    "max_power",
+    "time_constant",
+    "efficiency",
+    "start",
+    "enabled",
+];
+
+impl Reader<'_, '_> {
+    /// Read `[controller]` (after the rest of the scenario, whose speeds it must cover).
+    pub(super) fn controller(
+        &mut self,
+        doc: &DeTable<'_>,
+        scenario: &Scenario,
+    ) -> Option<ControllerSpec> {
+        let (t, span) = self.table(doc, "controller")?;
+        let mut f = Fields::new(t, span.clone(), "[controller]");
+        let mut spec = ControllerSpec::new(Vec::new());
+        spec.origin = self.origin(&span);
+        let mut ok = true;
+        if let Some((name, _)) = f.string(&mut self.sink, "name") {
+            f.set_element(format!("[controller] `{name}`"));
+            spec.name = name;
+        }
+        let element = f.element().to_string();
+        match f.strings(&mut self.sink, "inputs") {
+            Some(names) if !names.is_empty() => {
+                for (name, sp) in names {
+                    ok &= self.controller_input(&mut spec, &name, sp, &element);
+                }
+            }
+            Some(_) => {
+                self.error(
+                    f.span_of("inputs"),
+                    &element,
+                    "`inputs` is empty".into(),
+                    "name the nodes where the machine torques act, e.g. inputs = [\"main_gearbox\"]"
+                        .into(),
+                );
+                ok = false;
+            }
+            None => {
+                if !f.has("inputs") {
+                    f.missing(
+                        &mut self.sink,
+                        "inputs",
+                        "add inputs = [\"<node where a machine torque acts>\"]",
+                    );
+                }
+                ok = false;
+            }
+        }
+        if let Some(b) = f.boolean(&mut self.sink, "equal_torques") {
+            spec.equal_torques = b;
+        }
+        if let Some(b) = f.boolean(&mut self.sink, "enabled") {
+            spec.enabled = b;
+        }
+        if let Some((mode, sp)) = f.positive(&mut self.sink, "target_mode", Quantity::Dimensionless)
+        {
+            if mode.fract() == 0.0 {
+                spec.target_mode = mode as usize;
+            } else {
+                self.error(
+                    sp,
+                    &element,
+                    format!("`target_mode` = {mode} is not a whole number"),
+                    "give the elastic mode to damp, 1 = the lowest".into(),
+                );
+                ok = false;
+            }
+        }
+        for (key, slot) in [
+            ("target_weight", &mut spec.target_weight),
+            ("other_weight", &mut spec.other_weight),
+            ("speed_weight", &mut spec.speed_weight),
+        ] {
+            if let Some((x, _)) = f.positive(&mut self.sink, key, Quantity::Dimensionless) {
+                *slot = x;
+            }
+        }
+        if let Some(v) = f.raw("input_weight") {
+            match number_of(v.get_ref()) {
+                Some(x) if x.is_finite() && x > 0.0 => spec.input_weight = x,
+                _ => {
+                    self.error(
+                        v.span(),
+                        &element,
+                        "`input_weight` must be a number > 0: R = input_weight I is the LQR's \
+                         input weight and must be positive definite"
+                            .into(),
+                        "give input_weight = 1e-2 (the control-design default)".into(),
+                    );
+                    ok = false;
+                }
+            }
+        }
+        if let Some((x, sp)) =
+            f.positive(&mut self.sink, "max_frequency_ratio", Quantity::Dimensionless)
+        {
+            if x >= 1.0 {
+                spec.max_frequency_ratio = x;
+            } else {
+                self.error(
+                    sp,
+                    &element,
+                    format!("`max_frequency_ratio` = {x} is below 1: it would leave out the targeted mode"),
+                    "give a value >= 1 (default 10)".into(),
+                );
+                ok = false;
+            }
+        }
+        spec.sample = f
+            .positive(&mut self.sink, "sample", Quantity::Time)
+            .map(|x| x.0);
+        spec.max_torque = f
+            .positive(&mut self.sink, "max_torque", Quantity::Torque)
+            .map(|x| x.0);
+        spec.max_power = f
+            .positive(&mut self.sink, "max_power", Quantity::Power)
+            .map(|x| x.0);
+        if let Some((x, _)) = f.non_negative(&mut self.sink, "time_constant", Quantity::Time) {
+            spec.time_constant = x;
+        }
+        if let Some((x, _)) = f.non_negative(&mut self.sink, "start", Quantity::Time) {
+            spec.start = x;
+        }
+        if let Some((x, sp)) = f.positive(&mut self.sink, "efficiency", Quantity::Dimensionless) {
+            if x <= 1.0 {
+                spec.efficiency = x;
+            } else {
+                self.error(
+                    sp,
+                    &element,
+                    format!("`efficiency` = {x} is above 1"),
+                    "give the machine efficiency as a fraction, e.g. 0.945 or \"94.5 %\"".into(),
+                );
+                ok = false;
+            }
+        }
+        let speeds_span = f.span_of("speeds");
+        if let Some(v) = f.raw("speeds") {
+            match self.controller_speeds(v.get_ref(), v.span(), &element) {
+                Some(s) => spec.speeds = s,
+                None => ok = false,
+            }
+        }
+        f.finish(&mut self.sink, KEYS);
+        if let Some((lo, hi)) = scenario_speed_range(self.model, scenario) {
+            let (first, last) = (spec.speeds[0], spec.speeds[spec.speeds.len() - 1]);
+            let slack = 1e-9 * hi.max(1.0);
+            if lo < first - slack || hi > last + slack {
+                self.error(
+                    speeds_span,
+                    &element,
+                    format!(
+                        "the schedule covers speed ratios {first}..{last}, but the scenario runs the \
+                         rotor at {lo:.6}..{hi:.6} of its reference speed"
+                    ),
+                    format!(
+                        "extend speeds to cover {lo:.4}..{hi:.4}, e.g. speeds = [{:.2}, ..., {:.2}]",
+                        (lo * 20.0).floor() / 20.0,
+                        (hi * 20.0).ceil() / 20.0
+                    ),
+                );
+                ok = false;
+            }
+        }
+        ok.then_some(spec)
+    }
+
+    /// One input node: known, free, not named twice.
+    fn controller_input(
+        &mut self,
+        spec: &mut ControllerSpec,
+        name: &str,
+        span: Range<usize>,
+        element: &str,
+    ) -> bool {
+        let Some(id) = self.resolve_node(name, span.clone(), element) else {
+            return false;
+        };
+        let node = &self.model.nodes[id];
+        if node.fixed {
+            self.error(
+                span,
+                element,
+                format!(
+                    "input node `{name}` is fixed (defined at {}): a machine torque on it does nothing",
+                    node.origin
+                ),
+                "put the machine on a node that is free to turn".into(),
+            );
+            return false;
+        }
+        if spec.inputs.contains(&id) {
+            self.error(
+                span,
+                element,
+                format!("input node `{name}` is named twice"),
+                "name each machine's node once".into(),
+            );
+            return false;
+        }
+        spec.inputs.push(id);
+        true
+    }
+
+    /// `speeds = [..]`: positive, finite, strictly ascending speed ratios.
+    fn controller_speeds(
+        &mut self,
+        v: &DeValue<'_>,
+        span: Range<usize>,
+        element: &str,
+    ) -> Option<Vec<f64>> {
+        let values: Option<Vec<f64>> = match v {
+            DeValue::Array(items) if !items.is_empty() => {
+                items.iter().map(|x| number_of(x.get_ref())).collect()
+            }
+            _ => None,
+        };
+        let rule = match &values {
+            None => Some("must be a non-empty list of numbers".to_string()),
+            Some(s) if s.iter().any(|x| !(x.is_finite() && *x > 0.0)) => {
+                Some("must hold positive finite speed ratios".to_string())
+            }
+            Some(s) => s.windows(2).find(|w| w[1] <= w[0]).map(|w| {
+                format!(
+                    "must be ascending and distinct, but {} follows {}",
+                    w[1], w[0]
+                )
+            }),
+        };
+        match rule {
+            None => values,
+            Some(rule) => {
+                self.error(
+                    span,
+                    element,
+                    format!("`speeds` {rule}"),
+                    "write speeds = [0.7, 0.8, 0.9, 1.0, 1.1] (ratios of the reference speed)"
+                        .into(),
+                );
+                None
+            }
+        }
+    }
+}

@@ -1,0 +1,462 @@
+//! The `[controller]` in the time loop (issue 6 item 6): the simulated closed loop against
+//! the design's poles, the steady state of the pure damper, the state map on the UH-60A
+//! elastic model against the linear model's energy, bad input.
+
+use std::path::Path;
+
+use rotordrive::assembly::linear::{linearize, LinearParams};
+use rotordrive::control::drive_train::{design, DesignSpec};
+use rotordrive::simulate::controller_gains::design_model;
+use rotordrive::simulate::{self, load_scenario_text, SimulateError};
+
+/// Three inertias: engine (speed prescribed) - input shaft (damped) - gearbox (machine)
+/// - mast - rotor. Modes with the engine held: 2.886 Hz (rotor against the mast) and 55 Hz.
+const MODEL: &str = r#"
+name = "three inertias"
+[reference]
+node = "rotor"
+speed = 27.0
+[[node]]
+name = "engine"
+inertia = 2.0
+[[node]]
+name = "gearbox"
+inertia = 1.0
+[[node]]
+name = "rotor"
+inertia = 50.0
+[[shaft]]
+name = "input"
+between = ["engine", "gearbox"]
+stiffness = 2.0e4
+damping = 60.0
+[[shaft]]
+name = "mast"
+between = ["gearbox", "rotor"]
+stiffness = 1.0e5
+damping = 5.0
+"#;
+
+fn scenario(body: &str) -> Result<(rotordrive::model::Model, simulate::Scenario), SimulateError> {
+    let mut read = |p: &Path| -> std::io::Result<String> {
+        if p.ends_with("m.toml") {
+            Ok(MODEL.to_string())
+        } else {
+            std::fs::read_to_string(p)
+        }
+    };
+    load_scenario_text("s.toml", &format!("model = \"m.toml\"\n{body}"), &mut read)
+}
+
+const PULSE: &str = r#"
+[simulation]
+duration = 4.0
+step = 1.0e-3
+substeps = 4
+rho_inf = 1.0
+[[speed]]
+node = "engine"
+profile = "constant"
+value = 27.0
+[[torque]]
+node = "rotor"
+value = 2000.0
+start = 0.5
+duration = 0.01
+[initial]
+speed = 27.0
+[output]
+nodes = ["rotor"]
+shafts = ["mast"]
+"#;
+
+const CONTROLLER: &str = r#"
+[controller]
+name = "damper"
+inputs = ["gearbox"]
+speeds = [0.9, 1.1]
+input_weight = 1.0e-3
+"#;
+
+/// Decay rate and damped angular frequency of the positive peaks of `y` after `from`
+/// (peaks refined by a parabola through three samples; log amplitude fitted by least
+/// squares against time).
+fn decay(t: &[f64], y: &[f64], from: f64) -> (f64, f64) {
+    let h = t[1] - t[0];
+    let mut peaks = Vec::new();
+    for i in 1..y.len() - 1 {
+        if t[i] > from && y[i] > 0.0 && y[i] >= y[i - 1] && y[i] > y[i + 1] {
+            let (a, b, c) = (y[i - 1], y[i], y[i + 1]);
+            let d = 0.5 * (a - c) / (a - 2.0 * b + c);
+            peaks.push((t[i] + d * h, b - 0.25 * (a - c) * d));
+        }
+    }
+    let n = peaks.len() as f64;
+    let (st, sl) = peaks
+        .iter()
+        .fold((0.0, 0.0), |(s1, s2), &(ti, a)| (s1 + ti, s2 + a.ln()));
+    let (mt, ml) = (st / n, sl / n);
+    let (num, den) = peaks.iter().fold((0.0, 0.0), |(p, q), &(ti, a)| {
+        (p + (ti - mt) * (a.ln() - ml), q + (ti - mt).powi(2))
+    });
+    let period = (peaks[peaks.len() - 1].0 - peaks[0].0) / (n - 1.0);
+    (-num / den, 2.0 * std::f64::consts::PI / period)
+}
+
+#[test]
+fn free_decay_has_the_designed_closed_loop_pole() {
+    let (model, sc) = scenario(&format!("{PULSE}{CONTROLLER}")).unwrap();
+    let result = simulate::prepare(&model, &sc)
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap();
+    // The design, by the library on the model with the prescribed engine clamped.
+    let dm = design_model(&model, &sc, 1.0);
+    let lin = linearize(
+        &dm,
+        &LinearParams {
+            inputs: vec!["gearbox".into()],
+            ..LinearParams::default()
+        },
+    )
+    .unwrap();
+    let spec = DesignSpec {
+        target_mode: 1,
+        target_weight: 1.0,
+        other_weight: 1e-3,
+        speed_weight: 1e-2,
+        input_weight: 1e-3,
+        equal_inputs: true,
+        tracked: vec![],
+        max_frequency_ratio: 10.0,
+    };
+    let d = design(&lin, &spec).unwrap();
+    let t = result.column("time").unwrap();
+    let y = result.column("mast.torque").unwrap();
+    // From 0.3 s after the pulse: the 55 Hz mode (zeta 0.09 from the input damper) has
+    // decayed by e^-9 there.
+    let (sigma, omega) = decay(t, y, 0.8);
+    let (s_ref, w_ref) = (-d.closed_target.re, d.closed_target.im);
+    let zeta = sigma / sigma.hypot(omega);
+    let zeta_ref = s_ref / s_ref.hypot(w_ref);
+    let zeta_open = -d.open_target.re / d.open_target.re.hypot(d.open_target.im);
+    // The controller holds its command for 1 ms: a delay of h/2 on average, a phase lag
+    // of omega h / 2 = 9e-3 rad at 2.9 Hz, which moves the pole by about zeta omega h / 2
+    // relative; the trapezoidal rule's period error (omega h)^2 / 12 = 2e-6 at 0.25 ms
+    // is far below. Tolerances: 1 % on the damping ratio, 1e-3 on the frequency.
+    assert!(
+        (zeta / zeta_ref - 1.0).abs() < 1e-2,
+        "zeta {zeta} against the design's {zeta_ref}"
+    );
+    assert!(
+        (omega / w_ref - 1.0).abs() < 1e-3,
+        "omega {omega} against {w_ref}"
+    );
+    // And the closed loop damps measurably more than the open loop.
+    assert!(zeta_ref > 5.0 * zeta_open && zeta_open > 0.0);
+    let (_, open) = scenario(&format!("{PULSE}{CONTROLLER}enabled = false\n")).unwrap();
+    let open = simulate::prepare(&model, &open)
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap();
+    let (sigma_o, omega_o) = decay(t, open.column("mast.torque").unwrap(), 0.8);
+    let zeta_o = sigma_o / sigma_o.hypot(omega_o);
+    // Open loop: the same fit against the open-loop pole (no sampling: 1e-3 on zeta).
+    assert!(
+        (zeta_o / zeta_open - 1.0).abs() < 1e-3,
+        "open-loop zeta {zeta_o} against {zeta_open}"
+    );
+}
+
+#[test]
+fn disabled_controller_is_the_open_loop_bit_for_bit() {
+    let (model, plain) = scenario(PULSE).unwrap();
+    let (_, off) = scenario(&format!("{PULSE}{CONTROLLER}enabled = false\n")).unwrap();
+    let a = simulate::prepare(&model, &plain)
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap();
+    let b = simulate::prepare(&model, &off)
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap();
+    for name in &a.names {
+        assert_eq!(a.column(name), b.column(name), "column {name}");
+    }
+    assert!(b
+        .column("damper.gearbox.torque")
+        .unwrap()
+        .iter()
+        .all(|&x| x == 0.0));
+}
+
+/// Under a constant load the pure damper's torque goes to zero: the steady twist is the
+/// static equilibrium x_ss the controller regulates about.
+fn steady_machine_torque(body: &str) -> (f64, f64) {
+    let (model, sc) = scenario(body).unwrap();
+    let r = simulate::prepare(&model, &sc)
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap();
+    let u = r.column("damper.gearbox.torque").unwrap();
+    let peak = u.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    (u[u.len() - 1], peak)
+}
+
+#[test]
+fn machine_torque_vanishes_in_steady_state() {
+    // Engine held: the constraint balances a 2 kN m load on the rotor.
+    let held = r#"
+[simulation]
+duration = 20.0
+step = 1.0e-3
+[[speed]]
+node = "engine"
+profile = "constant"
+value = 27.0
+[[torque]]
+node = "rotor"
+value = -2000.0
+[initial]
+speed = 27.0
+[controller]
+name = "damper"
+inputs = ["gearbox"]
+speeds = [1.0]
+input_weight = 1.0e-4
+"#;
+    let (last, peak) = steady_machine_torque(held);
+    // 1e-8 of the load: the transient (closed-loop decay rate > 2/s) is e^-40 of its
+    // start after 20 s; what is left is rounding of the twist (~2e-2 rad x 1e5 N m/rad).
+    assert!(peak > 1.0, "the load step must move the machine ({peak})");
+    assert!(last.abs() < 1e-8 * 2000.0, "steady machine torque {last}");
+    // Free drive train, balanced drive and load: the same with the inertia-relief x_ss.
+    let free = r#"
+[simulation]
+duration = 20.0
+step = 1.0e-3
+[[torque]]
+node = "rotor"
+value = -2000.0
+[[torque]]
+node = "engine"
+value = 2000.0
+[initial]
+speed = 27.0
+[controller]
+name = "damper"
+inputs = ["gearbox"]
+speeds = [1.0]
+input_weight = 1.0e-4
+"#;
+    let (last, peak) = steady_machine_torque(free);
+    assert!(peak > 1.0, "the load step must move the machine ({peak})");
+    assert!(last.abs() < 1e-8 * 2000.0, "steady machine torque {last}");
+}
+
+/// The UH-60A elastic model with both engines held and a disturbance: the mapped state's
+/// kinetic and strain energy in the linear model (80-element blades) equal the
+/// simulation's own energy of the perturbation (Ritz blades, strains), and the
+/// controller's command equals -K x with K of an independent design on that model.
+#[test]
+fn state_map_on_the_uh60a_elastic_model() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/scenarios");
+    let text = r#"
+model = "../uh60a_elastic.toml"
+[simulation]
+duration = 1.0
+step = 1.0e-3
+substeps = 4
+[[speed]]
+node = "engine_1"
+profile = "constant"
+value = "20900 rpm"
+[[speed]]
+node = "engine_2"
+profile = "constant"
+value = "20900 rpm"
+[[torque]]
+node = "hub"
+value = -30000.0
+[[torque]]
+node = "hub"
+value = 20000.0
+start = 0.05
+duration = 0.02
+[initial]
+speed = 27.0
+[controller]
+inputs = ["main_gearbox"]
+speeds = [1.0]
+input_weight = 1.0e-5
+start = 10.0
+"#;
+    let label = dir.join("map.toml");
+    let (model, sc) = load_scenario_text(&label.to_string_lossy(), text, &mut |p| {
+        std::fs::read_to_string(p)
+    })
+    .unwrap();
+    let mut prepared = simulate::prepare(&model, &sc).unwrap();
+    let (integ, initial, controller) = prepared.parts();
+    let controller = controller.unwrap();
+    let mut st = initial.clone();
+    for _ in 0..1200 {
+        st = integ.advance(st, 2.5e-4).unwrap();
+    }
+    let x = controller.mapped_state(integ, &st, 0).unwrap();
+    // The simulation's energy of the perturbation: the state with the rigid spin removed.
+    let mut pert = st.clone();
+    let omega = 27.0;
+    for node in 0..model.nodes.len() {
+        if let Some((q, c, _)) = integ.system.coefficient(node, st.t) {
+            pert.v[q] = st.v[q] - model.speed_ratio[node] * omega / c;
+        }
+    }
+    for b in &integ.system.blades {
+        for &q in &b.q {
+            pert.v[q] = st.v[q];
+        }
+    }
+    // Kinetic energy of the perturbation speeds, strain energy of the rows and of the
+    // Ritz blades at the linearization's 27 rad/s.
+    let mats = integ.system.matrices(st.t, &integ.active, &[omega]);
+    let ns = integ.system.n;
+    let kinetic: f64 = (0..ns)
+        .flat_map(|i| (0..ns).map(move |j| (i, j)))
+        .map(|(i, j)| 0.5 * pert.v[i] * mats.mass.get(i, j) * pert.v[j])
+        .sum();
+    let springs: f64 = integ
+        .system
+        .rows
+        .iter()
+        .enumerate()
+        .map(|(k, r)| 0.5 * r.stiffness * st.s[k] * st.s[k])
+        .sum();
+    let blades: f64 = integ
+        .system
+        .blades
+        .iter()
+        .map(|b| {
+            let m = b.rows.len();
+            (0..m)
+                .flat_map(|i| (0..m).map(move |j| (i, j)))
+                .map(|(i, j)| 0.5 * st.s[b.rows[i]] * b.reduced.stiffness(i, j, omega) * st.s[b.rows[j]])
+                .sum::<f64>()
+        })
+        .sum();
+    let e_sim = kinetic + springs + blades;
+    let dm = design_model(&model, &sc, 1.0);
+    let lin = linearize(
+        &dm,
+        &LinearParams {
+            inputs: vec!["main_gearbox".into()],
+            blade_elements: rotordrive::assembly::constrained::BLADE_ELEMENTS,
+            ..LinearParams::default()
+        },
+    )
+    .unwrap();
+    let n = lin.dofs();
+    let quad = |m: &[Vec<f64>], v: &[f64]| -> f64 {
+        m.iter()
+            .zip(v)
+            .map(|(row, vi)| vi * row.iter().zip(v).map(|(a, b)| a * b).sum::<f64>())
+            .sum::<f64>()
+    };
+    let e_lin = 0.5 * quad(&lin.mass, &x[n..]) + 0.5 * quad(&lin.stiffness, &x[..n]);
+    // Both are the same quadratic form of the same state up to rounding of the 80-element
+    // matrices (|K| ~ 1e9) against energies of ~1e3 J: 1e-8 relative.
+    assert!(e_sim > 1.0, "the disturbance must move the drive train ({e_sim} J)");
+    assert!(
+        (e_lin / e_sim - 1.0).abs() < 1e-8,
+        "energy of the mapped state {e_lin} J against the simulation's {e_sim} J"
+    );
+    // Blade coordinates: the FE tip deflection of x equals the simulation's Ritz tip.
+    let tip_sim: f64 = integ.system.blades[0]
+        .reduced
+        .tip
+        .iter()
+        .zip(&integ.system.blades[0].rows)
+        .map(|(p, &row)| p * st.s[row])
+        .sum();
+    // The FE index of the tip deflection: where every basis vector takes its tip value.
+    let reduced = &integ.system.blades[0].reduced;
+    let tip_fe = (0..reduced.shapes[0].len())
+        .find(|&i| reduced.shapes.iter().zip(&reduced.tip).all(|(p, t)| p[i] == *t))
+        .unwrap();
+    let name = format!("main rotor.blade{}", tip_fe + 1);
+    let tip_lin = x[lin.states.iter().position(|s| *s == name).unwrap()];
+    assert!(
+        (tip_lin - tip_sim).abs() < 1e-10 * tip_sim.abs().max(1e-6),
+        "tip {tip_lin} against {tip_sim}"
+    );
+}
+
+fn error_of(body: &str) -> String {
+    match scenario(body) {
+        Err(e) => e.to_string(),
+        Ok((model, sc)) => match simulate::prepare(&model, &sc) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("accepted: {body}"),
+        },
+    }
+}
+
+#[test]
+fn bad_controllers_are_refused_with_their_line() {
+    let base = PULSE;
+    let cases: &[(&str, &str)] = &[
+        ("inputs = [\"gearbx\"]", "unknown node `gearbx`"),
+        ("inputs = [\"gearbox\"]\ninput_weight = -1.0", "positive definite"),
+        ("inputs = [\"gearbox\"]\nspeeds = [1.0, 0.9]", "ascending"),
+        ("inputs = [\"gearbox\"]\nspeeds = [0.5, 0.9]", "the schedule covers"),
+        ("inputs = [\"gearbox\"]\ntime_constant = -1.0", "time_constant"),
+        ("inputs = [\"engine\"]", "prescribed"),
+        ("inputs = [\"gearbox\"]\nefficiency = 1.2", "above 1"),
+        ("inputs = [\"gearbox\"]\nsampel = 1e-3", "unknown key `sampel`"),
+    ];
+    for (lines, expected) in cases {
+        let msg = error_of(&format!("{base}[controller]\n{lines}\n"));
+        assert!(msg.contains(expected), "{lines}: {msg}");
+        assert!(
+            msg.contains("s.toml:") || msg.contains("[controller] at s.toml"),
+            "no file:line in {msg}"
+        );
+    }
+    // A fixed node.
+    let fixed_model = MODEL.replace(
+        "name = \"gearbox\"\ninertia = 1.0",
+        "name = \"gearbox\"\ninertia = 1.0\nfixed = true",
+    );
+    let mut read = |_: &Path| -> std::io::Result<String> { Ok(fixed_model.clone()) };
+    let e = load_scenario_text(
+        "s.toml",
+        "model = \"m.toml\"\n[simulation]\nduration = 1.0\nstep = 1e-3\n[controller]\ninputs = [\"gearbox\"]\n",
+        &mut read,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("is fixed") && e.contains("s.toml:6"), "{e}");
+}
+
+#[test]
+fn cli_refuses_a_bad_controller_with_exit_code_2() {
+    let dir = std::env::temp_dir().join(format!("rotordrive_closed_loop_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("m.toml"), MODEL).unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        format!("model = \"m.toml\"\n{PULSE}[controller]\ninputs = [\"gearbox\"]\nspeeds = [1.1, 1.0]\n"),
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rotordrive"))
+        .args(["simulate", "--quiet"])
+        .arg(dir.join("s.toml"))
+        .arg("-o")
+        .arg(dir.join("out.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("ascending"));
+    assert!(!dir.join("out.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
