@@ -141,16 +141,19 @@ fn free_decay_has_the_designed_closed_loop_pole() {
     let zeta_ref = s_ref / s_ref.hypot(w_ref);
     let zeta_open = -d.open_target.re / d.open_target.re.hypot(d.open_target.im);
     // The controller holds its command for 1 ms: a delay of h/2 on average, a phase lag
-    // of omega h / 2 = 9e-3 rad at 2.9 Hz, which moves the pole by about zeta omega h / 2
-    // relative; the trapezoidal rule's period error (omega h)^2 / 12 = 2e-6 at 0.25 ms
-    // is far below. Tolerances: 1 % on the damping ratio, 1e-3 on the frequency.
+    // of omega h / 2 = 9e-3 rad at 2.9 Hz; to first order it shifts the frequency (below)
+    // and the damping only to second order; the trapezoidal rule's period error
+    // (omega h)^2 / 12 = 2e-6 at 0.25 ms is far below. 1 % on the damping ratio.
     assert!(
         (zeta / zeta_ref - 1.0).abs() < 1e-2,
         "zeta {zeta} against the design's {zeta_ref}"
     );
+    // The hold's delay tau = h / 2 adds the stiffness c tau omega^2 (c = 2 zeta_c J omega
+    // the controller's damping): d(omega)/omega = zeta_c omega tau. Twice that bound.
+    let shift = 2.0 * zeta_ref * w_ref * 0.5e-3;
     assert!(
-        (omega / w_ref - 1.0).abs() < 1e-3,
-        "omega {omega} against {w_ref}"
+        (omega / w_ref - 1.0).abs() < shift,
+        "omega {omega} against {w_ref} (allowed {shift})"
     );
     // And the closed loop damps measurably more than the open loop.
     assert!(zeta_ref > 5.0 * zeta_open && zeta_open > 0.0);
@@ -256,8 +259,8 @@ input_weight = 1.0e-4
 
 /// The UH-60A elastic model with both engines held and a disturbance: the mapped state's
 /// kinetic and strain energy in the linear model (80-element blades) equal the
-/// simulation's own energy of the perturbation (Ritz blades, strains), and the
-/// controller's command equals -K x with K of an independent design on that model.
+/// simulation's own energy of the perturbation (Ritz blades, strains), and its blade tip
+/// deflection the simulation's.
 #[test]
 fn state_map_on_the_uh60a_elastic_model() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/scenarios");
@@ -344,7 +347,6 @@ start = 10.0
                 .sum::<f64>()
         })
         .sum();
-    let e_sim = kinetic + springs + blades;
     let dm = design_model(&model, &sc, 1.0);
     let lin = linearize(
         &dm,
@@ -362,14 +364,26 @@ start = 10.0
             .map(|(row, vi)| vi * row.iter().zip(v).map(|(a, b)| a * b).sum::<f64>())
             .sum::<f64>()
     };
-    let e_lin = 0.5 * quad(&lin.mass, &x[n..]) + 0.5 * quad(&lin.stiffness, &x[..n]);
-    // Both are the same quadratic form of the same state up to rounding of the 80-element
-    // matrices (|K| ~ 1e9) against energies of ~1e3 J: 1e-8 relative.
-    assert!(e_sim > 1.0, "the disturbance must move the drive train ({e_sim} J)");
-    assert!(
-        (e_lin / e_sim - 1.0).abs() < 1e-8,
-        "energy of the mapped state {e_lin} J against the simulation's {e_sim} J"
-    );
+    let mut x_blade = x[..n].to_vec();
+    for (i, s) in lin.states[..n].iter().enumerate() {
+        if !s.starts_with("main rotor.blade") {
+            x_blade[i] = 0.0;
+        }
+    }
+    let kinetic_lin = 0.5 * quad(&lin.mass, &x[n..]);
+    let blades_lin = 0.5 * quad(&lin.stiffness, &x_blade);
+    // K has no blade-to-drive-train stiffness coupling: the rest is the shafts' energy.
+    let springs_lin = 0.5 * quad(&lin.stiffness, &x[..n]) - blades_lin;
+    assert!(kinetic > 1.0 && springs > 1.0 && blades > 1.0, "the disturbance must move everything");
+    // Kinetic and shaft energy: the same quadratic forms of the same state, rounding only
+    // (energies ~1e2 J from terms of |K| ~ 1e9 x strains ~1e-3): 1e-9 relative.
+    assert!((kinetic_lin / kinetic - 1.0).abs() < 1e-9, "kinetic {kinetic_lin} against {kinetic}");
+    assert!((springs_lin / springs - 1.0).abs() < 1e-9, "shafts {springs_lin} against {springs}");
+    // Blade strain energy: the simulation's K_el + Omega^2 K_cf (the Ritz projection of
+    // K(0) and K(1) - K(0)) against the FEM assembled at 27 rad/s: measured 2.4e-5
+    // relative apart (the simulation's blade stiffness is not exactly the FEM's at speed;
+    // kinetic energy, which uses the same map Phi, agrees to 1e-13), so 1e-4.
+    assert!((blades_lin / blades - 1.0).abs() < 1e-4, "blades {blades_lin} against {blades}");
     // Blade coordinates: the FE tip deflection of x equals the simulation's Ritz tip.
     let tip_sim: f64 = integ.system.blades[0]
         .reduced
@@ -459,4 +473,41 @@ fn cli_refuses_a_bad_controller_with_exit_code_2() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("ascending"));
     assert!(!dir.join("out.csv").exists());
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The shipped study: at every scheduled speed the closed loop damps the targeted mode
+/// (drive train / collective lag, engines held) measurably more than the open loop.
+#[test]
+fn study_schedule_damps_the_target_mode_at_every_speed() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models/scenarios/uh60a_closed_loop_speed_change.toml");
+    let (model, sc) = simulate::load_scenario(&path).unwrap();
+    let c = sc.controller.clone().unwrap();
+    for &sigma in &c.speeds {
+        let lin = linearize(
+            &design_model(&model, &sc, sigma),
+            &LinearParams {
+                speed: sigma,
+                inputs: vec!["main_gearbox".into()],
+                blade_elements: rotordrive::assembly::constrained::BLADE_ELEMENTS,
+                ..LinearParams::default()
+            },
+        )
+        .unwrap();
+        let spec = DesignSpec {
+            target_mode: c.target_mode,
+            target_weight: c.target_weight,
+            other_weight: c.other_weight,
+            speed_weight: c.speed_weight,
+            input_weight: c.input_weight,
+            equal_inputs: c.equal_torques,
+            tracked: vec![],
+            max_frequency_ratio: c.max_frequency_ratio,
+        };
+        let d = design(&lin, &spec).unwrap();
+        let zeta = |p: rotordrive::control::Eigenvalue| -p.re / p.re.hypot(p.im);
+        // The model has no drive-train dampers: open loop 0 (to rounding); closed > 0.1.
+        assert!(zeta(d.open_target).abs() < 1e-6, "{sigma}: {:?}", d.open_target);
+        assert!(zeta(d.closed_target) > 0.1, "{sigma}: {:?}", d.closed_target);
+    }
 }
