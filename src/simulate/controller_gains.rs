@@ -51,6 +51,9 @@ pub(crate) enum Sensor {
     Load(NodeId),
     /// Lag moment per blade of `scenario.blade_loads[i]`, N m.
     BladeLoad(usize),
+    /// Rigid-spin acceleration of physical DOF d, rad/s^2 (its inertial load enters the
+    /// static equilibrium of a clamped design model: speed changes at held engine speed).
+    Acceleration(usize),
 }
 
 impl Sensor {
@@ -86,6 +89,7 @@ impl Sensor {
                 let source = &integ.scenario.blade_loads[i].source;
                 integ.source_value(source, st.t, st).unwrap_or(0.0)
             }
+            Sensor::Acceleration(d) => rigid.acceleration(integ, d, st.t, omega_ref),
         }
     }
 }
@@ -164,33 +168,64 @@ impl RigidSpin {
 
     /// Rigid-spin speed of physical DOF `dof` per unit reference speed at `t`.
     pub(crate) fn ratio(&self, system: &System, dof: usize, t: f64) -> f64 {
-        let node = if dof < self.n_nodes {
+        self.node_ratio(system, self.node_of(dof), t)
+    }
+
+    /// The same for a node: the product of the gear ratios on its path.
+    fn node_ratio(&self, system: &System, node: NodeId, t: f64) -> f64 {
+        self.node_ratio_and_log_rate(system, node, t).0
+    }
+
+    /// (ratio, d ln(ratio)/dt) of a node: the gear ratios on its path and their rates.
+    fn node_ratio_and_log_rate(&self, system: &System, node: NodeId, t: f64) -> (f64, f64) {
+        let (mut ratio, mut log_rate) = (1.0, 0.0);
+        let mut at = node;
+        while at != self.reference {
+            let Some(&(_, parent, link)) = self.order.iter().find(|x| x.0 == at) else {
+                return (0.0, 0.0);
+            };
+            let (exponent, g) = match link {
+                Link::Shaft => (0.0, None),
+                Link::First(g) => (1.0, Some(g)),
+                Link::Second(g) => (-1.0, Some(g)),
+            };
+            if let Some(g) = g {
+                let (r, rate) = system.ratio(g, t);
+                ratio *= r.powf(exponent);
+                log_rate += exponent * rate / r;
+            }
+            at = parent;
+        }
+        (ratio, log_rate)
+    }
+
+    fn node_of(&self, dof: usize) -> NodeId {
+        if dof < self.n_nodes {
             dof
         } else {
             self.interior_node
                 .get(dof - self.n_nodes)
                 .copied()
                 .unwrap_or(self.reference)
-        };
-        self.node_ratio(system, node, t)
+        }
     }
 
-    /// The same for a node: the product of the gear ratios on its path.
-    fn node_ratio(&self, system: &System, node: NodeId, t: f64) -> f64 {
-        let mut ratio = 1.0;
-        let mut at = node;
-        while at != self.reference {
-            let Some(&(_, parent, link)) = self.order.iter().find(|x| x.0 == at) else {
-                return 0.0;
-            };
-            ratio *= match link {
-                Link::Shaft => 1.0,
-                Link::First(g) => system.ratio(g, t).0,
-                Link::Second(g) => 1.0 / system.ratio(g, t).0,
-            };
-            at = parent;
+    /// Rigid-spin acceleration of physical DOF `dof` at `t`, rad/s^2: d/dt (s_d Omega_ref)
+    /// with Omega_ref = omega_p / s_p from the prescribed speed (0 without one).
+    pub(crate) fn acceleration(&self, integ: &Integrator<'_>, dof: usize, t: f64, omega_ref: f64) -> f64 {
+        let Some((p, speed)) = self.anchor else {
+            return 0.0;
+        };
+        let system = &integ.system;
+        let (s_p, l_p) = self.node_ratio_and_log_rate(system, self.node_of(p), t);
+        if s_p == 0.0 {
+            return 0.0;
         }
-        ratio
+        let profile = &integ.scenario.speeds[speed].profile;
+        // Omega_ref' = (omega_p' - s_p' Omega_ref) / s_p.
+        let reference_rate = (profile.rate(t) - s_p * l_p * omega_ref) / s_p;
+        let (s_d, l_d) = self.node_ratio_and_log_rate(system, self.node_of(dof), t);
+        s_d * (l_d * omega_ref + reference_rate)
     }
 
     /// The reference node's rigid-spin speed, rad/s: from the prescribed speed when
@@ -448,6 +483,9 @@ pub(crate) fn scheduled_gains(
                 sensors.extend(b.q.iter().map(|&q| Sensor::Rate(q)));
             }
             sensors.extend(&loads);
+            if clamped {
+                sensors.extend(speed_dofs.iter().map(|&d| Sensor::Acceleration(d)));
+            }
             layout = Some(speed_dofs.clone());
         } else if layout.as_ref() != Some(&speed_dofs) {
             return Err(fail(
@@ -460,7 +498,21 @@ pub(crate) fn scheduled_gains(
             .ok_or_else(|| fail("the state map cannot be built".into(), "report this"))?;
         let g = k.mul(&t_map);
         maps.push(t_map.to_rows());
-        let f = load_forces(model, scenario, system, &sys, &loads);
+        let mut f = load_forces(model, scenario, system, &sys, &loads);
+        if clamped {
+            // The rigid acceleration a_d of each coordinate loads it with -M[:, q] a_d / c.
+            let mass = Matrix::from_rows(&lin.mass, n);
+            let inertial = Matrix::from_fn(n, speed_dofs.len(), |i, k| {
+                sys.physical_to_q[speed_dofs[k]].map_or(0.0, |(q, c)| -mass[(i, q)] / c)
+            });
+            f = Matrix::from_fn(n, f.cols() + inertial.cols(), |i, j| {
+                if j < f.cols() {
+                    f[(i, j)]
+                } else {
+                    inertial[(i, j - f.cols())]
+                }
+            });
+        }
         let h = feed_forward(&dm, &sys, &lin, &k, &f, clamped).ok_or_else(|| {
             fail(
                 format!("the static response at speed {sigma} is singular"),
