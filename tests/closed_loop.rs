@@ -343,7 +343,9 @@ start = 10.0
             let m = b.rows.len();
             (0..m)
                 .flat_map(|i| (0..m).map(move |j| (i, j)))
-                .map(|(i, j)| 0.5 * st.s[b.rows[i]] * b.reduced.stiffness(i, j, omega) * st.s[b.rows[j]])
+                .map(|(i, j)| {
+                    0.5 * st.s[b.rows[i]] * b.reduced.stiffness(i, j, omega) * st.s[b.rows[j]]
+                })
                 .sum::<f64>()
         })
         .sum();
@@ -374,16 +376,28 @@ start = 10.0
     let blades_lin = 0.5 * quad(&lin.stiffness, &x_blade);
     // K has no blade-to-drive-train stiffness coupling: the rest is the shafts' energy.
     let springs_lin = 0.5 * quad(&lin.stiffness, &x[..n]) - blades_lin;
-    assert!(kinetic > 1.0 && springs > 1.0 && blades > 1.0, "the disturbance must move everything");
+    assert!(
+        kinetic > 1.0 && springs > 1.0 && blades > 1.0,
+        "the disturbance must move everything"
+    );
     // Kinetic and shaft energy: the same quadratic forms of the same state, rounding only
     // (energies ~1e2 J from terms of |K| ~ 1e9 x strains ~1e-3): 1e-9 relative.
-    assert!((kinetic_lin / kinetic - 1.0).abs() < 1e-9, "kinetic {kinetic_lin} against {kinetic}");
-    assert!((springs_lin / springs - 1.0).abs() < 1e-9, "shafts {springs_lin} against {springs}");
+    assert!(
+        (kinetic_lin / kinetic - 1.0).abs() < 1e-9,
+        "kinetic {kinetic_lin} against {kinetic}"
+    );
+    assert!(
+        (springs_lin / springs - 1.0).abs() < 1e-9,
+        "shafts {springs_lin} against {springs}"
+    );
     // Blade strain energy: the simulation's K_el + Omega^2 K_cf (the Ritz projection of
     // K(0) and K(1) - K(0)) against the FEM assembled at 27 rad/s: measured 2.4e-5
     // relative apart (the simulation's blade stiffness is not exactly the FEM's at speed;
     // kinetic energy, which uses the same map Phi, agrees to 1e-13), so 1e-4.
-    assert!((blades_lin / blades - 1.0).abs() < 1e-4, "blades {blades_lin} against {blades}");
+    assert!(
+        (blades_lin / blades - 1.0).abs() < 1e-4,
+        "blades {blades_lin} against {blades}"
+    );
     // Blade coordinates: the FE tip deflection of x equals the simulation's Ritz tip.
     let tip_sim: f64 = integ.system.blades[0]
         .reduced
@@ -395,7 +409,13 @@ start = 10.0
     // The FE index of the tip deflection: where every basis vector takes its tip value.
     let reduced = &integ.system.blades[0].reduced;
     let tip_fe = (0..reduced.shapes[0].len())
-        .find(|&i| reduced.shapes.iter().zip(&reduced.tip).all(|(p, t)| p[i] == *t))
+        .find(|&i| {
+            reduced
+                .shapes
+                .iter()
+                .zip(&reduced.tip)
+                .all(|(p, t)| p[i] == *t)
+        })
         .unwrap();
     let name = format!("main rotor.blade{}", tip_fe + 1);
     let tip_lin = x[lin.states.iter().position(|s| *s == name).unwrap()];
@@ -420,13 +440,25 @@ fn bad_controllers_are_refused_with_their_line() {
     let base = PULSE;
     let cases: &[(&str, &str)] = &[
         ("inputs = [\"gearbx\"]", "unknown node `gearbx`"),
-        ("inputs = [\"gearbox\"]\ninput_weight = -1.0", "positive definite"),
+        (
+            "inputs = [\"gearbox\"]\ninput_weight = -1.0",
+            "positive definite",
+        ),
         ("inputs = [\"gearbox\"]\nspeeds = [1.0, 0.9]", "ascending"),
-        ("inputs = [\"gearbox\"]\nspeeds = [0.5, 0.9]", "the schedule covers"),
-        ("inputs = [\"gearbox\"]\ntime_constant = -1.0", "time_constant"),
+        (
+            "inputs = [\"gearbox\"]\nspeeds = [0.5, 0.9]",
+            "the schedule covers",
+        ),
+        (
+            "inputs = [\"gearbox\"]\ntime_constant = -1.0",
+            "time_constant",
+        ),
         ("inputs = [\"engine\"]", "prescribed"),
         ("inputs = [\"gearbox\"]\nefficiency = 1.2", "above 1"),
-        ("inputs = [\"gearbox\"]\nsampel = 1e-3", "unknown key `sampel`"),
+        (
+            "inputs = [\"gearbox\"]\nsampel = 1e-3",
+            "unknown key `sampel`",
+        ),
     ];
     for (lines, expected) in cases {
         let msg = error_of(&format!("{base}[controller]\n{lines}\n"));
@@ -507,7 +539,15 @@ fn study_schedule_damps_the_target_mode_at_every_speed() {
         let d = design(&lin, &spec).unwrap();
         let zeta = |p: rotordrive::control::Eigenvalue| -p.re / p.re.hypot(p.im);
         // The model has no drive-train dampers: open loop 0 (to rounding); closed > 0.1.
-        assert!(zeta(d.open_target).abs() < 1e-6, "{sigma}: {:?}", d.open_target);
-        assert!(zeta(d.closed_target) > 0.1, "{sigma}: {:?}", d.closed_target);
+        assert!(
+            zeta(d.open_target).abs() < 1e-6,
+            "{sigma}: {:?}",
+            d.open_target
+        );
+        assert!(
+            zeta(d.closed_target) > 0.1,
+            "{sigma}: {:?}",
+            d.closed_target
+        );
     }
 }

@@ -132,10 +132,7 @@ impl Controller {
         constraints: &[Constraint],
     ) -> Result<Self, SimulateError> {
         for &node in &spec.inputs {
-            if let Some(c) = constraints
-                .iter()
-                .find(|c| Some(c.q) == system.q_of(node))
-            {
+            if let Some(c) = constraints.iter().find(|c| Some(c.q) == system.q_of(node)) {
                 return Err(SimulateError::setup(
                     format!(
                         "[controller] at {}: input node `{}` turns with node `{}`, whose speed is \
@@ -178,7 +175,12 @@ impl Controller {
     /// The linear model's state x = T y mapped from the simulate state with the map of
     /// scheduled speed number `point` (`None` when disabled or out of range): the
     /// perturbation about the rigid spin, angles up to a rigid rotation.
-    pub fn mapped_state(&self, integ: &Integrator<'_>, st: &State, point: usize) -> Option<Vec<f64>> {
+    pub fn mapped_state(
+        &self,
+        integ: &Integrator<'_>,
+        st: &State,
+        point: usize,
+    ) -> Option<Vec<f64>> {
         let t = self.maps.get(point)?;
         let omega_ref = self.rigid.reference_speed(integ, st);
         let y: Vec<f64> = self
@@ -313,7 +315,11 @@ impl Controller {
             push(torque);
             push(power);
             // Motoring draws P / eta from the bus, generating returns P eta.
-            push(if power > 0.0 { power / eta } else { power * eta });
+            push(if power > 0.0 {
+                power / eta
+            } else {
+                power * eta
+            });
         }
         push(if self.clipped_now { 1.0 } else { 0.0 });
     }

@@ -212,7 +212,13 @@ impl RigidSpin {
 
     /// Rigid-spin acceleration of physical DOF `dof` at `t`, rad/s^2: d/dt (s_d Omega_ref)
     /// with Omega_ref = omega_p / s_p from the prescribed speed (0 without one).
-    pub(crate) fn acceleration(&self, integ: &Integrator<'_>, dof: usize, t: f64, omega_ref: f64) -> f64 {
+    pub(crate) fn acceleration(
+        &self,
+        integ: &Integrator<'_>,
+        dof: usize,
+        t: f64,
+        omega_ref: f64,
+    ) -> f64 {
         let Some((p, speed)) = self.anchor else {
             return 0.0;
         };
@@ -338,7 +344,9 @@ fn speed_ratios(model: &Model) -> Vec<f64> {
             }
         }
     }
-    s.iter().map(|x| if x.is_nan() { 0.0 } else { *x }).collect()
+    s.iter()
+        .map(|x| if x.is_nan() { 0.0 } else { *x })
+        .collect()
 }
 
 /// The range of rotor speed ratios the scenario's own laws give: the initial speed, a
@@ -405,12 +413,7 @@ pub(crate) fn scheduled_gains(
     }
     let shaft_elements = continuous.first().copied().unwrap_or(4);
     let dt_rows: Vec<usize> = (0..system.rows.len())
-        .filter(|&k| {
-            matches!(
-                system.rows[k].owner,
-                Owner::Shaft { .. } | Owner::Gear(_)
-            )
-        })
+        .filter(|&k| matches!(system.rows[k].owner, Owner::Shaft { .. } | Owner::Gear(_)))
         .collect();
     let mut load_nodes: Vec<NodeId> = scenario.torques.iter().map(|s| s.node).collect();
     if scenario.engines.enabled {
@@ -732,7 +735,7 @@ fn feed_forward(
     let n = sys.n;
     let stiffness = Matrix::from_rows(&lin.stiffness, n);
     let q_ss = if clamped {
-        dense::solve(&stiffness, &f)?
+        dense::solve(&stiffness, f)?
     } else {
         let mass = Matrix::from_rows(&lin.mass, n);
         let mut r = Matrix::zeros(n, 1);
@@ -750,7 +753,7 @@ fn feed_forward(
         }
         let mr = mass.mul(&r);
         let rmr = r.t().mul(&mr)[(0, 0)];
-        let relieved = f.sub(&mr.mul(&r.t().mul(&f)).scale(1.0 / rmr));
+        let relieved = f.sub(&mr.mul(&r.t().mul(f)).scale(1.0 / rmr));
         let mean_k = (0..n).map(|i| stiffness[(i, i)]).sum::<f64>() / n as f64;
         let mm = mr.t().mul(&mr)[(0, 0)];
         let a = stiffness.add(&mr.mul(&mr.t()).scale(mean_k / mm));

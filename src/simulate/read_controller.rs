@@ -125,9 +125,11 @@ impl Reader<'_, '_> {
                 }
             }
         }
-        if let Some((x, sp)) =
-            f.positive(&mut self.sink, "max_frequency_ratio", Quantity::Dimensionless)
-        {
+        if let Some((x, sp)) = f.positive(
+            &mut self.sink,
+            "max_frequency_ratio",
+            Quantity::Dimensionless,
+        ) {
             if x >= 1.0 {
                 spec.max_frequency_ratio = x;
             } else {
