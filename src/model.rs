@@ -1,5 +1,6 @@
 //! The validated model: names resolved, units converted to SI, the graph
-//! checked to be a connected tree, and every node's own speed known.
+//! checked to be connected (a tree unless it has planetary gear sets), and
+//! every node's own speed known.
 //!
 //! Nothing here refers to the file any more except through [`Origin`],
 //! which analyses use only to name an element in a message.
@@ -219,6 +220,8 @@ pub struct Model {
     pub speed_ratio: Vec<f64>,
     /// Engines (`[[engine]]`), each driving one node.
     pub engines: Vec<EngineMount>,
+    /// Planetary gear sets (`[[planetary]]`); with any, the graph may hold loops.
+    pub planetaries: Vec<Planetary>,
 }
 
 impl Model {
@@ -232,9 +235,15 @@ impl Model {
         self.speed_ratio[node] * self.reference.speed
     }
 
-    /// Number of rigid-body modes: 1 for a free system, 0 if any node is fixed.
+    /// Number of rigid-body modes: for a tree 1 when free, 0 if any node is
+    /// fixed; with planetaries the dimension of the motions that strain no
+    /// spring (see [`crate::assembly::kinematic::rigid_motions`]).
     pub fn rigid_body_modes(&self) -> usize {
-        usize::from(!self.nodes.iter().any(|n| n.fixed))
+        if self.planetaries.is_empty() {
+            usize::from(!self.nodes.iter().any(|n| n.fixed))
+        } else {
+            crate::assembly::kinematic::rigid_motions(self).len()
+        }
     }
 
     /// Reference speed as a rotational frequency, Hz (the 1/rev frequency).
@@ -244,3 +253,6 @@ impl Model {
 }
 
 pub mod drive_shaft;
+pub mod planetary;
+
+pub use planetary::Planetary;

@@ -79,8 +79,8 @@ fn undamped_geared_model_has_the_tmm_frequencies_and_a_rigid_pair() {
     // rigid motion q = s / c (every node turning at its own speed ratio).
     let mut r = vec![0.0; n];
     for (i, map) in lin.node_map.iter().enumerate() {
-        if let Some((q, c)) = map {
-            r[*q] = m.speed_ratio[i] / c;
+        if let [(q, c)] = map[..] {
+            r[q] = m.speed_ratio[i] / c;
         }
     }
     let apply = |x: &[f64]| -> Vec<f64> {
@@ -205,7 +205,7 @@ fn torque_on_a_geared_node_does_the_power_of_its_own_speed() {
         let n = lin.dofs();
         let mut sum = 0.0;
         for (i, map) in lin.node_map.iter().enumerate() {
-            if let Some((q, c)) = map {
+            for &(q, c) in map {
                 sum += m.nodes[i].inertia * m.speed_ratio[i] * c * lin.b[n + q][0];
             }
         }

@@ -206,18 +206,22 @@ fn static_stiffness(model: &Model, hub: usize) -> f64 {
         m.nodes[i].fixed = true;
     }
     let system = ConstrainedSystem::new(&m, &vec![1; m.shafts.len()]);
-    let Some((q, c)) = system.physical_to_q[hub] else {
+    let hub_q = &system.physical_to_q[hub];
+    if hub_q.is_empty() {
         return f64::INFINITY;
-    };
+    }
     let n = system.n;
     let mut k = vec![vec![0.0; n]; n];
     for (a, b, v) in system.stiffness_triplets() {
         k[a][b] += v;
     }
+    // Unit torque on the hub: generalized force c; compliance = its work.
     let mut rhs = vec![0.0; n];
-    rhs[q] = c;
+    for &(q, c) in hub_q {
+        rhs[q] = c;
+    }
     match solve_spd(&k, &[rhs]) {
-        Ok(x) => 1.0 / (c * x[0][q]),
+        Ok(x) => 1.0 / hub_q.iter().map(|&(q, c)| c * x[0][q]).sum::<f64>(),
         Err(_) => f64::NAN,
     }
 }
@@ -252,5 +256,6 @@ fn condensed(model: &Model, rotor: usize, j: f64, k: f64) -> Model {
         rotors: vec![rotor_copy],
         engines: Vec::new(),
         speed_ratio: vec![1.0, 1.0],
+        planetaries: Vec::new(),
     }
 }

@@ -136,6 +136,11 @@ pub fn fast_steps(
     if continuous {
         return Ok(Err("the model has continuous shafts".into()));
     }
+    if !model.planetaries.is_empty() {
+        return Ok(Err(
+            "the model has planetary gear sets (its TMM check needs a tree)".into(),
+        ));
+    }
     let limit = 2.0 * std::f64::consts::PI * f;
     let models: Vec<Model> = speed_ratio
         .iter()

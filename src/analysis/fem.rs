@@ -171,6 +171,12 @@ fn solve_sparse(
     want: Want,
 ) -> Result<Solution, AnalysisError> {
     let n = system.n;
+    if model.rigid_body_modes() > 1 {
+        return Err(AnalysisError::SparseRigidModes {
+            rigid: model.rigid_body_modes(),
+            dofs: n,
+        });
+    }
     let rigid = (model.rigid_body_modes() == 1).then(|| rigid_mode(model, &system));
     let k = system.stiffness_triplets();
     let m = system.mass_triplets();
@@ -207,6 +213,9 @@ fn solve_sparse(
 /// The rigid-body motion in generalized coordinates: every physical angle
 /// proportional to its own speed ratio, theta = c q, so q = s / c.
 pub(crate) fn rigid_mode(model: &Model, system: &ConstrainedSystem) -> Vec<f64> {
+    if !model.planetaries.is_empty() {
+        return rigid_modes(model, system).swap_remove(0);
+    }
     let mut speed: Vec<f64> = model.speed_ratio.clone();
     speed.resize(system.physical_to_q.len(), 0.0);
     for (shaft, interior) in model.shafts.iter().zip(&system.interior) {
@@ -216,11 +225,29 @@ pub(crate) fn rigid_mode(model: &Model, system: &ConstrainedSystem) -> Vec<f64> 
     }
     let mut q = vec![0.0; system.n];
     for (d, map) in system.physical_to_q.iter().enumerate() {
-        if let Some((i, c)) = map {
-            q[*i] = speed[d] / c;
+        if let [(i, c)] = map[..] {
+            q[i] = speed[d] / c;
         }
     }
     q
+}
+
+/// The rigid-body motions of a model with planetaries in generalized
+/// coordinates: each coordinate is a node angle (or a shaft-interior angle,
+/// which follows the shaft's first node; blade deflections are zero).
+pub(crate) fn rigid_modes(model: &Model, system: &ConstrainedSystem) -> Vec<Vec<f64>> {
+    let mut owner: Vec<Option<usize>> = system.coordinate_node.clone();
+    for (shaft, interior) in model.shafts.iter().zip(&system.interior) {
+        for &d in interior {
+            if let [(q, _)] = system.physical_to_q[d][..] {
+                owner[q] = Some(shaft.first);
+            }
+        }
+    }
+    crate::assembly::kinematic::rigid_motions(model)
+        .iter()
+        .map(|v| owner.iter().map(|o| o.map_or(0.0, |i| v[i])).collect())
+        .collect()
 }
 
 /// Dense solution with massless DOFs condensed.
@@ -280,10 +307,18 @@ fn inverse_iteration(
         .max(f64::MIN_POSITIVE);
     let mut out: Vec<Vec<f64>> = Vec::with_capacity(wanted.len());
     let mut start = 0;
+    let rigid_vectors = if rigid > 1 {
+        rigid_modes(model, system)
+    } else {
+        Vec::new()
+    };
     while start < wanted.len() {
         let i = wanted[start];
         if i < rigid {
-            out.push(rigid_mode(model, system));
+            out.push(match rigid_vectors.get(i) {
+                Some(v) => v.clone(),
+                None => rigid_mode(model, system),
+            });
             start += 1;
             continue;
         }
@@ -357,12 +392,10 @@ fn condensed_eigenvalues(
         .collect();
     let massless_node = || {
         let q = massless[0];
-        let node = (0..model.nodes.len())
-            .find(|&i| system.physical_to_q[i].is_some_and(|(qq, _)| qq == q))
-            .map_or_else(
-                || "(shaft interior)".to_string(),
-                |i| model.nodes[i].name.clone(),
-            );
+        let node = system.coordinate_node[q].map_or_else(
+            || "(shaft interior)".to_string(),
+            |i| model.nodes[i].name.clone(),
+        );
         AnalysisError::MasslessNode { node }
     };
     // X = K_00^-1 K_0m, column by column.
@@ -400,20 +433,11 @@ fn rayleigh_quotient(system: &ConstrainedSystem, theta: &[f64]) -> Option<f64> {
     (lambda.is_finite() && kinetic > 0.0).then_some(lambda)
 }
 
-/// Physical angles of every physical DOF from generalized coordinates.
-fn physical(system: &ConstrainedSystem, q: &[f64]) -> Vec<f64> {
-    system
-        .physical_to_q
-        .iter()
-        .map(|m| m.map_or(0.0, |(i, c)| c * q[i]))
-        .collect()
-}
-
 fn make_mode(model: &Model, system: &ConstrainedSystem, q: &[f64], rigid: bool) -> Mode {
     let omega = if rigid {
         0.0
     } else {
-        rayleigh_quotient(system, &physical(system, q))
+        rayleigh_quotient(system, &system.physical(q))
             .unwrap_or(0.0)
             .max(0.0)
             .sqrt()
@@ -431,10 +455,15 @@ pub(crate) fn mode_at(
     rigid: bool,
     omega: f64,
 ) -> Mode {
-    let theta = physical(system, q);
+    let theta = system.physical(q);
     let n_nodes = model.nodes.len();
+    // A node at standstill (a planetary's housing or a variator at its
+    // mechanical point) has no reference-speed view: its own angle stands in.
     let mut shape: Vec<f64> = (0..n_nodes)
-        .map(|i| theta[i] / model.speed_ratio[i])
+        .map(|i| match model.speed_ratio[i] {
+            s if s == 0.0 => theta[i],
+            s => theta[i] / s,
+        })
         .collect();
     let scale = normalise(&mut shape);
     let theta: Vec<f64> = theta.iter().map(|t| t * scale).collect();

@@ -197,6 +197,22 @@ pub enum AnalysisError {
         /// Where.
         what: &'static str,
     },
+    /// The TMM was asked to solve a model with planetary gear sets.
+    #[error("{origin}: the model has a planetary gear (`{planetary}`); the transfer-matrix method needs a tree: use --method fem")]
+    NeedsTree {
+        /// The first planetary.
+        planetary: String,
+        /// Where it was defined.
+        origin: String,
+    },
+    /// The sparse solver deflates at most one rigid-body mode.
+    #[error("the model has {rigid} rigid-body modes and {dofs} DOFs; the sparse FEM path deflates only one: hold the free shafts (fixed node or a spring to ground) or use fewer elements")]
+    SparseRigidModes {
+        /// Rigid-body modes.
+        rigid: usize,
+        /// Problem size.
+        dofs: usize,
+    },
     /// No natural frequency could be bracketed.
     #[error("the TMM found no natural frequency below {limit_hz:.6e} Hz while {requested} were requested; the model may have fewer modes")]
     NotBracketed {

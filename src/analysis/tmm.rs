@@ -481,8 +481,23 @@ impl<'a> Tmm<'a> {
     }
 }
 
+/// The TMM eliminates leaf to root: a model with planetaries (loops) is refused.
+///
+/// # Errors
+/// [`AnalysisError::NeedsTree`] naming the first planetary.
+pub fn refuse_planetaries(model: &Model) -> Result<(), AnalysisError> {
+    match model.planetaries.first() {
+        Some(p) => Err(AnalysisError::NeedsTree {
+            planetary: p.name.clone(),
+            origin: p.origin.to_string(),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Natural modes of `model` by the TMM.
 pub fn modes(model: &Model, selection: Selection) -> Result<ModalResult, AnalysisError> {
+    refuse_planetaries(model)?;
     let tree = ReducedTree::new(model);
     let mut tmm = Tmm::new(&tree);
     let mut ws = Workspace::default();

@@ -10,6 +10,12 @@
 //! matrices are T^T K T and T^T M T. It deliberately does not reuse the
 //! speed-ratio reduction of [`super::reduced`]: the two solvers meet only
 //! in the answers.
+//!
+//! Models with planetary gear sets (loops) use the general constraint set of
+//! [`super::kinematic`] instead: Willis rows, ideal gears and fixed nodes
+//! eliminated exactly, each node angle a combination of several q. The
+//! planets' spin adds the rank-one inertia rows `N J_p (w_p)^2` with
+//! `w_p = (r_c w_c - r_s w_s) / r_p`, the orbit `N m_p r_c^2` on the carrier.
 
 use crate::elements::rotating_beam::assemble_collective;
 use crate::elements::shaft::linear_element;
@@ -51,6 +57,19 @@ pub struct SpringRow {
     pub stiffness: f64,
 }
 
+/// A rank-one inertia: kinetic energy `inertia (sum coeff theta'[dof])^2 / 2`.
+#[derive(Clone, Copy, Debug)]
+pub struct InertiaRow {
+    /// Physical DOFs and their coefficients in the velocity.
+    pub terms: [(usize, f64); 2],
+    /// Inertia, kg m^2.
+    pub inertia: f64,
+}
+
+/// A physical DOF in generalized coordinates: `(q index, coefficient)`
+/// terms, empty when the DOF is held.
+pub type Combination = Vec<(usize, f64)>;
+
 /// Consistent mass of a two-node shaft element on physical DOFs.
 #[derive(Clone, Copy, Debug)]
 pub struct MassBlock {
@@ -67,14 +86,20 @@ pub struct MassBlock {
 pub struct ConstrainedSystem {
     /// Number of generalized coordinates.
     pub n: usize,
-    /// Physical DOF -> (q index, coefficient), `None` when clamped.
-    pub physical_to_q: Vec<Option<(usize, f64)>>,
+    /// Physical DOF -> its combination of generalized coordinates (one
+    /// term on trees; several behind planetaries; empty when clamped).
+    pub physical_to_q: Vec<Combination>,
+    /// The node whose angle each generalized coordinate is (`None` for
+    /// shaft-interior and blade coordinates).
+    pub coordinate_node: Vec<Option<usize>>,
     /// Incidence rows (springs and element stiffnesses).
     pub springs: Vec<SpringRow>,
     /// Lumped inertias on physical DOFs.
     pub lumped: Vec<f64>,
     /// Consistent element masses.
     pub mass_blocks: Vec<MassBlock>,
+    /// Planet spins (rank-one inertias coupling sun and carrier).
+    pub inertia_rows: Vec<InertiaRow>,
     /// For each continuous shaft (by shaft index): its interior physical DOFs in order.
     pub interior: Vec<Vec<usize>>,
     /// Rotors' blades (collective lag).
@@ -163,89 +188,97 @@ impl ConstrainedSystem {
                 });
             }
         }
-        let physical_to_q = null_space_map(model, next);
-        let n = physical_to_q
-            .iter()
-            .flatten()
-            .map(|&(q, _)| q + 1)
-            .max()
-            .unwrap_or(0);
+        let mut inertia_rows = Vec::new();
+        for p in &model.planetaries {
+            lumped[p.carrier] += p.orbit_inertia();
+            let spin = p.planet_spin();
+            if p.planet_inertia > 0.0 {
+                inertia_rows.push(InertiaRow {
+                    terms: spin,
+                    inertia: p.planets as f64 * p.planet_inertia,
+                });
+            }
+        }
+        let (physical_to_q, coordinate_node) = if model.planetaries.is_empty() {
+            group_map(model, next)
+        } else {
+            general_map(model, next)
+        };
         ConstrainedSystem {
-            n,
+            n: coordinate_node.len(),
             physical_to_q,
+            coordinate_node,
             springs,
             lumped,
             mass_blocks,
+            inertia_rows,
             interior,
             blades,
         }
+    }
+
+    /// A combination of physical DOFs in generalized coordinates.
+    pub fn in_q(&self, terms: &[(usize, f64)]) -> Combination {
+        super::elimination::substitute(terms, &self.physical_to_q)
+    }
+
+    /// Physical angles of every physical DOF from generalized coordinates.
+    pub fn physical(&self, q: &[f64]) -> Vec<f64> {
+        self.physical_to_q
+            .iter()
+            .map(|c| super::elimination::evaluate(c, q))
+            .collect()
     }
 
     /// Reduced stiffness T^T S^T K_hat S T as symmetric triplets (both triangles).
     pub fn stiffness_triplets(&self) -> Vec<(usize, usize, f64)> {
         let mut out = Vec::with_capacity(4 * self.springs.len());
         for row in &self.springs {
-            let t: Vec<(usize, f64)> = row
-                .terms
-                .iter()
-                .filter_map(|&(dof, c)| self.physical_to_q[dof].map(|(q, tq)| (q, c * tq)))
-                .collect();
-            for &(qa, a) in &t {
-                for &(qb, b) in &t {
-                    out.push((qa, qb, row.stiffness * a * b));
-                }
-            }
+            rank_one(&self.in_q(&row.terms), row.stiffness, &mut out);
         }
         for b in &self.blades {
-            for (i, &di) in b.dofs.iter().enumerate() {
-                for (j, &dj) in b.dofs.iter().enumerate() {
-                    if let (Some((qi, ci)), Some((qj, cj))) =
-                        (self.physical_to_q[di], self.physical_to_q[dj])
-                    {
-                        out.push((qi, qj, b.stiffness[i][j] * ci * cj));
+            self.block(&b.dofs, &b.stiffness, &mut out);
+        }
+        out
+    }
+
+    /// A symmetric block on physical DOFs, mapped to q.
+    fn block(&self, dofs: &[usize], a: &[Vec<f64>], out: &mut Vec<(usize, usize, f64)>) {
+        for (i, &di) in dofs.iter().enumerate() {
+            for (j, &dj) in dofs.iter().enumerate() {
+                for &(qi, ci) in &self.physical_to_q[di] {
+                    for &(qj, cj) in &self.physical_to_q[dj] {
+                        out.push((qi, qj, a[i][j] * ci * cj));
                     }
                 }
             }
         }
-        out
     }
 
     /// Reduced mass T^T M T as symmetric triplets (both triangles).
     pub fn mass_triplets(&self) -> Vec<(usize, usize, f64)> {
         let mut out = Vec::new();
         for (dof, &j) in self.lumped.iter().enumerate() {
-            if let Some((q, c)) = self.physical_to_q[dof] {
-                if j != 0.0 {
-                    out.push((q, q, j * c * c));
-                }
+            if j != 0.0 {
+                rank_one(&self.physical_to_q[dof], j, &mut out);
             }
         }
         for b in &self.mass_blocks {
-            let ends: Vec<Option<(usize, f64)>> =
-                b.dofs.iter().map(|&d| self.physical_to_q[d]).collect();
-            for (x, ex) in ends.iter().enumerate() {
-                for (y, ey) in ends.iter().enumerate() {
-                    if let (Some((qa, a)), Some((qb, bb))) = (ex, ey) {
-                        let m = if x == y { b.diagonal } else { b.coupling };
-                        out.push((*qa, *qb, m * a * bb));
-                    }
-                }
-            }
+            let m = [[b.diagonal, b.coupling], [b.coupling, b.diagonal]];
+            let m: Vec<Vec<f64>> = m.iter().map(|r| r.to_vec()).collect();
+            self.block(&b.dofs, &m, &mut out);
+        }
+        for row in &self.inertia_rows {
+            rank_one(&self.in_q(&row.terms), row.inertia, &mut out);
         }
         for b in &self.blades {
-            let hub = self.physical_to_q[b.hub];
+            self.block(&b.dofs, &b.mass, &mut out);
             for (i, &di) in b.dofs.iter().enumerate() {
-                let Some((qi, ci)) = self.physical_to_q[di] else {
-                    continue;
-                };
-                for (j, &dj) in b.dofs.iter().enumerate() {
-                    if let Some((qj, cj)) = self.physical_to_q[dj] {
-                        out.push((qi, qj, b.mass[i][j] * ci * cj));
+                for &(qi, ci) in &self.physical_to_q[di] {
+                    for &(qh, ch) in &self.physical_to_q[b.hub] {
+                        out.push((qi, qh, b.coupling[i] * ci * ch));
+                        out.push((qh, qi, b.coupling[i] * ci * ch));
                     }
-                }
-                if let Some((qh, ch)) = hub {
-                    out.push((qi, qh, b.coupling[i] * ci * ch));
-                    out.push((qh, qi, b.coupling[i] * ci * ch));
                 }
             }
         }
@@ -275,6 +308,10 @@ impl ConstrainedSystem {
         for b in &self.mass_blocks {
             let (a, c) = (theta[b.dofs[0]], theta[b.dofs[1]]);
             t += b.diagonal * (a * a + c * c) + 2.0 * b.coupling * a * c;
+        }
+        for row in &self.inertia_rows {
+            let w: f64 = row.terms.iter().map(|&(d, c)| c * theta[d]).sum();
+            t += row.inertia * w * w;
         }
         for b in &self.blades {
             // The rigid part N I0 theta_h^2 is already in `lumped`.
@@ -310,6 +347,44 @@ fn quadratic(a: &[Vec<f64>], dofs: &[usize], theta: &[f64]) -> f64 {
                     .sum::<f64>()
         })
         .sum()
+}
+
+/// `w (sum c q)^2` as symmetric triplets.
+fn rank_one(t: &[(usize, f64)], w: f64, out: &mut Vec<(usize, usize, f64)>) {
+    for &(qa, a) in t {
+        for &(qb, b) in t {
+            out.push((qa, qb, w * a * b));
+        }
+    }
+}
+
+/// The general null-space map of a model with planetaries: node angles from
+/// [`super::kinematic::angle_map`], then one coordinate per further DOF.
+fn general_map(model: &Model, n_physical: usize) -> (Vec<Combination>, Vec<Option<usize>>) {
+    let map = super::kinematic::angle_map(model);
+    let mut coordinate_node: Vec<Option<usize>> =
+        map.coordinates.iter().map(|&i| Some(i)).collect();
+    let mut physical = map.columns;
+    for _ in model.nodes.len()..n_physical {
+        physical.push(vec![(coordinate_node.len(), 1.0)]);
+        coordinate_node.push(None);
+    }
+    (physical, coordinate_node)
+}
+
+/// The tree map of [`null_space_map`] as combinations, each coordinate named
+/// after the first node of its group.
+fn group_map(model: &Model, n_physical: usize) -> (Vec<Combination>, Vec<Option<usize>>) {
+    let map = null_space_map(model, n_physical);
+    let n = map.iter().flatten().map(|&(q, _)| q + 1).max().unwrap_or(0);
+    let mut coordinate_node = vec![None; n];
+    for (i, m) in map.iter().enumerate().take(model.nodes.len()) {
+        if let Some((q, _)) = m {
+            coordinate_node[*q].get_or_insert(i);
+        }
+    }
+    let physical = map.into_iter().map(|m| m.into_iter().collect()).collect();
+    (physical, coordinate_node)
 }
 
 /// Solve the ideal-gear constraints group by group: theta_i = c_i q_group.

@@ -22,7 +22,7 @@
 //! centrifugal stiffening (and the -Omega^2 M lag term) of elastic rotors.
 //! Lumped models (rigid-blade equivalents) do not change with speed.
 
-use super::constrained::ConstrainedSystem;
+use super::constrained::{Combination, ConstrainedSystem};
 use crate::control::dense;
 use crate::control::matrix::Matrix;
 use crate::model::{Model, ShaftKind};
@@ -147,9 +147,11 @@ pub struct LinearModel {
     pub input_forces: Vec<Vec<f64>>,
     /// Generalized force per unit disturbance torque, n x l.
     pub disturbance_forces: Vec<Vec<f64>>,
-    /// Each model node's (q index, coefficient): theta_node = c q; `None` if fixed.
-    pub node_map: Vec<Option<(usize, f64)>>,
-    /// Number of rigid-body modes (0 or 1).
+    /// Each model node's angle in generalized coordinates, `(q index,
+    /// coefficient)` terms: theta_node = sum c q (one term on trees, several
+    /// behind planetaries); empty if the node is held.
+    pub node_map: Vec<Combination>,
+    /// Number of rigid-body modes (0 or 1 on trees; more where planetaries leave free shafts).
     pub rigid_body_modes: usize,
     /// The speed ratio it was built at.
     pub speed: f64,
@@ -164,10 +166,12 @@ impl LinearModel {
     /// Output row (1 x 2n) of a node's own speed theta_i' (rad/s), or
     /// `None` for a fixed node.
     pub fn node_speed_row(&self, node: usize) -> Option<Vec<f64>> {
-        let (q, c) = self.node_map.get(node).copied().flatten()?;
+        let map = self.node_map.get(node).filter(|m| !m.is_empty())?;
         let n = self.dofs();
         let mut row = vec![0.0; 2 * n];
-        row[n + q] = c;
+        for &(q, c) in map {
+            row[n + q] = c;
+        }
         Some(row)
     }
 }
@@ -225,7 +229,7 @@ pub fn linearize(model: &Model, params: &LinearParams) -> Result<LinearModel, Li
     let damping = damping_matrix(model, &sys, &elements);
     check_masses(model, &sys, &mass)?;
 
-    let node_map: Vec<Option<(usize, f64)>> = sys.physical_to_q[..model.nodes.len()].to_vec();
+    let node_map: Vec<Combination> = sys.physical_to_q[..model.nodes.len()].to_vec();
     let input_forces = forces(model, &node_map, n, &params.inputs, "input")?;
     let disturbance_forces = forces(model, &node_map, n, &params.disturbances, "disturbance")?;
     let c = output_rows(model, &sys, &elements, &params.outputs)?;
@@ -316,10 +320,7 @@ fn damping_matrix(model: &Model, sys: &ConstrainedSystem, elements: &[usize]) ->
         }
     }
     for (terms, c) in rows {
-        let t: Vec<(usize, f64)> = terms
-            .iter()
-            .filter_map(|&(dof, k)| sys.physical_to_q[dof].map(|(q, tq)| (q, k * tq)))
-            .collect();
+        let t = sys.in_q(&terms);
         for &(qa, a) in &t {
             for &(qb, b) in &t {
                 d[(qa, qb)] += c * a * b;
@@ -338,9 +339,7 @@ fn check_masses(
         if mass[(q, q)] > 0.0 {
             continue;
         }
-        let node =
-            (0..model.nodes.len()).find(|&i| sys.physical_to_q[i].is_some_and(|(j, _)| j == q));
-        let (name, origin) = match node {
+        let (name, origin) = match sys.coordinate_node[q] {
             Some(i) => (
                 model.nodes[i].name.clone(),
                 model.nodes[i].origin.to_string(),
@@ -354,7 +353,7 @@ fn check_masses(
 
 fn forces(
     model: &Model,
-    node_map: &[Option<(usize, f64)>],
+    node_map: &[Combination],
     dofs: usize,
     names: &[String],
     role: &'static str,
@@ -368,12 +367,16 @@ fn forces(
                 name: name.clone(),
                 hint: name_hint(name, model.nodes.iter().map(|n| n.name.as_str())),
             })?;
-        let (q, c) = node_map[id].ok_or_else(|| LinearizeError::FixedNode {
-            role,
-            name: name.clone(),
-            origin: model.nodes[id].origin.to_string(),
-        })?;
-        f[(q, j)] = c;
+        if node_map[id].is_empty() {
+            return Err(LinearizeError::FixedNode {
+                role,
+                name: name.clone(),
+                origin: model.nodes[id].origin.to_string(),
+            });
+        }
+        for &(q, c) in &node_map[id] {
+            f[(q, j)] = c;
+        }
     }
     Ok(f)
 }
@@ -401,37 +404,35 @@ fn output_rows(
         let k_element = shaft.kind.stiffness() * ne as f64;
         let c_element = shaft.damping * ne as f64;
         let mut row = vec![0.0; 2 * n];
-        for (dof, sign) in [(shaft.first, 1.0), (next, -1.0)] {
-            if let Some((q, c)) = sys.physical_to_q[dof] {
-                row[q] += k_element * sign * c;
-                row[n + q] += c_element * sign * c;
-            }
+        for (q, c) in sys.in_q(&[(shaft.first, 1.0), (next, -1.0)]) {
+            row[q] += k_element * c;
+            row[n + q] += c_element * c;
         }
         rows.push(row);
     }
     Ok(rows)
 }
 
-/// `<node>.angle` for each node group (its first node), shaft-interior and
-/// blade coordinates; then the same with `.speed` / `.rate`.
+/// `<node>.angle` for each coordinate named after a node (on trees the
+/// first node of its gear group; behind planetaries the node whose angle it
+/// is), shaft-interior and blade coordinates; then the same with `.speed` /
+/// `.rate`.
 fn state_names(model: &Model, sys: &ConstrainedSystem) -> Vec<String> {
-    let n = sys.n;
-    let mut base: Vec<Option<(String, bool)>> = vec![None; n];
-    for (i, node) in model.nodes.iter().enumerate() {
-        if let Some((q, _)) = sys.physical_to_q[i] {
-            base[q].get_or_insert((node.name.clone(), true));
-        }
-    }
+    let mut base: Vec<Option<(String, bool)>> = sys
+        .coordinate_node
+        .iter()
+        .map(|c| c.map(|i| (model.nodes[i].name.clone(), true)))
+        .collect();
     for (s, interior) in sys.interior.iter().enumerate() {
         for (k, &d) in interior.iter().enumerate() {
-            if let Some((q, _)) = sys.physical_to_q[d] {
+            if let [(q, _)] = sys.physical_to_q[d][..] {
                 base[q] = Some((format!("{}.interior{}", model.shafts[s].name, k + 1), true));
             }
         }
     }
     for b in &sys.blades {
         for (k, &d) in b.dofs.iter().enumerate() {
-            if let Some((q, _)) = sys.physical_to_q[d] {
+            if let [(q, _)] = sys.physical_to_q[d][..] {
                 base[q] = Some((
                     format!("{}.blade{}", model.rotors[b.rotor].name, k + 1),
                     false,

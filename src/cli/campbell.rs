@@ -44,7 +44,7 @@ pub fn run(args: &CampbellArgs) -> Result<(), CliError> {
         .unwrap_or(1.02 * highest * top * model.reference_frequency_hz());
     let c = campbell(
         &model,
-        args.out.method.into(),
+        super::modes::choose_method(args.out.method, &model),
         &speeds,
         Selection::MaxFrequency(limit),
         &harmonics,

@@ -12,9 +12,9 @@ use super::output::{emit, CliError};
 /// Solver and output options.
 #[derive(Args, Debug)]
 pub struct ChartOutput {
-    /// Solver.
-    #[arg(long, value_enum, default_value = "tmm")]
-    pub method: MethodArg,
+    /// Solver [default: tmm; fem for models with planetary gear sets].
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,

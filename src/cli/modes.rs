@@ -23,6 +23,16 @@ impl From<MethodArg> for Method {
     }
 }
 
+/// The solver asked for, or by default the TMM for trees and the FEM for
+/// models with planetary gear sets (the TMM needs a tree).
+pub fn choose_method(method: Option<MethodArg>, model: &rotordrive::model::Model) -> Method {
+    match method {
+        Some(m) => m.into(),
+        None if model.planetaries.is_empty() => Method::Tmm,
+        None => Method::Fem,
+    }
+}
+
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Format {
     Table,
@@ -35,9 +45,10 @@ pub enum Format {
 pub struct ModesArgs {
     /// Model file (TOML).
     pub file: PathBuf,
-    /// Solver: transfer matrices (exact for continuous shafts) or lumped FEM.
-    #[arg(long, value_enum, default_value = "tmm")]
-    pub method: MethodArg,
+    /// Solver: transfer matrices (exact for continuous shafts) or lumped FEM
+    /// [default: tmm; fem for models with planetary gear sets].
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
     /// Number of elastic modes (rigid-body modes are listed in addition).
     #[arg(long, conflicts_with = "max_frequency")]
     pub count: Option<usize>,
@@ -83,7 +94,7 @@ pub fn run(args: &ModesArgs) -> Result<(), CliError> {
         fem_elements: args.elements,
         fem_tolerance: args.tolerance,
     };
-    let method: Method = args.method.into();
+    let method = choose_method(args.method, &model);
     let result = analysis::modes(&model, method, &params)?;
     let text = match args.format {
         Format::Table => report::to_table(&model, &result, args.shapes),

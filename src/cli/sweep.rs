@@ -47,7 +47,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     };
     let s = sweep(
         &model,
-        args.out.method.into(),
+        super::modes::choose_method(args.out.method, &model),
         path.trim(),
         &values,
         selection,

@@ -10,6 +10,7 @@ use toml::Spanned;
 use super::drive_shaft::read_drive_shaft;
 use super::elements::{read_gear, read_node, read_shaft};
 use super::fields::{number_of, type_name, Fields, ParameterValue, Parameters, Sink};
+use super::model_planetary::{read_planetary, RawPlanetary};
 use super::rotor::{read_rotor, RawRotor};
 use super::source::{Diagnostic, SourceFile};
 use crate::model::{Origin, ShaftKind};
@@ -37,6 +38,8 @@ pub struct RawNode {
     pub fixed: bool,
     /// Tags.
     pub tags: Vec<String>,
+    /// Operating speed, rad/s, and the span of the value (`speed = ...`).
+    pub speed: Option<(f64, Range<usize>)>,
 }
 
 /// A shaft as read.
@@ -112,6 +115,8 @@ pub struct RawModel {
     pub engines: Vec<RawEngine>,
     /// Rotors.
     pub rotors: Vec<RawRotor>,
+    /// Planetary gear sets.
+    pub planetaries: Vec<RawPlanetary>,
     /// Problems found while reading.
     pub diags: Vec<Diagnostic>,
 }
@@ -156,6 +161,7 @@ pub(super) const TOP_KEYS: &[&str] = &[
     "engine",
     "rotor",
     "drive_shaft",
+    "planetary",
 ];
 
 /// What an included file is read with.
@@ -271,6 +277,11 @@ fn read_file_into(
             raw.gears.push(g);
         }
     }
+    for table in array_of_tables(&mut sink, &doc, "planetary") {
+        if let Some(p) = read_planetary(&mut sink, table, file, prefix) {
+            raw.planetaries.push(p);
+        }
+    }
     for table in array_of_tables(&mut sink, &doc, "engine") {
         if let Some(e) = read_engine(&mut sink, table, file, prefix, Path::new(path)) {
             raw.engines.push(e);
@@ -299,6 +310,7 @@ fn read_file_into(
         "engine",
         "rotor",
         "drive_shaft",
+        "planetary",
     ] {
         top_fields.raw(key);
     }

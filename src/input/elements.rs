@@ -11,7 +11,9 @@ use crate::elements::identification;
 use crate::model::ShaftKind;
 use crate::units::Quantity;
 
-const NODE_KEYS: &[&str] = &["name", "inertia", "fixed", "tags", "source", "note"];
+const NODE_KEYS: &[&str] = &[
+    "name", "inertia", "fixed", "speed", "tags", "source", "note",
+];
 const SHAFT_KEYS: &[&str] = &[
     "name",
     "between",
@@ -97,6 +99,7 @@ pub fn read_node(
         );
     }
     let fixed = f.boolean(sink, "fixed").unwrap_or(false);
+    let speed = f.quantity(sink, "speed", Quantity::AngularSpeed);
     let tags = f
         .strings(sink, "tags")
         .map(|v| v.into_iter().map(|(s, _)| s).collect())
@@ -112,6 +115,7 @@ pub fn read_node(
         inertia: inertia.map_or(0.0, |x| x.0),
         fixed,
         tags,
+        speed,
     })
 }
 

@@ -10,6 +10,8 @@ mod document;
 pub mod drive_shaft;
 mod elements;
 pub mod fields;
+mod loops;
+mod model_planetary;
 pub mod planetary;
 mod resolve;
 mod rotor;

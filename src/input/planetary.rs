@@ -369,7 +369,7 @@ fn read_pair(
     Some([vals[0], vals[1]])
 }
 
-fn sub_table<'t, 'i>(
+pub(super) fn sub_table<'t, 'i>(
     sink: &mut Sink<'_>,
     f: &mut Fields<'t, 'i>,
     key: &str,
@@ -394,7 +394,7 @@ fn sub_table<'t, 'i>(
     }
 }
 
-fn count(
+pub(super) fn count(
     sink: &mut Sink<'_>,
     t: &DeTable<'_>,
     span: Range<usize>,

@@ -1,12 +1,13 @@
 //! Raw elements -> validated [`Model`]: names resolved, the graph checked to
-//! be one tree, every node's own speed derived from the gear ratios.
+//! be one tree (or, with planetaries, connected: see [`super::loops`]),
+//! every node's own speed derived from the gear ratios.
 
 use std::collections::HashMap;
 
 use super::document::{RawModel, RawName};
 use super::fields::closest;
 use crate::elements::rotor::{Attachment, RotorBeams};
-use crate::model::{Gear, Model, Node, NodeId, Reference, Rotor, Shaft};
+use crate::model::{Gear, Model, Node, NodeId, Planetary, Reference, Rotor, Shaft};
 
 /// One connection of the graph, for the topology checks.
 struct Edge {
@@ -136,15 +137,29 @@ pub fn resolve(raw: &mut RawModel) -> Option<Model> {
         }
     }
 
+    let planetaries = resolve_planetaries(raw, &index, &names, &mut element_names);
     // With an unresolved end, connectivity cannot be judged: skip those errors.
-    let complete = edges.len() == raw_shafts.len() + raw_gears.len();
-    let speed_ratio = check_tree(
-        raw,
-        &nodes,
-        &edges,
-        reference.as_ref().map(|r| r.node),
-        complete,
-    );
+    let complete = edges.len() == raw_shafts.len() + raw_gears.len()
+        && planetaries.len() == raw.planetaries.len();
+    let speed_ratio = if raw.planetaries.is_empty() {
+        check_tree(
+            raw,
+            &nodes,
+            &edges,
+            reference.as_ref().map(|r| r.node),
+            complete,
+        )
+    } else {
+        check_connected(
+            raw,
+            &nodes,
+            &edges,
+            &planetaries,
+            reference.as_ref(),
+            complete,
+        );
+        Some(Vec::new())
+    };
     if !raw.diags.is_empty() {
         return None;
     }
@@ -162,7 +177,114 @@ pub fn resolve(raw: &mut RawModel) -> Option<Model> {
         rotors,
         speed_ratio: speed_ratio?,
         engines,
+        planetaries,
     })
+    .and_then(|model| super::loops::finish(raw, model))
+}
+
+/// Members resolved to nodes, names unique among elements.
+fn resolve_planetaries(
+    raw: &mut RawModel,
+    index: &HashMap<String, NodeId>,
+    names: &[String],
+    element_names: &mut HashMap<String, RawName>,
+) -> Vec<Planetary> {
+    let mut out = Vec::new();
+    for p in raw.planetaries.clone() {
+        let label = format!("planetary `{}`", p.name.text);
+        if let Some(prev) = element_names.get(&p.name.text).cloned() {
+            let where_ = raw.origin(&prev);
+            raw.error(
+                &p.name,
+                Some(label),
+                format!(
+                    "element name `{}` is used twice (first at {where_})",
+                    p.name.text
+                ),
+                "give every shaft, gear and planetary a unique name",
+            );
+            continue;
+        }
+        element_names.insert(p.name.text.clone(), p.name.clone());
+        let mut ids = [0; 3];
+        let mut ok = true;
+        for (slot, m) in ids.iter_mut().zip(&p.members) {
+            match index.get(&m.text) {
+                Some(&i) => *slot = i,
+                None => {
+                    let hint = suggest(&m.text, names);
+                    raw.error(
+                        m,
+                        Some(label.clone()),
+                        format!("unknown node `{}`", m.text),
+                        format!("{hint}define a [[node]] with this name or fix the spelling"),
+                    );
+                    ok = false;
+                }
+            }
+        }
+        if ok {
+            out.push(Planetary {
+                name: p.name.text.clone(),
+                sun: ids[0],
+                carrier: ids[1],
+                ring: ids[2],
+                z_sun: p.z_sun,
+                z_ring: p.z_ring,
+                planets: p.planets,
+                planet_inertia: p.planet_inertia,
+                planet_mass: p.planet_mass,
+                carrier_radius: p.carrier_radius,
+                origin: raw.origin(&p.name),
+            });
+        }
+    }
+    out
+}
+
+/// With planetaries loops are allowed; every node must still be connected
+/// to the reference node (through shafts, gears or planetary members).
+fn check_connected(
+    raw: &mut RawModel,
+    nodes: &[Node],
+    edges: &[Edge],
+    planetaries: &[Planetary],
+    reference: Option<&Reference>,
+    complete: bool,
+) {
+    let (Some(reference), true) = (reference, complete) else {
+        return;
+    };
+    let mut parent: Vec<usize> = (0..nodes.len()).collect();
+    let pairs = edges.iter().map(|e| e.ends).chain(
+        planetaries
+            .iter()
+            .flat_map(|p| [[p.sun, p.carrier], [p.carrier, p.ring]]),
+    );
+    for [a, b] in pairs {
+        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        parent[ra] = rb;
+    }
+    let root = find(&mut parent, reference.node);
+    for (i, node) in nodes.iter().enumerate() {
+        if find(&mut parent, i) != root {
+            let at = raw
+                .nodes
+                .iter()
+                .find(|r| r.name.text == node.name)
+                .map(|r| r.name.clone())
+                .expect("every resolved node was read");
+            raw.error(
+                &at,
+                Some(format!("node `{}`", node.name)),
+                format!(
+                    "is not connected to the reference node `{}`",
+                    nodes[reference.node].name
+                ),
+                "connect it with a [[shaft]], [[gear]] or [[planetary]], or remove it",
+            );
+        }
+    }
 }
 
 /// Hub names resolved, rotor names unique, at most one rotor per hub.
@@ -383,7 +505,7 @@ fn check_tree(
                     "closes a loop: `{}` and `{}` are already connected through other elements",
                     nodes[a].name, nodes[b].name
                 ),
-                "drive trains must be trees until the planetary gear element exists; remove this connection or one on the other path (two elements in parallel can be merged into one)",
+                "without a [[planetary]] the drive train must be a tree; remove this connection or one on the other path (two elements in parallel can be merged into one)",
             );
             continue;
         }

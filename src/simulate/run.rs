@@ -70,6 +70,15 @@ pub fn prepare<'a>(
     model: &'a Model,
     scenario: &'a Scenario,
 ) -> Result<Prepared<'a>, SimulateError> {
+    if let Some(p) = model.planetaries.first() {
+        return Err(SimulateError::setup(
+            format!(
+                "the model has a planetary gear set (`{}`, {}); the time-domain system propagates one coefficient per node and does not take planetaries yet",
+                p.name, p.origin
+            ),
+            "analyse this model with `modes --method fem`, `linearize` or `control-design`; simulate the transmission's kinematics with `kinematics`",
+        ));
+    }
     let set = &scenario.settings;
     // Shaft discretisation resolves the Nyquist frequency of the output step.
     let h_int = set.step;

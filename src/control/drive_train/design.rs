@@ -366,17 +366,16 @@ pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignErro
             spec.other_weight
         };
     }
-    // Tracked speeds: theta_i' = c_i q'_(q_i) = c_i sum_j phi_(q_i, j) eta_j'.
+    // Tracked speeds: theta_i' = sum_q c_iq q' = sum_q c_iq sum_j phi_(q, j) eta_j'.
     let mut cz = Matrix::zeros(spec.tracked.len(), nz);
     for (t, &node) in spec.tracked.iter().enumerate() {
-        let (q, c) = lin
+        let map = lin
             .node_map
             .get(node)
-            .copied()
-            .flatten()
+            .filter(|m| !m.is_empty())
             .ok_or(DesignError::TrackFixed(node))?;
         for (r, &j) in kept.iter().enumerate() {
-            cz[(t, ne + r)] = c * phi[(q, j)];
+            cz[(t, ne + r)] = map.iter().map(|&(q, c)| c * phi[(q, j)]).sum();
         }
     }
     let r_eff = spec.input_weight

@@ -1,0 +1,75 @@
+//! The last step of resolving: node speeds and constraint checks for models
+//! with planetary gear sets (whose graph may hold loops), and the check of
+//! any `speed` given on a node.
+//!
+//! Tree models have their speeds from the gear ratios already; a given
+//! `speed` must agree with them. With planetaries the speeds come from the
+//! general constraint set ([`crate::assembly::kinematic::speed_ratios`]),
+//! and the ideal constraints must be neither redundant nor locked.
+
+use super::document::{RawModel, RawName};
+use crate::assembly::kinematic::{check_angles, speed_ratios, KinematicError, Source};
+use crate::model::Model;
+
+/// Fill in the speeds of a planetary model and check its constraints;
+/// problems go into `raw.diags` (then `None`).
+pub fn finish(raw: &mut RawModel, mut model: Model) -> Option<Model> {
+    let reference_speed = model.reference.speed;
+    let given: Vec<(usize, f64)> = raw
+        .nodes
+        .iter()
+        .enumerate()
+        .filter_map(|(i, n)| n.speed.as_ref().map(|(w, _)| (i, w / reference_speed)))
+        .collect();
+    if model.planetaries.is_empty() {
+        for &(i, ratio) in &given {
+            let implied = model.speed_ratio[i];
+            // 1e-9: ratios from tooth counts and rpm strings carry ~1e-12 rounding.
+            if (implied - ratio).abs() > 1e-9 * implied.abs().max(ratio.abs()) {
+                let e = KinematicError::SpeedContradiction {
+                    at: Source::Node(i),
+                    node: model.nodes[i].name.clone(),
+                    given: ratio,
+                    implied,
+                };
+                report(raw, &e);
+            }
+        }
+        return raw.diags.is_empty().then_some(model);
+    }
+    let checked = check_angles(&model).and_then(|()| speed_ratios(&model, &given));
+    match checked {
+        Ok(speeds) => {
+            model.speed_ratio = speeds;
+            Some(model)
+        }
+        Err(e) => {
+            report(raw, &e);
+            None
+        }
+    }
+}
+
+fn report(raw: &mut RawModel, e: &KinematicError) {
+    let (at, element) = match e.at() {
+        Source::Shaft(i) => (raw.shafts[i].at.clone(), "[[shaft]]".to_string()),
+        Source::Gear(i) => (raw.gears[i].at.clone(), "[[gear]]".to_string()),
+        Source::Planetary(i) => (
+            raw.planetaries[i].name.clone(),
+            format!("planetary `{}`", raw.planetaries[i].name.text),
+        ),
+        Source::Node(i) => {
+            let n = &raw.nodes[i];
+            let at = match (&n.speed, e) {
+                (Some((_, span)), KinematicError::SpeedContradiction { .. }) => RawName {
+                    text: n.name.text.clone(),
+                    file: n.name.file,
+                    span: span.clone(),
+                },
+                _ => n.name.clone(),
+            };
+            (at, format!("node `{}`", n.name.text))
+        }
+    };
+    raw.error(&at, Some(element), e.to_string(), e.help());
+}

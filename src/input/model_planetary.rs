@@ -1,0 +1,249 @@
+//! Reading `[[planetary]]` blocks of a model file: a planetary gear set whose
+//! sun, carrier and ring are model nodes. The tooth checks are those of the
+//! transmission file ([`crate::transmission::Planetary`]).
+
+use std::ops::Range;
+
+use toml::de::DeTable;
+
+use super::document::RawName;
+use super::fields::{Fields, Sink};
+use super::planetary::{count, sub_table};
+use crate::transmission::{Planetary, PlanetaryInertia};
+use crate::units::Quantity;
+
+const KEYS: &[&str] = &[
+    "name",
+    "sun",
+    "carrier",
+    "ring",
+    "teeth",
+    "radii",
+    "module",
+    "planets",
+    "planet_inertia",
+    "planet_mass",
+    "source",
+    "note",
+];
+
+/// A planetary as read (member names not yet resolved).
+#[derive(Clone, Debug)]
+pub struct RawPlanetary {
+    /// Its name.
+    pub name: RawName,
+    /// Sun, carrier and ring node names (prefix applied).
+    pub members: [RawName; 3],
+    /// Sun tooth count or pitch radius.
+    pub z_sun: f64,
+    /// Ring tooth count or pitch radius.
+    pub z_ring: f64,
+    /// Number of planets.
+    pub planets: usize,
+    /// One planet's polar inertia, kg m^2.
+    pub planet_inertia: f64,
+    /// One planet's mass, kg.
+    pub planet_mass: f64,
+    /// Carrier arm, m, when radii or a module are known.
+    pub carrier_radius: Option<f64>,
+}
+
+/// Read a `[[planetary]]` of a model file.
+pub fn read_planetary(
+    sink: &mut Sink<'_>,
+    (t, span): (&DeTable<'_>, Range<usize>),
+    file: usize,
+    prefix: &str,
+) -> Option<RawPlanetary> {
+    let mut f = Fields::new(t, span.clone(), "[[planetary]]");
+    let name = f.string(sink, "name").map(|(text, span)| RawName {
+        text: format!("{prefix}{text}"),
+        file,
+        span,
+    });
+    match &name {
+        Some(n) => f.set_element(format!("planetary `{}`", n.text)),
+        None if !f.has("name") => f.missing(sink, "name", "add name = \"...\""),
+        None => {}
+    }
+    let element = f.element().to_string();
+    let member = |f: &mut Fields<'_, '_>, sink: &mut Sink<'_>, key: &str| {
+        let got = f.string(sink, key).map(|(text, span)| RawName {
+            text: format!("{prefix}{text}"),
+            file,
+            span,
+        });
+        if got.is_none() && !f.has(key) {
+            f.missing(sink, key, format!("add {key} = \"<node of the {key}>\""));
+        }
+        got
+    };
+    let sun = member(&mut f, sink, "sun");
+    let carrier = member(&mut f, sink, "carrier");
+    let ring = member(&mut f, sink, "ring");
+    let planets = match f.quantity(sink, "planets", Quantity::Dimensionless) {
+        Some((x, _)) if x >= 1.0 && x.fract() == 0.0 && x <= 64.0 => Some(x as usize),
+        Some((_, s)) => {
+            sink.error(
+                s,
+                Some(&element),
+                "`planets` must be a whole number from 1 to 64",
+                "e.g. planets = 4",
+            );
+            None
+        }
+        None => {
+            if !f.has("planets") {
+                f.missing(sink, "planets", "add planets = <number of planets>");
+            }
+            None
+        }
+    };
+    let planet_inertia = f
+        .non_negative(sink, "planet_inertia", Quantity::Inertia)
+        .map_or(0.0, |x| x.0);
+    let planet_mass = f
+        .non_negative(sink, "planet_mass", Quantity::Mass)
+        .map_or(0.0, |x| x.0);
+    let module = f.positive(sink, "module", Quantity::Length).map(|x| x.0);
+    let teeth_span = if f.has("teeth") {
+        f.span_of("teeth")
+    } else {
+        f.span_of("radii")
+    };
+    let teeth = sub_table(
+        sink,
+        &mut f,
+        "teeth",
+        "{ sun = 30, ring = 78, planet = 24 }",
+    )
+    .map(|(tt, s)| {
+        let mut g = Fields::new(tt, s.clone(), element.clone());
+        let z = [
+            count(sink, tt, s.clone(), &element, "sun"),
+            count(sink, tt, s.clone(), &element, "ring"),
+            count(sink, tt, s, &element, "planet"),
+        ];
+        for k in ["sun", "ring", "planet"] {
+            g.raw(k);
+        }
+        g.finish(sink, &["sun", "ring", "planet"]);
+        z
+    });
+    let radii = sub_table(
+        sink,
+        &mut f,
+        "radii",
+        "{ sun = \"60 mm\", ring = \"156 mm\" }",
+    )
+    .map(|(rt, s)| {
+        let mut g = Fields::new(rt, s, element.clone());
+        let r = [
+            g.positive(sink, "sun", Quantity::Length).map(|(x, _)| x),
+            g.positive(sink, "ring", Quantity::Length).map(|(x, _)| x),
+        ];
+        g.finish(sink, &["sun", "ring"]);
+        r
+    });
+    for key in ["source", "note"] {
+        f.string(sink, key);
+    }
+    if f.has("mesh_stiffness") {
+        f.raw("mesh_stiffness");
+        sink.error(
+            f.span_of("mesh_stiffness"),
+            Some(&element),
+            "compliant planetary meshes are not modelled yet: the meshes of a [[planetary]] are ideal",
+            "remove mesh_stiffness; put the mesh compliance into the shafts of the sun, carrier or ring",
+        );
+    }
+    f.finish(sink, KEYS);
+
+    let (name, planets) = (name?, planets?);
+    let members = [sun?, carrier?, ring?];
+    let roles = ["sun", "carrier", "ring"];
+    for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+        if members[i].text == members[j].text {
+            sink.error(
+                members[j].span.clone(),
+                Some(&element),
+                format!(
+                    "node `{}` is both the {} and the {} of this planetary",
+                    members[j].text, roles[i], roles[j]
+                ),
+                "sun, carrier and ring must be three different nodes",
+            );
+            return None;
+        }
+    }
+    let names = [
+        members[0].text.as_str(),
+        members[1].text.as_str(),
+        members[2].text.as_str(),
+    ];
+    let none = PlanetaryInertia::default();
+    let (built, carrier_radius) = match (teeth, radii) {
+        (Some([Some(zs), Some(zr), Some(zp)]), None) => (
+            Planetary::from_teeth(&name.text, names, [zs, zr, zp], planets, none),
+            module.map(|m| 0.25 * m * f64::from(zs + zr)),
+        ),
+        (None, Some([Some(rs), Some(rr)])) => (
+            Planetary::from_radii(&name.text, names, [rs, rr], planets, none),
+            Some(0.5 * (rs + rr)),
+        ),
+        (None, None) => {
+            sink.error(
+                span,
+                Some(&element),
+                "give `teeth` or `radii`",
+                "e.g. teeth = { sun = 30, ring = 78, planet = 24 }",
+            );
+            return None;
+        }
+        (Some(_), Some(_)) => {
+            sink.error(
+                teeth_span,
+                Some(&element),
+                "give either `teeth` or `radii`, not both",
+                "remove one of them",
+            );
+            return None;
+        }
+        _ => return None,
+    };
+    let p = match built {
+        Ok(p) => p,
+        Err(e) => {
+            sink.error(
+                teeth_span,
+                Some(&element),
+                e.to_string(),
+                "fix the tooth counts or radii as the message says",
+            );
+            return None;
+        }
+    };
+    if planet_mass > 0.0 && carrier_radius.is_none() {
+        sink.error(
+            f_span(t, "planet_mass", &span),
+            Some(&element),
+            "`planet_mass` needs the carrier arm, which tooth counts alone do not give",
+            "add module = \"<m>\" (pitch radius = module x teeth / 2) or give radii instead of teeth",
+        );
+        return None;
+    }
+    Some(RawPlanetary {
+        name,
+        members,
+        z_sun: p.z_sun,
+        z_ring: p.z_ring,
+        planets,
+        planet_inertia,
+        planet_mass,
+        carrier_radius,
+    })
+}
+
+fn f_span(t: &DeTable<'_>, key: &str, or: &Range<usize>) -> Range<usize> {
+    t.get(key).map_or_else(|| or.clone(), |v| v.span())
+}
