@@ -115,8 +115,10 @@ pub struct RawModel {
     pub engines: Vec<RawEngine>,
     /// Rotors.
     pub rotors: Vec<RawRotor>,
-    /// Planetary gear sets.
+    /// Planetary gear sets (those read without error).
     pub planetaries: Vec<RawPlanetary>,
+    /// Number of `[[planetary]]` blocks, read or not (topology checks need it).
+    pub planetary_blocks: usize,
     /// Problems found while reading.
     pub diags: Vec<Diagnostic>,
 }
@@ -278,6 +280,7 @@ fn read_file_into(
         }
     }
     for table in array_of_tables(&mut sink, &doc, "planetary") {
+        raw.planetary_blocks += 1;
         if let Some(p) = read_planetary(&mut sink, table, file, prefix) {
             raw.planetaries.push(p);
         }

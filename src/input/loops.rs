@@ -50,10 +50,23 @@ pub fn finish(raw: &mut RawModel, mut model: Model) -> Option<Model> {
     }
 }
 
+fn label(kind: &str, name: &Option<RawName>, between: &[RawName; 2]) -> String {
+    match name {
+        Some(n) => format!("{kind} `{}`", n.text),
+        None => format!("{kind} `{}-{}`", between[0].text, between[1].text),
+    }
+}
+
 fn report(raw: &mut RawModel, e: &KinematicError) {
     let (at, element) = match e.at() {
-        Source::Shaft(i) => (raw.shafts[i].at.clone(), "[[shaft]]".to_string()),
-        Source::Gear(i) => (raw.gears[i].at.clone(), "[[gear]]".to_string()),
+        Source::Shaft(i) => {
+            let s = &raw.shafts[i];
+            (s.at.clone(), label("shaft", &s.name, &s.between))
+        }
+        Source::Gear(i) => {
+            let g = &raw.gears[i];
+            (g.at.clone(), label("gear", &g.name, &g.between))
+        }
         Source::Planetary(i) => (
             raw.planetaries[i].name.clone(),
             format!("planetary `{}`", raw.planetaries[i].name.text),

@@ -9,7 +9,7 @@ use toml::de::DeTable;
 use super::document::RawName;
 use super::fields::{Fields, Sink};
 use super::planetary::{count, sub_table};
-use crate::transmission::{Planetary, PlanetaryInertia};
+use crate::transmission::{Planetary, PlanetaryInertia, TransmissionError};
 use crate::units::Quantity;
 
 const KEYS: &[&str] = &[
@@ -214,10 +214,15 @@ pub fn read_planetary(
     let p = match built {
         Ok(p) => p,
         Err(e) => {
+            let message = match e {
+                TransmissionError::InconsistentTeeth { detail, .. }
+                | TransmissionError::Parameter { detail, .. } => detail,
+                other => other.to_string(),
+            };
             sink.error(
                 teeth_span,
                 Some(&element),
-                e.to_string(),
+                message,
                 "fix the tooth counts or radii as the message says",
             );
             return None;

@@ -140,8 +140,8 @@ pub fn resolve(raw: &mut RawModel) -> Option<Model> {
     let planetaries = resolve_planetaries(raw, &index, &names, &mut element_names);
     // With an unresolved end, connectivity cannot be judged: skip those errors.
     let complete = edges.len() == raw_shafts.len() + raw_gears.len()
-        && planetaries.len() == raw.planetaries.len();
-    let speed_ratio = if raw.planetaries.is_empty() {
+        && planetaries.len() == raw.planetary_blocks;
+    let speed_ratio = if raw.planetary_blocks == 0 {
         check_tree(
             raw,
             &nodes,
