@@ -503,3 +503,38 @@ fn the_tmm_refuses_planetaries_and_the_cli_defaults_to_fem() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("\"method\": \"fem\""), "{out}");
 }
+
+#[test]
+fn shipped_compound_split_turns_as_the_transmission_file_says() {
+    // models/uh60a_compound_split*.toml carry the stages of models/uh60a_arch1.toml;
+    // at the same engine (split input) speed and rotor speed, every split shaft must
+    // turn as the transmission module's operating point (independent code path).
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tf = load_transmission_file(root.join("models/uh60a_arch1.toml")).unwrap();
+    let t = &tf.transmission;
+    for (file, nominal) in [
+        ("models/uh60a_compound_split.toml", 1.0),
+        ("models/uh60a_compound_split_80.toml", 0.8),
+    ] {
+        let m = rotordrive::input::load_file(root.join(file)).unwrap();
+        let rotor = m.node_speed(m.node_id("mast_foot").unwrap());
+        assert!(rel(rotor, nominal * 27.0) < 1e-14, "{file}");
+        let op = t.operating_point(rotor / t.nominal_output_speed).unwrap();
+        for s in &op.shafts {
+            let name = if s.name == "rotor" { "mast_foot" } else { &s.name };
+            let own = m.node_speed(m.node_id(name).unwrap());
+            // 1e-9: both solve the same tooth ratios; the input speeds
+            // (3982 rpm in both files) agree exactly.
+            assert!(
+                (own - s.speed).abs() < 1e-9 * s.speed.abs().max(1.0),
+                "{file} {}: {own} vs {}",
+                s.name,
+                s.speed
+            );
+        }
+        let fem = solve(&m, Method::Fem, Selection::Count(7));
+        // The machines' speed loops hold the drive train: no rigid-body mode.
+        assert!(fem.modes.iter().all(|x| !x.rigid), "{file}");
+        assert_eq!(elastic_hz(&fem).len(), 7);
+    }
+}

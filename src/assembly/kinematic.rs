@@ -304,8 +304,10 @@ pub fn check_angles(model: &Model) -> Result<(), KinematicError> {
 }
 
 /// Every node's speed as a ratio of the reference speed, from the rigid
-/// connections, the reference, the given speeds (`(node, ratio)`), and for
-/// fixed nodes whose speed is still open, zero (a housing).
+/// connections, the reference, the given speeds (`(node, ratio)`), and zero
+/// for every fixed planetary member without a given speed (a housing).
+/// Other fixed nodes (a spring's ground) turn with what they are tied to:
+/// `fixed` holds the angle perturbation, not the speed.
 ///
 /// # Errors
 /// [`KinematicError::CannotTurn`], [`KinematicError::SpeedContradiction`],
@@ -346,10 +348,25 @@ pub fn speed_ratios(model: &Model, given: &[(NodeId, f64)]) -> Result<Vec<f64>, 
             }])
             .0;
     }
-    for i in 0..model.nodes.len() {
-        if model.nodes[i].fixed && !map.columns[i].is_empty() {
-            map = map.impose(&[Row::homogeneous(vec![(i, 1.0)])]).0;
+    // A fixed planetary member without a given speed is a housing: it stands still.
+    let given_at: Vec<NodeId> = given.iter().map(|g| g.0).collect();
+    let housings: Vec<NodeId> = (0..model.nodes.len())
+        .filter(|&i| model.nodes[i].fixed && !given_at.contains(&i) && is_member(model, i))
+        .collect();
+    for i in housings {
+        if map.columns[i].is_empty() {
+            let implied = map.offset[i];
+            if implied.abs() > 1e-9 * largest(&map.offset) {
+                return Err(KinematicError::SpeedContradiction {
+                    at: Source::Node(i),
+                    node: model.nodes[i].name.clone(),
+                    given: 0.0,
+                    implied,
+                });
+            }
+            continue;
         }
+        map = map.impose(&[Row::homogeneous(vec![(i, 1.0)])]).0;
     }
     if !map.coordinates.is_empty() {
         let open: Vec<NodeId> = (0..model.nodes.len())
@@ -365,7 +382,25 @@ pub fn speed_ratios(model: &Model, given: &[(NodeId, f64)]) -> Result<Vec<f64>, 
             free: map.coordinates.len(),
         });
     }
-    Ok(map.offset)
+    // Rounding leaves ~1e-16 where a shaft stands still (a housing, a
+    // variator at its mechanical point): snap such speeds to exactly zero.
+    let top = largest(&map.offset);
+    Ok(map
+        .offset
+        .iter()
+        .map(|&w| if w.abs() <= 1e-12 * top { 0.0 } else { w })
+        .collect())
+}
+
+fn largest(values: &[f64]) -> f64 {
+    values.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+fn is_member(model: &Model, node: NodeId) -> bool {
+    model
+        .planetaries
+        .iter()
+        .any(|p| [p.sun, p.carrier, p.ring].contains(&node))
 }
 
 /// A basis of the node motions that strain no spring and respect every

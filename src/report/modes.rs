@@ -7,8 +7,8 @@ use crate::analysis::{ModalResult, Mode};
 use crate::model::Model;
 
 /// Index of the node holding the largest share of the mode's kinetic energy.
-fn dominant_node(model: &Model, shape: &[f64]) -> usize {
-    let energy = |i: usize| model.nodes[i].inertia * (shape[i] * model.speed_ratio[i]).powi(2);
+fn dominant_node(model: &Model, own: &[f64]) -> usize {
+    let energy = |i: usize| model.nodes[i].inertia * own[i].powi(2);
     (0..model.nodes.len())
         .max_by(|&a, &b| energy(a).total_cmp(&energy(b)))
         .unwrap_or(0)
@@ -33,7 +33,7 @@ pub fn to_table(model: &Model, result: &ModalResult, with_shapes: bool) -> Strin
         .iter()
         .enumerate()
         .map(|(i, m)| {
-            let dom = dominant_node(model, &m.shape);
+            let dom = dominant_node(model, &m.shape_own_speed);
             vec![
                 (i + 1).to_string(),
                 m.kind.label.clone(),
