@@ -55,16 +55,22 @@ fn generalized_eigenvalues(k: &[Vec<f64>], m: &[Vec<f64>]) -> Vec<f64> {
                 let t = if theta == 0.0 { 1.0 } else { t };
                 let c = 1.0 / (t * t + 1.0).sqrt();
                 let s = t * c;
-                for r in 0..n {
-                    let (arp, arq) = (a[r][p], a[r][q]);
-                    a[r][p] = c * arp - s * arq;
-                    a[r][q] = s * arp + c * arq;
+                for row in a.iter_mut() {
+                    let (arp, arq) = (row[p], row[q]);
+                    row[p] = c * arp - s * arq;
+                    row[q] = s * arp + c * arq;
                 }
-                for r in 0..n {
-                    let (apr, aqr) = (a[p][r], a[q][r]);
-                    a[p][r] = c * apr - s * aqr;
-                    a[q][r] = s * apr + c * aqr;
-                }
+                let (row_p, row_q) = (a[p].clone(), a[q].clone());
+                a[p] = row_p
+                    .iter()
+                    .zip(&row_q)
+                    .map(|(x, y)| c * x - s * y)
+                    .collect();
+                a[q] = row_p
+                    .iter()
+                    .zip(&row_q)
+                    .map(|(x, y)| s * x + c * y)
+                    .collect();
             }
         }
     }
@@ -428,7 +434,12 @@ fn compound_split_kinetic_energy_equals_the_reduced_mass() {
         let w = sys.physical(qd);
         // By hand: every node's J w^2, and per planet stage
         // N (J_p w_p^2 + m_p r_c^2 w_c^2), w_p = (r_c w_c - r_s w_s)/r_p, radii = 3 mm z / 2.
-        let mut twice_t: f64 = m.nodes.iter().zip(&w).map(|(nd, x)| nd.inertia * x * x).sum();
+        let mut twice_t: f64 = m
+            .nodes
+            .iter()
+            .zip(&w)
+            .map(|(nd, x)| nd.inertia * x * x)
+            .sum();
         for (zs, zr, zp, planets, jp, mp, ring) in [
             (24.0, 84.0, 30.0, 4.0, 0.004, 2.0, "variator_a"),
             (30.0, 60.0, 15.0, 3.0, 0.001, 0.8, "variator_b"),
@@ -521,7 +532,11 @@ fn shipped_compound_split_turns_as_the_transmission_file_says() {
         assert!(rel(rotor, nominal * 27.0) < 1e-14, "{file}");
         let op = t.operating_point(rotor / t.nominal_output_speed).unwrap();
         for s in &op.shafts {
-            let name = if s.name == "rotor" { "mast_foot" } else { &s.name };
+            let name = if s.name == "rotor" {
+                "mast_foot"
+            } else {
+                &s.name
+            };
             let own = m.node_speed(m.node_id(name).unwrap());
             // 1e-9: both solve the same tooth ratios; the input speeds
             // (3982 rpm in both files) agree exactly.

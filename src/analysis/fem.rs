@@ -460,9 +460,13 @@ pub(crate) fn mode_at(
     // A node at standstill (a planetary's housing or a variator at its
     // mechanical point) has no reference-speed view: its own angle stands in.
     let mut shape: Vec<f64> = (0..n_nodes)
-        .map(|i| match model.speed_ratio[i] {
-            s if s == 0.0 => theta[i],
-            s => theta[i] / s,
+        .map(|i| {
+            let s = model.speed_ratio[i];
+            if s == 0.0 {
+                theta[i]
+            } else {
+                theta[i] / s
+            }
         })
         .collect();
     let scale = normalise(&mut shape);
