@@ -217,6 +217,16 @@ impl ConstrainedSystem {
         }
     }
 
+    /// The map of a physical DOF when it is a single term `theta = c q`
+    /// (always so on trees); `None` when the DOF is held or combines several
+    /// coordinates (behind a planetary).
+    pub fn single_term(&self, dof: usize) -> Option<(usize, f64)> {
+        match self.physical_to_q[dof][..] {
+            [t] => Some(t),
+            _ => None,
+        }
+    }
+
     /// A combination of physical DOFs in generalized coordinates.
     pub fn in_q(&self, terms: &[(usize, f64)]) -> Combination {
         super::elimination::substitute(terms, &self.physical_to_q)
