@@ -506,7 +506,8 @@ pub(crate) fn scheduled_gains(
             // The rigid acceleration a_d of each coordinate loads it with -M[:, q] a_d / c.
             let mass = Matrix::from_rows(&lin.mass, n);
             let inertial = Matrix::from_fn(n, speed_dofs.len(), |i, k| {
-                sys.physical_to_q[speed_dofs[k]].map_or(0.0, |(q, c)| -mass[(i, q)] / c)
+                sys.single_term(speed_dofs[k])
+                    .map_or(0.0, |(q, c)| -mass[(i, q)] / c)
             });
             f = Matrix::from_fn(n, f.cols() + inertial.cols(), |i, j| {
                 if j < f.cols() {
@@ -577,7 +578,7 @@ fn interior_count(sys: &ConstrainedSystem) -> usize {
 fn representative_dofs(sys: &ConstrainedSystem, drive_train_dofs: usize) -> Vec<usize> {
     let mut first: Vec<Option<usize>> = vec![None; sys.n];
     for d in 0..drive_train_dofs {
-        if let Some((q, _)) = sys.physical_to_q[d] {
+        if let Some((q, _)) = sys.single_term(d) {
             first[q].get_or_insert(d);
         }
     }
@@ -618,7 +619,7 @@ fn state_map(
     // Drive-train angles by least squares on the incidence rows.
     let dt_q: Vec<usize> = speed_dofs
         .iter()
-        .filter_map(|&d| sys.physical_to_q[d].map(|x| x.0))
+        .filter_map(|&d| sys.single_term(d).map(|x| x.0))
         .collect();
     let col_of = |q: usize| dt_q.iter().position(|&x| x == q);
     let mut b = Matrix::zeros(dt_rows.len(), dt_q.len());
@@ -629,7 +630,7 @@ fn state_map(
                 (1, Some(g)) => -dm.gears[g].ratio,
                 _ => coeff,
             };
-            if let Some((q, c)) = sys.physical_to_q[dof] {
+            if let Some((q, c)) = sys.single_term(dof) {
                 if let Some(j) = col_of(q) {
                     b[(i, j)] += coeff * c;
                 }
@@ -641,7 +642,7 @@ fn state_map(
         if !clamped {
             // Pin the rigid rotation: the gain does not see it.
             let scale = (0..normal.rows()).map(|i| normal[(i, i)]).sum::<f64>() / dt_q.len() as f64;
-            let pin = col_of(sys.physical_to_q[dm.reference.node]?.0)?;
+            let pin = col_of(sys.single_term(dm.reference.node)?.0)?;
             normal[(pin, pin)] += if scale > 0.0 { scale } else { 1.0 };
         }
         let l = dense::solve(&normal, &b.t())?;
@@ -661,7 +662,7 @@ fn state_map(
                 return None;
             }
             for (i, &pd) in lb.dofs.iter().enumerate() {
-                let (q, c) = sys.physical_to_q[pd]?;
+                let (q, c) = sys.single_term(pd)?;
                 t[(q, col + j)] += shape[i] / c;
                 t[(n + q, rate0 + col - dt_rows.len() + j)] += shape[i] / c;
             }
@@ -670,7 +671,7 @@ fn state_map(
     }
     // Speeds relative to the rigid spin.
     for (k, &d) in speed_dofs.iter().enumerate() {
-        let (q, c) = sys.physical_to_q[d]?;
+        let (q, c) = sys.single_term(d)?;
         t[(n + q, dt_rows.len() + blade_rows + k)] = 1.0 / c;
     }
     Some(t)
@@ -690,7 +691,7 @@ fn load_forces(
     for (j, load) in loads.iter().enumerate() {
         match *load {
             Sensor::Load(node) => {
-                if let Some((q, c)) = sys.physical_to_q[node] {
+                if let Some((q, c)) = sys.single_term(node) {
                     f[(q, j)] += c;
                 }
             }
@@ -708,11 +709,11 @@ fn load_forces(
                 };
                 let inertia = rb.reduced.coupling[k] / rb.reduced.load[k];
                 let r = &model.rotors[rotor];
-                if let Some((q, c)) = sys.physical_to_q[r.hub] {
+                if let Some((q, c)) = sys.single_term(r.hub) {
                     f[(q, j)] += c * r.blades as f64;
                 }
                 for (p, &d) in lb.dofs.iter().enumerate() {
-                    if let Some((q, c)) = sys.physical_to_q[d] {
+                    if let Some((q, c)) = sys.single_term(d) {
                         f[(q, j)] += c * lb.coupling[p] / inertia;
                     }
                 }
@@ -740,13 +741,13 @@ fn feed_forward(
         let mass = Matrix::from_rows(&lin.mass, n);
         let mut r = Matrix::zeros(n, 1);
         for d in 0..dm.nodes.len() {
-            if let Some((q, c)) = sys.physical_to_q[d] {
+            if let Some((q, c)) = sys.single_term(d) {
                 r[(q, 0)] = dm.speed_ratio[d] / c;
             }
         }
         for (s, interior) in sys.interior.iter().enumerate() {
             for &d in interior {
-                if let Some((q, c)) = sys.physical_to_q[d] {
+                if let Some((q, c)) = sys.single_term(d) {
                     r[(q, 0)] = dm.speed_ratio[dm.shafts[s].first] / c;
                 }
             }
