@@ -8,7 +8,7 @@ use toml::de::DeTable;
 
 use super::document::RawName;
 use super::fields::{Fields, Sink};
-use super::planetary::{count, sub_table};
+use super::planetary::{count, geometry, sub_table, Geometry};
 use crate::transmission::{Planetary, PlanetaryInertia, TransmissionError};
 use crate::units::Quantity;
 
@@ -182,34 +182,21 @@ pub fn read_planetary(
         members[2].text.as_str(),
     ];
     let none = PlanetaryInertia::default();
-    let (built, carrier_radius) = match (teeth, radii) {
-        (Some([Some(zs), Some(zr), Some(zp)]), None) => (
+    let (built, carrier_radius) = match geometry(
+        sink,
+        (span.clone(), teeth_span.clone()),
+        &element,
+        teeth,
+        radii,
+    )? {
+        Geometry::Teeth([zs, zr, zp]) => (
             Planetary::from_teeth(&name.text, names, [zs, zr, zp], planets, none),
             module.map(|m| 0.25 * m * f64::from(zs + zr)),
         ),
-        (None, Some([Some(rs), Some(rr)])) => (
+        Geometry::Radii([rs, rr]) => (
             Planetary::from_radii(&name.text, names, [rs, rr], planets, none),
             Some(0.5 * (rs + rr)),
         ),
-        (None, None) => {
-            sink.error(
-                span,
-                Some(&element),
-                "give `teeth` or `radii`",
-                "e.g. teeth = { sun = 30, ring = 78, planet = 24 }",
-            );
-            return None;
-        }
-        (Some(_), Some(_)) => {
-            sink.error(
-                teeth_span,
-                Some(&element),
-                "give either `teeth` or `radii`, not both",
-                "remove one of them",
-            );
-            return None;
-        }
-        _ => return None,
     };
     let p = match built {
         Ok(p) => p,

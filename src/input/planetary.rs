@@ -424,6 +424,49 @@ pub(super) fn count(
     }
 }
 
+/// How a planetary's geometry was given: tooth counts (sun, ring, planet) or pitch radii
+/// (sun, ring), m.
+pub(super) enum Geometry {
+    /// Tooth counts.
+    Teeth([u32; 3]),
+    /// Pitch radii.
+    Radii([f64; 2]),
+}
+
+/// The one geometry a `[[planetary]]` gives (`teeth` or `radii`, not both, not neither);
+/// `None` after reporting why (or when a count or radius was already reported bad).
+pub(super) fn geometry(
+    sink: &mut Sink<'_>,
+    (span, teeth_span): (Range<usize>, Range<usize>),
+    element: &str,
+    teeth: Option<[Option<u32>; 3]>,
+    radii: Option<[Option<f64>; 2]>,
+) -> Option<Geometry> {
+    match (teeth, radii) {
+        (Some([Some(zs), Some(zr), Some(zp)]), None) => Some(Geometry::Teeth([zs, zr, zp])),
+        (None, Some([Some(rs), Some(rr)])) => Some(Geometry::Radii([rs, rr])),
+        (None, None) => {
+            sink.error(
+                span,
+                Some(element),
+                "give `teeth` or `radii`",
+                "e.g. teeth = { sun = 30, ring = 78, planet = 24 }",
+            );
+            None
+        }
+        (Some(_), Some(_)) => {
+            sink.error(
+                teeth_span,
+                Some(element),
+                "give either `teeth` or `radii`, not both",
+                "remove one of them",
+            );
+            None
+        }
+        _ => None,
+    }
+}
+
 fn read_planetary(
     sink: &mut Sink<'_>,
     t: &DeTable<'_>,
@@ -522,32 +565,9 @@ fn read_planetary(
     let shafts = [sun?, carrier?, ring?];
     let names = [shafts[0].as_str(), shafts[1].as_str(), shafts[2].as_str()];
     let (name, planets) = (name?, planets?);
-    let built = match (teeth, radii) {
-        (Some([Some(zs), Some(zr), Some(zp)]), None) => {
-            Planetary::from_teeth(&name, names, [zs, zr, zp], planets, inertia)
-        }
-        (None, Some([Some(rs), Some(rr)])) => {
-            Planetary::from_radii(&name, names, [rs, rr], planets, inertia)
-        }
-        (None, None) => {
-            sink.error(
-                span,
-                Some(&element),
-                "give `teeth` or `radii`",
-                "e.g. teeth = { sun = 30, ring = 78, planet = 24 }",
-            );
-            return None;
-        }
-        (Some(_), Some(_)) => {
-            sink.error(
-                teeth_span,
-                Some(&element),
-                "give either `teeth` or `radii`, not both",
-                "remove one of them",
-            );
-            return None;
-        }
-        _ => return None,
+    let built = match geometry(sink, (span, teeth_span.clone()), &element, teeth, radii)? {
+        Geometry::Teeth(z) => Planetary::from_teeth(&name, names, z, planets, inertia),
+        Geometry::Radii(r) => Planetary::from_radii(&name, names, r, planets, inertia),
     };
     match built {
         Ok(p) => Some((p, limit)),
