@@ -181,19 +181,7 @@ impl Affine {
 
 /// The ideal constraints on angles: ideal gears and planetaries.
 fn ideal_rows(model: &Model) -> Vec<(Source, Row)> {
-    let mut rows = Vec::new();
-    for (i, g) in model.gears.iter().enumerate() {
-        if g.mesh_stiffness.is_none() {
-            rows.push((
-                Source::Gear(i),
-                Row::homogeneous(vec![(g.first, 1.0), (g.second, -g.ratio)]),
-            ));
-        }
-    }
-    for (i, p) in model.planetaries.iter().enumerate() {
-        rows.push((Source::Planetary(i), Row::homogeneous(p.willis().to_vec())));
-    }
-    rows
+    gear_and_planetary_rows(model, |g| g.mesh_stiffness.is_none())
 }
 
 /// Every connection as rigid (steady rotation): shafts, all gears, planetaries.
@@ -209,12 +197,25 @@ fn rigid_rows(model: &Model) -> Vec<(Source, Row)> {
             )
         })
         .collect();
-    for (i, g) in model.gears.iter().enumerate() {
-        rows.push((
-            Source::Gear(i),
-            Row::homogeneous(vec![(g.first, 1.0), (g.second, -g.ratio)]),
-        ));
-    }
+    rows.extend(gear_and_planetary_rows(model, |_| true));
+    rows
+}
+
+/// The rows of the gears that `take` admits (`theta_1 - ratio theta_2 = 0`) and of every
+/// planetary (Willis).
+fn gear_and_planetary_rows(
+    model: &Model,
+    take: impl Fn(&crate::model::Gear) -> bool,
+) -> Vec<(Source, Row)> {
+    let gears = model.gears.iter().enumerate().filter(|(_, g)| take(g));
+    let mut rows: Vec<(Source, Row)> = gears
+        .map(|(i, g)| {
+            (
+                Source::Gear(i),
+                Row::homogeneous(vec![(g.first, 1.0), (g.second, -g.ratio)]),
+            )
+        })
+        .collect();
     for (i, p) in model.planetaries.iter().enumerate() {
         rows.push((Source::Planetary(i), Row::homogeneous(p.willis().to_vec())));
     }
