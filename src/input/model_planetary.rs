@@ -8,7 +8,7 @@ use toml::de::DeTable;
 
 use super::document::RawName;
 use super::fields::{Fields, Sink};
-use super::planetary::{count, geometry, sub_table, Geometry};
+use super::planetary::{count, geometry, pitch_radii, sub_table, Geometry};
 use crate::transmission::{Planetary, PlanetaryInertia, TransmissionError};
 use crate::units::Quantity;
 
@@ -130,21 +130,7 @@ pub fn read_planetary(
         g.finish(sink, &["sun", "ring", "planet"]);
         z
     });
-    let radii = sub_table(
-        sink,
-        &mut f,
-        "radii",
-        "{ sun = \"60 mm\", ring = \"156 mm\" }",
-    )
-    .map(|(rt, s)| {
-        let mut g = Fields::new(rt, s, element.clone());
-        let r = [
-            g.positive(sink, "sun", Quantity::Length).map(|(x, _)| x),
-            g.positive(sink, "ring", Quantity::Length).map(|(x, _)| x),
-        ];
-        g.finish(sink, &["sun", "ring"]);
-        r
-    });
+    let radii = pitch_radii(sink, &mut f, &element);
     for key in ["source", "note"] {
         f.string(sink, key);
     }

@@ -424,6 +424,23 @@ pub(super) fn count(
     }
 }
 
+/// The `radii = { sun, ring }` sub-table of a `[[planetary]]` (pitch radii, m), if given.
+pub(super) fn pitch_radii(
+    sink: &mut Sink<'_>,
+    f: &mut Fields<'_, '_>,
+    element: &str,
+) -> Option<[Option<f64>; 2]> {
+    sub_table(sink, f, "radii", "{ sun = \"60 mm\", ring = \"156 mm\" }").map(|(rt, s)| {
+        let mut g = Fields::new(rt, s, element);
+        let r = [
+            g.positive(sink, "sun", Quantity::Length).map(|(x, _)| x),
+            g.positive(sink, "ring", Quantity::Length).map(|(x, _)| x),
+        ];
+        g.finish(sink, &["sun", "ring"]);
+        r
+    })
+}
+
 /// How a planetary's geometry was given: tooth counts (sun, ring, planet) or pitch radii
 /// (sun, ring), m.
 pub(super) enum Geometry {
@@ -543,21 +560,7 @@ fn read_planetary(
         }
         z
     });
-    let radii = sub_table(
-        sink,
-        &mut f,
-        "radii",
-        "{ sun = \"60 mm\", ring = \"156 mm\" }",
-    )
-    .map(|(rt, s)| {
-        let mut g = Fields::new(rt, s, element.clone());
-        let r = [
-            g.positive(sink, "sun", Quantity::Length).map(|(x, _)| x),
-            g.positive(sink, "ring", Quantity::Length).map(|(x, _)| x),
-        ];
-        g.finish(sink, &["sun", "ring"]);
-        r
-    });
+    let radii = pitch_radii(sink, &mut f, &element);
     let limit = f
         .positive(sink, "speed_limit", Quantity::AngularSpeed)
         .map(|(x, _)| x);
