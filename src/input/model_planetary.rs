@@ -8,7 +8,7 @@ use toml::de::DeTable;
 
 use super::document::RawName;
 use super::fields::{Fields, Sink};
-use super::planetary::{count, geometry, pitch_radii, sub_table, Geometry};
+use super::planetary::{count, geometry, pitch_radii, planet_count, sub_table, Geometry};
 use crate::transmission::{Planetary, PlanetaryInertia, TransmissionError};
 use crate::units::Quantity;
 
@@ -81,24 +81,7 @@ pub fn read_planetary(
     let sun = member(&mut f, sink, "sun");
     let carrier = member(&mut f, sink, "carrier");
     let ring = member(&mut f, sink, "ring");
-    let planets = match f.quantity(sink, "planets", Quantity::Dimensionless) {
-        Some((x, _)) if x >= 1.0 && x.fract() == 0.0 && x <= 64.0 => Some(x as usize),
-        Some((_, s)) => {
-            sink.error(
-                s,
-                Some(&element),
-                "`planets` must be a whole number from 1 to 64",
-                "e.g. planets = 4",
-            );
-            None
-        }
-        None => {
-            if !f.has("planets") {
-                f.missing(sink, "planets", "add planets = <number of planets>");
-            }
-            None
-        }
-    };
+    let planets = planet_count(sink, &mut f, &element);
     let planet_inertia = f
         .non_negative(sink, "planet_inertia", Quantity::Inertia)
         .map_or(0.0, |x| x.0);

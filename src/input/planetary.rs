@@ -424,6 +424,32 @@ pub(super) fn count(
     }
 }
 
+/// The `planets` of a `[[planetary]]`: a whole number from 1 to 64.
+pub(super) fn planet_count(
+    sink: &mut Sink<'_>,
+    f: &mut Fields<'_, '_>,
+    element: &str,
+) -> Option<usize> {
+    match f.quantity(sink, "planets", Quantity::Dimensionless) {
+        Some((x, _)) if x >= 1.0 && x.fract() == 0.0 && x <= 64.0 => Some(x as usize),
+        Some((_, s)) => {
+            sink.error(
+                s,
+                Some(element),
+                "`planets` must be a whole number from 1 to 64",
+                "e.g. planets = 4",
+            );
+            None
+        }
+        None => {
+            if !f.has("planets") {
+                f.missing(sink, "planets", "add planets = <number of planets>");
+            }
+            None
+        }
+    }
+}
+
 /// The `radii = { sun, ring }` sub-table of a `[[planetary]]` (pitch radii, m), if given.
 pub(super) fn pitch_radii(
     sink: &mut Sink<'_>,
@@ -503,22 +529,7 @@ fn read_planetary(
         "add carrier = \"<shaft of the carrier>\"",
     );
     let ring = required_string(sink, &mut f, "ring", "add ring = \"<shaft of the ring>\"");
-    let planets = match f.raw("planets").map(|v| (number_of(v.get_ref()), v.span())) {
-        Some((Some(x), _)) if x >= 1.0 && x.fract() == 0.0 && x <= 64.0 => Some(x as usize),
-        Some((_, s)) => {
-            sink.error(
-                s,
-                Some(&element),
-                "`planets` must be a whole number from 1 to 64",
-                "e.g. planets = 4",
-            );
-            None
-        }
-        None => {
-            f.missing(sink, "planets", "add planets = <number of planets>");
-            None
-        }
-    };
+    let planets = planet_count(sink, &mut f, &element);
     let mut inertia = PlanetaryInertia::default();
     if let Some((it, ispan)) = sub_table(
         sink,
