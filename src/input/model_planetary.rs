@@ -8,7 +8,7 @@ use toml::de::DeTable;
 
 use super::document::RawName;
 use super::fields::{Fields, Sink};
-use super::planetary::{count, geometry, pitch_radii, planet_count, sub_table, Geometry};
+use super::planetary::{geometry, pitch_radii, planet_count, tooth_counts, Geometry};
 use crate::transmission::{Planetary, PlanetaryInertia, TransmissionError};
 use crate::units::Quantity;
 
@@ -94,25 +94,7 @@ pub fn read_planetary(
     } else {
         f.span_of("radii")
     };
-    let teeth = sub_table(
-        sink,
-        &mut f,
-        "teeth",
-        "{ sun = 30, ring = 78, planet = 24 }",
-    )
-    .map(|(tt, s)| {
-        let mut g = Fields::new(tt, s.clone(), element.clone());
-        let z = [
-            count(sink, tt, s.clone(), &element, "sun"),
-            count(sink, tt, s.clone(), &element, "ring"),
-            count(sink, tt, s, &element, "planet"),
-        ];
-        for k in ["sun", "ring", "planet"] {
-            g.raw(k);
-        }
-        g.finish(sink, &["sun", "ring", "planet"]);
-        z
-    });
+    let teeth = tooth_counts(sink, &mut f, &element);
     let radii = pitch_radii(sink, &mut f, &element);
     for key in ["source", "note"] {
         f.string(sink, key);

@@ -424,6 +424,25 @@ pub(super) fn count(
     }
 }
 
+/// The `teeth = { sun, ring, planet }` sub-table of a `[[planetary]]`, if given; unknown
+/// keys in it are reported with a suggestion.
+pub(super) fn tooth_counts(
+    sink: &mut Sink<'_>,
+    f: &mut Fields<'_, '_>,
+    element: &str,
+) -> Option<[Option<u32>; 3]> {
+    sub_table(sink, f, "teeth", "{ sun = 30, ring = 78, planet = 24 }").map(|(tt, s)| {
+        let mut g = Fields::new(tt, s.clone(), element);
+        let keys = ["sun", "ring", "planet"];
+        let z = keys.map(|k| count(sink, tt, s.clone(), element, k));
+        for k in keys {
+            g.raw(k);
+        }
+        g.finish(sink, &keys);
+        z
+    })
+}
+
 /// The `planets` of a `[[planetary]]`: a whole number from 1 to 64.
 pub(super) fn planet_count(
     sink: &mut Sink<'_>,
@@ -547,30 +566,7 @@ fn read_planetary(
         g.finish(sink, &["sun", "carrier", "ring", "planet", "planet_mass"]);
     }
     let teeth_span = f.span_of("teeth");
-    let teeth = sub_table(
-        sink,
-        &mut f,
-        "teeth",
-        "{ sun = 30, ring = 78, planet = 24 }",
-    )
-    .map(|(tt, s)| {
-        let z = [
-            count(sink, tt, s.clone(), &element, "sun"),
-            count(sink, tt, s.clone(), &element, "ring"),
-            count(sink, tt, s.clone(), &element, "planet"),
-        ];
-        for (k, _) in tt.iter() {
-            if !["sun", "ring", "planet"].contains(&k.get_ref().as_ref()) {
-                sink.error(
-                    k.span(),
-                    Some(&element),
-                    format!("unknown key `teeth.{}`", k.get_ref()),
-                    "teeth has sun, ring and planet",
-                );
-            }
-        }
-        z
-    });
+    let teeth = tooth_counts(sink, &mut f, &element);
     let radii = pitch_radii(sink, &mut f, &element);
     let limit = f
         .positive(sink, "speed_limit", Quantity::AngularSpeed)
