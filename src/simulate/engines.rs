@@ -95,6 +95,16 @@ fn node_motion(integ: &Integrator<'_>, st: &State, node: usize) -> (f64, f64) {
 }
 
 impl Unit {
+    /// The torque of a running, load-sharing engine at the last evaluation, as a fraction
+    /// of its design torque.
+    fn torque_fraction(&self) -> Option<f64> {
+        let design = &self.engine.design;
+        self.now
+            .as_ref()
+            .filter(|_| !self.failed && self.governor.shares_load())
+            .map(|e| e.power_turbine_torque * design.power_turbine_speed / design.power)
+    }
+
     fn evaluate(&self, x: &[f64; 4], np: f64, fuel: f64) -> Result<Evaluation, String> {
         self.engine
             .evaluate(
@@ -288,23 +298,15 @@ impl Engines {
     /// sees its torque deficit against the most loaded running engine, torques measured
     /// at the step start as fractions of each engine's design torque.
     fn share_load(&mut self) {
-        let fractions: Vec<Option<f64>> = self
+        // Two passes over the units, no per-step allocation: the highest fraction, then
+        // each governor's deficit against it.
+        let highest = self
             .units
             .iter()
-            .map(|u| {
-                let design = &u.engine.design;
-                u.now
-                    .as_ref()
-                    .filter(|_| !u.failed && u.governor.shares_load())
-                    .map(|e| e.power_turbine_torque * design.power_turbine_speed / design.power)
-            })
-            .collect();
-        let highest = fractions
-            .iter()
-            .flatten()
-            .fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-        for (u, q) in self.units.iter_mut().zip(fractions) {
-            if let Some(q) = q {
+            .filter_map(Unit::torque_fraction)
+            .fold(f64::NEG_INFINITY, f64::max);
+        for u in &mut self.units {
+            if let Some(q) = u.torque_fraction() {
                 u.governor.share_load(highest - q);
             }
         }
