@@ -125,6 +125,8 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         closed, log, closed_csv = simulate(text, "closed", tmp)
         opened, _, open_csv = simulate(text, "open", tmp, open_loop=True)
+        plain = re.sub(r"^notch_(orders|quality) = .*\n", "", text, flags=re.M)
+        _, _, plain_csv = simulate(plain, "closed_no_notch", tmp)
         design = design_lines(log)
 
         phases = [("100 %, before", 6, 10), ("100 -> 80 %", 10, 16), ("80 %", 18, 30),
@@ -160,8 +162,23 @@ def main():
         print("\n| speed | loop | strongest mast-torque lines [Hz: N m] |")
         print("|---|---|---|")
         for name, label, top in spec_rows:
-            lines = ", ".join(f"{p['frequency_hz']:.2f}: {p['amplitude']:.0f}" for p in top)
+            lines = ", ".join(f"{p['frequency_hz']:.2f}: {p['amplitude']:.3g}" for p in top)
             print(f"| {name} | {label} | {lines} |")
+
+        # The blade-passage lines with and without the command notches.
+        print("\n| speed | loop | 4/rev [Hz: N m] | 8/rev [Hz: N m] |")
+        print("|---|---|---|---|")
+        for name, sigma, a, b in [("80 %", 0.8, 18.0, 29.9), ("100 %", 1.0, 46.0, 69.9)]:
+            rev = sigma * 27.0 / (2 * np.pi)
+            for label, path in [("open loop", open_csv), ("closed, no notch", plain_csv),
+                                ("closed, notches", closed_csv)]:
+                f, amp, _ = spectrum(path, a, b)
+                cells = []
+                for n in (4, 8):
+                    m = np.abs(f - n * rev) < 0.3
+                    i = np.flatnonzero(m)[np.argmax(amp[m])]
+                    cells.append(f"{f[i]:.2f}: {amp[i]:.3g}")
+                print(f"| {name} | {label} | {cells[0]} | {cells[1]} |")
 
         fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
         t = closed["time"]

@@ -459,6 +459,14 @@ fn bad_controllers_are_refused_with_their_line() {
             "inputs = [\"gearbox\"]\nsampel = 1e-3",
             "unknown key `sampel`",
         ),
+        (
+            "inputs = [\"gearbox\"]\nnotch_orders = [-4]",
+            "positive rotor orders",
+        ),
+        (
+            "inputs = [\"gearbox\"]\nnotch_orders = [200]",
+            "half the controller's sampling rate",
+        ),
     ];
     for (lines, expected) in cases {
         let msg = error_of(&format!("{base}[controller]\n{lines}\n"));
@@ -550,4 +558,127 @@ fn study_schedule_damps_the_target_mode_at_every_speed() {
             d.closed_target
         );
     }
+}
+
+/// Amplitude of the n/rev content of `y` over `t >= from`: least squares on
+/// c + a cos(n phi) + b sin(n phi), with phi the rotor angle (so a rotor speed that
+/// breathes with the load does not smear the line).
+fn order_amplitude(t: &[f64], phi: &[f64], y: &[f64], n: f64, from: f64) -> f64 {
+    let mut ata = [[0.0; 3]; 3];
+    let mut atb = [0.0; 3];
+    for i in (0..t.len()).filter(|&i| t[i] >= from) {
+        let row = [1.0, (n * phi[i]).cos(), (n * phi[i]).sin()];
+        for r in 0..3 {
+            atb[r] += row[r] * y[i];
+            for c in 0..3 {
+                ata[r][c] += row[r] * row[c];
+            }
+        }
+    }
+    // Gauss elimination of the 3 x 3 normal equations (well conditioned: many periods).
+    for p in 0..3 {
+        for r in p + 1..3 {
+            let (pivot, f) = (ata[p], ata[r][p] / ata[p][p]);
+            for (x, a) in ata[r].iter_mut().zip(pivot).skip(p) {
+                *x -= f * a;
+            }
+            atb[r] -= f * atb[p];
+        }
+    }
+    let mut x = [0.0; 3];
+    for r in (0..3).rev() {
+        let s: f64 = (r + 1..3).map(|c| ata[r][c] * x[c]).sum();
+        x[r] = (atb[r] - s) / ata[r][r];
+    }
+    x[1].hypot(x[2])
+}
+
+/// The command notch: with a 4/rev torque on the rotor, the static LQR gain answers the
+/// forced 4/rev state and changes the 4/rev shaft torque; a notch at 4/rev on the command
+/// gives back the open loop's 4/rev response, and the targeted mode keeps its damping.
+#[test]
+fn a_command_notch_leaves_the_rotor_order_to_the_open_loop() {
+    let harmonic = r#"
+[simulation]
+duration = 6.0
+step = 1.0e-3
+substeps = 4
+rho_inf = 1.0
+[[speed]]
+node = "engine"
+profile = "constant"
+value = 27.0
+[[torque]]
+node = "rotor"
+amplitude = 500.0
+order = 4
+of = "rotor"
+[initial]
+speed = 27.0
+[output]
+nodes = ["rotor"]
+shafts = ["mast"]
+"#;
+    let run = |body: &str| {
+        let (model, sc) = scenario(body).unwrap();
+        simulate::prepare(&model, &sc)
+            .unwrap()
+            .run(&mut |_| {})
+            .unwrap()
+    };
+    let line = |body: &str| {
+        let r = run(body);
+        let (t, phi) = (r.column("time").unwrap(), r.column("rotor.angle").unwrap());
+        let amp = |name: &str| order_amplitude(t, phi, r.column(name).unwrap(), 4.0, 3.0);
+        (
+            amp("mast.torque"),
+            r.column("damper.gearbox.torque")
+                .map(|_| amp("damper.gearbox.torque")),
+        )
+    };
+    let (open, _) = line(&format!("{harmonic}{CONTROLLER}enabled = false\n"));
+    let (plain, u_plain) = line(&format!("{harmonic}{CONTROLLER}"));
+    let (notched, u_notched) = line(&format!(
+        "{harmonic}{CONTROLLER}notch_orders = [4]\nnotch_quality = 5.0\n"
+    ));
+    // Precondition: without the notch the closed loop changes the 4/rev line (measured
+    // 4.1x the open loop's 8.47 N m, the machine answering with 28.5 N m at 4/rev).
+    assert!(
+        plain > 2.0 * open,
+        "open {open}, closed without notch {plain}"
+    );
+    // With the notch the machine's 4/rev is gone (measured 7.8e-4 of the un-notched; the
+    // notch follows the measured rotor speed, which breathes by 0.3 % at 4/rev under this
+    // load, so its zero sits slightly off the line: 1e-2 allows for that) and the shaft's
+    // 4/rev is the open loop's (measured 0.25 % apart; 1 %).
+    let (u_plain, u_notched) = (u_plain.unwrap(), u_notched.unwrap());
+    assert!(
+        u_notched < 1e-2 * u_plain,
+        "machine 4/rev {u_notched} vs {u_plain}"
+    );
+    assert!(
+        (notched / open - 1.0).abs() < 1e-2,
+        "notched {notched} vs open {open}"
+    );
+    // The targeted mode (2.9 Hz) keeps its damping: the notch's phase there is
+    // atan(f (f0 / Q) / (f0^2 - f^2)) = 2 deg at f0 = 17.2 Hz, Q = 5, which changes the
+    // damping ratio by 1 - cos(2 deg) = 6e-4 to first order; the fitted zeta of the pulse
+    // decay with and without the notch agree to 1 %, as the plain fit agrees with the design.
+    let decay_zeta = |body: &str| {
+        let r = run(body);
+        let (s, w) = decay(
+            r.column("time").unwrap(),
+            r.column("mast.torque").unwrap(),
+            0.8,
+        );
+        s / s.hypot(w)
+    };
+    let z_plain = decay_zeta(&format!("{PULSE}{CONTROLLER}"));
+    let z_notched = decay_zeta(&format!(
+        "{PULSE}{CONTROLLER}notch_orders = [4]\nnotch_quality = 5.0\n"
+    ));
+    assert!(
+        (z_notched / z_plain - 1.0).abs() < 1e-2,
+        "zeta {z_notched} vs {z_plain}"
+    );
 }

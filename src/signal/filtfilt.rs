@@ -33,6 +33,15 @@ fn run<'a>(sos: &[Section], state: &mut [[f64; 2]], samples: impl Iterator<Item 
     }
 }
 
+/// One sample through the cascade from `state`, which is advanced: the per-sample form of
+/// [`sosfilt_with_state`] for filters running inside a time loop. The sections are not
+/// checked here (check them once with [`sosfilt_zi`] or [`sosfilt`]).
+pub fn sosfilt_sample(sos: &[Section], state: &mut [[f64; 2]], x: f64) -> f64 {
+    let mut y = x;
+    run(sos, state, std::iter::once(&mut y));
+    y
+}
+
 /// Causal filtering of `x` through the sections from rest (zero initial state).
 ///
 /// Each section is direct form II transposed: `y = b0 x + z0`,
@@ -169,6 +178,27 @@ mod tests {
         }
         for (a, b) in y.iter().zip(expect) {
             assert!((a - b).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn one_sample_at_a_time_follows_the_difference_equation() {
+        // Second-order section y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2 by hand; exact (1e-15).
+        let s = [0.2, 0.3, 0.1, 1.0, -0.6, 0.25];
+        let x = [1.0, -2.0, 0.5, 3.0, 0.0, -1.0];
+        let mut state = [[0.0; 2]];
+        let mut expect = [0.0; 6];
+        for i in 0..x.len() {
+            let xi = |k: usize| if i >= k { x[i - k] } else { 0.0 };
+            let yi = |k: usize| if i >= k { expect[i - k] } else { 0.0 };
+            let hand = s[0] * x[i] + s[1] * xi(1) + s[2] * xi(2) - s[4] * yi(1) - s[5] * yi(2);
+            expect[i] = hand;
+            let y = sosfilt_sample(&[s], &mut state, x[i]);
+            assert!(
+                (y - expect[i]).abs() < 1e-15,
+                "sample {i}: {y} vs {}",
+                expect[i]
+            );
         }
     }
 

@@ -35,7 +35,9 @@ mod reference_tests;
 
 pub use butterworth::{butter, magnitude_response, Band, Section, MAX_ORDER};
 pub use error::SignalError;
-pub use filtfilt::{filtfilt_padlen, sosfilt, sosfilt_with_state, sosfilt_zi, sosfiltfilt};
+pub use filtfilt::{
+    filtfilt_padlen, sosfilt, sosfilt_sample, sosfilt_with_state, sosfilt_zi, sosfiltfilt,
+};
 pub use number::push_number;
 pub use peaks::{find_peaks, nearest_order, OrderLabel, Peak, PeakInterpolation, PeakOptions};
 pub use series::{check_finite, select_time_range, uniform_step, DEFAULT_STEP_TOLERANCE};

@@ -23,6 +23,7 @@
 use crate::control::drive_train::ScheduledController;
 use crate::model::{Model, NodeId, Origin};
 
+use super::command_notch::{CommandNotch, DEFAULT_NOTCH_QUALITY};
 use super::controller_gains::{scheduled_gains, RigidSpin, Sensor};
 use super::integrate::{Constraint, Integrator, State};
 use super::scenario::Scenario;
@@ -64,6 +65,10 @@ pub struct ControllerSpec {
     pub efficiency: f64,
     /// Switch-on time, s: no torque before it.
     pub start: f64,
+    /// Rotor orders (per revolution of the reference node) notched out of the command.
+    pub notch_orders: Vec<f64>,
+    /// Quality factor of each notch (centre over -3 dB width).
+    pub notch_quality: f64,
     /// False: the machines stay at zero torque (open loop), columns still written.
     pub enabled: bool,
     /// Where `[controller]` was written.
@@ -90,6 +95,8 @@ impl ControllerSpec {
             time_constant: 0.0,
             efficiency: 1.0,
             start: 0.0,
+            notch_orders: Vec::new(),
+            notch_quality: DEFAULT_NOTCH_QUALITY,
             enabled: true,
             origin: Origin::default(),
         }
@@ -102,6 +109,7 @@ pub struct Controller {
     /// `None` when disabled.
     gains: Option<ScheduledController>,
     sensors: Vec<Sensor>,
+    notch: Option<CommandNotch>,
     rigid: RigidSpin,
     reference_speed: f64,
     period: f64,
@@ -151,8 +159,9 @@ impl Controller {
             (None, Vec::new(), Vec::new(), Vec::new())
         };
         let m = spec.inputs.len();
+        let period = spec.sample.unwrap_or(scenario.settings.step);
         Ok(Controller {
-            period: spec.sample.unwrap_or(scenario.settings.step),
+            period,
             next_sample: 0.0,
             values: vec![0.0; sensors.len()],
             command: vec![0.0; m],
@@ -166,6 +175,8 @@ impl Controller {
             spec: spec.clone(),
             gains,
             sensors,
+            notch: (!spec.notch_orders.is_empty())
+                .then(|| CommandNotch::new(&spec.notch_orders, spec.notch_quality, period)),
             rigid,
             summary,
             maps,
@@ -267,6 +278,9 @@ impl Controller {
             *value = sensor.read(integ, st, &self.rigid, omega_ref);
         }
         gains.control(self.sigma.abs(), &self.values, &mut self.command);
+        if let Some(notch) = &mut self.notch {
+            notch.apply(omega_ref, &mut self.command);
+        }
         let (mut by_torque, mut by_power) = (false, false);
         for (i, &node) in self.spec.inputs.iter().enumerate() {
             let u = self.command[i];

@@ -42,6 +42,7 @@
 
 pub mod alpha;
 pub mod blades;
+pub mod command_notch;
 pub mod controller;
 pub mod controller_gains;
 pub mod dense;

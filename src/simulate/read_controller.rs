@@ -33,6 +33,8 @@ const KEYS: &[&str] = &[
     "time_constant",
     "efficiency",
     "start",
+    "notch_orders",
+    "notch_quality",
     "enabled",
 ];
 
@@ -170,6 +172,16 @@ impl Reader<'_, '_> {
                 ok = false;
             }
         }
+        if let Some((x, _)) = f.positive(&mut self.sink, "notch_quality", Quantity::Dimensionless) {
+            spec.notch_quality = x;
+        }
+        let notch_span = f.span_of("notch_orders");
+        if let Some(v) = f.raw("notch_orders") {
+            match self.controller_orders(v.get_ref(), v.span(), &element) {
+                Some(orders) => spec.notch_orders = orders,
+                None => ok = false,
+            }
+        }
         let speeds_span = f.span_of("speeds");
         if let Some(v) = f.raw("speeds") {
             match self.controller_speeds(v.get_ref(), v.span(), &element) {
@@ -198,7 +210,52 @@ impl Reader<'_, '_> {
                 ok = false;
             }
         }
+        if let Some(&order) = spec.notch_orders.iter().max_by(|a, b| a.total_cmp(b)) {
+            let period = spec.sample.unwrap_or(scenario.settings.step);
+            let top = spec.speeds[spec.speeds.len() - 1] * self.model.reference.speed;
+            let line = order * top / std::f64::consts::TAU;
+            if line >= 0.5 / period {
+                self.error(
+                    notch_span,
+                    &element,
+                    format!(
+                        "the {order}/rev notch reaches {line:.1} Hz at the schedule's top speed, \
+                         not below half the controller's sampling rate ({} Hz)",
+                        0.5 / period
+                    ),
+                    "drop that order or sample the controller faster".into(),
+                );
+                ok = false;
+            }
+        }
         ok.then_some(spec)
+    }
+
+    /// `notch_orders = [..]`: positive, finite rotor orders.
+    fn controller_orders(
+        &mut self,
+        v: &DeValue<'_>,
+        span: Range<usize>,
+        element: &str,
+    ) -> Option<Vec<f64>> {
+        let values: Option<Vec<f64>> = match v {
+            DeValue::Array(items) if !items.is_empty() => {
+                items.iter().map(|x| number_of(x.get_ref())).collect()
+            }
+            _ => None,
+        };
+        match values {
+            Some(orders) if orders.iter().all(|x| x.is_finite() && *x > 0.0) => Some(orders),
+            _ => {
+                self.error(
+                    span,
+                    element,
+                    "`notch_orders` must be a non-empty list of positive rotor orders".into(),
+                    "write notch_orders = [4] (per revolution of the reference node)".into(),
+                );
+                None
+            }
+        }
     }
 
     /// One input node: known, free, not named twice.
