@@ -105,16 +105,25 @@ fn uh60a_fast_fan_matches_per_speed_fem() {
     assert_same(&fast, &exact, 1e-6);
 }
 
-/// Bo105 (hingeless): whichever path `campbell` takes, it agrees with the
-/// per-speed TMM (the reduced path falls back when it cannot certify).
+/// Bo105 (hingeless), the CLI's default 71 speeds 0.75..1.10: a coupled mode
+/// rising through 140 rad/s crosses a drive-train mode that does not move the
+/// rotor (its TMM correction 0 against -3e-7) near x = 0.98, so root number 2
+/// changes identity there. The correction is fitted on the runs between such
+/// crossings; the reduced path must be taken and agree with the per-speed
+/// TMM at every speed (2e-7, as for the UH-60A; measured 6.1e-10).
 #[test]
 fn bo105_fan_matches_per_speed_tmm() {
     let model = load("bo105_elastic.toml");
-    let speeds: Vec<f64> = (0..=14).map(|i| 0.75 + 0.025 * i as f64).collect();
+    let speeds: Vec<f64> = (0..=70).map(|i| 0.75 + 0.005 * i as f64).collect();
     let limit = Selection::MaxFrequency(8.2 * model.reference_frequency_hz());
     let harmonics: Vec<u32> = (1..=8).collect();
     let fast = campbell(&model, Method::Tmm, &speeds, limit, &harmonics).unwrap();
-    eprintln!("bo105 solver: {:?}", fast.solver);
+    let FanSolver::Reduced(report) = &fast.solver else {
+        panic!("reduced path not taken: {:?}", fast.solver);
+    };
+    for f in &report.families {
+        assert!(f.tmm_check_error.unwrap() <= 1e-8, "{f:?}");
+    }
     let exact = campbell_exact(&model, Method::Tmm, &speeds, limit, &harmonics).unwrap();
     assert_same(&fast, &exact, 2e-7);
 }

@@ -12,7 +12,9 @@
 //! roots at the speeds halfway between (in angle); the check speeds join
 //! the nodes (5, 9, 17 nodes) until the largest check error is below
 //! [`CORRECTION_TOLERANCE`]. Fans of few speeds are solved exactly at every
-//! speed.
+//! speed. Where two roots cross, a root number changes identity and its
+//! correction jumps, so the fit is piecewise on runs of speeds between
+//! crossings ([`crossing_free_runs`]).
 //!
 //! [`BLADE_ELEMENTS`]: crate::assembly::constrained::BLADE_ELEMENTS
 
@@ -52,17 +54,82 @@ pub enum Equation {
     },
 }
 
-/// The interpolated correction of one family.
+/// The interpolated correction of one family, piecewise on runs of speeds
+/// between crossings of its roots.
 #[derive(Clone, Debug)]
 pub struct Correction {
-    /// Speed indices solved exactly.
-    nodes: Vec<usize>,
-    /// Correction at each node, by root then node.
-    values: Vec<Vec<f64>>,
+    segments: Vec<Segment>,
     /// First root number corrected (the rigid mode is not).
     first: usize,
     /// Largest check error, relative on frequency.
     pub check_error: f64,
+}
+
+/// The correction on one run of speed indices.
+#[derive(Clone, Debug)]
+struct Segment {
+    /// Speed indices covered.
+    range: std::ops::Range<usize>,
+    /// Speed indices solved exactly.
+    nodes: Vec<usize>,
+    /// Correction at each node, by root then node.
+    values: Vec<Vec<f64>>,
+}
+
+impl Segment {
+    /// c(x) for the `k`-th corrected root at speed index `s`.
+    fn at(&self, x: &[f64], k: usize, s: usize) -> f64 {
+        if let Some(j) = self.nodes.iter().position(|&n| n == s) {
+            return self.values[k][j];
+        }
+        let xs: Vec<f64> = self.nodes.iter().map(|&n| x[n]).collect();
+        interpolate(&xs, &self.values[k], x[s])
+    }
+}
+
+/// Relative gap between neighbouring roots below which a local minimum over
+/// the speeds is taken as a crossing: at 141 speeds a crossing of slopes
+/// 80 rad/s per unit speed ratio near 140 rad/s leaves a gap of a few 1e-3
+/// at the nearest speed (Bo105 coupled family).
+const CROSSING_GAP: f64 = 2e-2;
+
+/// Runs of speed indices without a root crossing inside. Where the gap
+/// between two neighbouring Ritz roots has a local minimum below
+/// [`CROSSING_GAP`] at index s, the roots may swap between s - 1 and s or
+/// between s and s + 1: root number k then changes identity, and its
+/// correction (smooth per mode) jumps, which no single interpolant follows
+/// (a drive-train mode that does not move the rotor, c = 0, crossing a
+/// coupled one, c = -3e-7). So s is a run of its own and the runs on either
+/// side hold no swap.
+fn crossing_free_runs(
+    len: usize,
+    first: usize,
+    count: usize,
+    ritz: &(dyn Fn(usize, usize) -> f64 + Sync),
+) -> Vec<std::ops::Range<usize>> {
+    let gap = |s: usize, k: usize| ritz(s, k + 1) / ritz(s, k) - 1.0;
+    let mut singles: Vec<usize> = (1..len.saturating_sub(1))
+        .filter(|&s| {
+            (first..first + count.saturating_sub(1)).any(|k| {
+                let g = gap(s, k);
+                g < CROSSING_GAP && g <= gap(s - 1, k) && g <= gap(s + 1, k)
+            })
+        })
+        .collect();
+    singles.dedup();
+    let mut runs = Vec::new();
+    let mut start = 0;
+    for &s in &singles {
+        if s > start {
+            runs.push(start..s);
+        }
+        runs.push(s..s + 1);
+        start = s + 1;
+    }
+    if start < len {
+        runs.push(start..len);
+    }
+    runs
 }
 
 /// Exact roots `first..first + estimates.len()` of `equation` for model `m`.
@@ -144,17 +211,16 @@ impl Correction {
     /// c(x) for root number `root` at speed index `s`.
     pub fn at(&self, x: &[f64], root: usize, s: usize) -> f64 {
         let k = root - self.first;
-        if let Some(j) = self.nodes.iter().position(|&n| n == s) {
-            return self.values[k][j];
-        }
-        let xs: Vec<f64> = self.nodes.iter().map(|&n| x[n]).collect();
-        interpolate(&xs, &self.values[k], x[s])
+        self.segments
+            .iter()
+            .find(|g| g.range.contains(&s))
+            .map_or(0.0, |g| g.at(x, k, s))
     }
 
     /// Build the correction of the roots `first..first + count` of
     /// `equation`; `ritz(s, root)` is the reduced-model frequency (rad/s).
     /// `None` if a TMM root cannot be found near its estimate or the check
-    /// fails at [`MAX_NODES`] nodes.
+    /// fails at [`MAX_NODES`] nodes on a run.
     pub fn build(
         models: &[Model],
         x: &[f64],
@@ -163,112 +229,143 @@ impl Correction {
         count: usize,
         ritz: &(dyn Fn(usize, usize) -> f64 + Sync),
     ) -> Option<Correction> {
-        let solve = |s: usize, estimate: &dyn Fn(usize) -> f64, spread: f64| -> Option<Vec<f64>> {
-            let e: Vec<f64> = (first..first + count).map(estimate).collect();
-            let roots = exact_roots(&models[s], equation, first, &e, &vec![spread; count])?;
-            Some(
-                roots
-                    .iter()
-                    .enumerate()
-                    .map(|(k, w)| w / ritz(s, first + k) - 1.0)
-                    .collect(),
-            )
-        };
-        let by_node = |nodes: &[usize], c: &Option<Correction>| -> Option<Vec<Vec<f64>>> {
-            nodes
-                .par_iter()
-                .map(|&s| match c {
-                    None => solve(s, &|p| ritz(s, p), FEM_SPREAD),
-                    Some(c) => solve(
-                        s,
-                        &|p| ritz(s, p) * (1.0 + c.at(x, p, s)),
-                        INTERPOLATED_SPREAD,
-                    ),
-                })
-                .collect()
-        };
-        let transpose = |rows: Vec<Vec<f64>>| -> Vec<Vec<f64>> {
-            (0..count)
-                .map(|k| rows.iter().map(|r| r[k]).collect())
-                .collect()
-        };
-        if count == 0 {
-            return Some(Correction {
-                nodes: Vec::new(),
-                values: Vec::new(),
-                first,
-                check_error: 0.0,
-            });
+        let mut segments = Vec::new();
+        let mut check_error: f64 = 0.0;
+        for range in crossing_free_runs(x.len(), first, count, ritz) {
+            let (segment, error) = fit_run(models, x, range, equation, first, count, ritz)?;
+            segments.push(segment);
+            check_error = check_error.max(error);
         }
-        let mut n = 5;
-        if x.len() < 2 * n {
-            let all: Vec<usize> = (0..x.len()).collect();
-            let values = transpose(by_node(&all, &None)?);
-            return Some(Correction {
-                nodes: all,
-                values,
-                first,
-                check_error: 0.0,
-            });
-        }
-        let nodes = lobatto(x, n);
-        let values = transpose(by_node(&nodes, &None)?);
-        let mut c = Correction {
-            nodes,
-            values,
+        Some(Correction {
+            segments,
             first,
-            check_error: f64::INFINITY,
-        };
-        loop {
-            let finer = lobatto(x, 2 * n - 1);
-            let checks: Vec<usize> = finer
-                .iter()
-                .copied()
-                .filter(|s| !c.nodes.contains(s))
-                .collect();
-            if checks.is_empty() {
-                c.check_error = 0.0;
-                return Some(c);
-            }
-            let exact = by_node(&checks, &Some(c.clone()))?;
-            let mut error: f64 = 0.0;
-            for (row, &s) in exact.iter().zip(&checks) {
-                for (k, v) in row.iter().enumerate() {
-                    error = error.max((v - c.at(x, first + k, s)).abs());
-                }
-            }
-            // Join the checks to the nodes (their exact values are known).
-            let mut merged: Vec<(usize, Vec<f64>)> = c
-                .nodes
+            check_error,
+        })
+    }
+}
+
+/// The correction on the speed indices `range` (no root crossing inside), and
+/// its largest check error.
+fn fit_run(
+    models: &[Model],
+    x: &[f64],
+    range: std::ops::Range<usize>,
+    equation: Equation,
+    first: usize,
+    count: usize,
+    ritz: &(dyn Fn(usize, usize) -> f64 + Sync),
+) -> Option<(Segment, f64)> {
+    let solve = |s: usize, estimate: &dyn Fn(usize) -> f64, spread: f64| -> Option<Vec<f64>> {
+        let e: Vec<f64> = (first..first + count).map(estimate).collect();
+        let roots = exact_roots(&models[s], equation, first, &e, &vec![spread; count])?;
+        Some(
+            roots
                 .iter()
                 .enumerate()
-                .map(|(j, &s)| (s, (0..count).map(|k| c.values[k][j]).collect()))
-                .chain(checks.iter().copied().zip(exact))
-                .collect();
-            merged.sort_by_key(|(s, _)| *s);
-            let nodes = merged.iter().map(|(s, _)| *s).collect();
-            let values = transpose(merged.into_iter().map(|(_, v)| v).collect());
-            if error <= CORRECTION_TOLERANCE {
-                // The check error bounds the coarser interpolant; the finer
-                // one (all nodes) is used, which is at least as good on a
-                // smooth correction.
-                return Some(Correction {
-                    nodes,
-                    values,
-                    first,
-                    check_error: error,
-                });
-            }
-            n = 2 * n - 1;
-            if n > MAX_NODES {
-                return None;
-            }
-            c = Correction {
-                nodes,
-                values,
-                first,
-                check_error: error,
-            };
+                .map(|(k, w)| w / ritz(s, first + k) - 1.0)
+                .collect(),
+        )
+    };
+    let by_node = |nodes: &[usize], c: Option<&Segment>| -> Option<Vec<Vec<f64>>> {
+        nodes
+            .par_iter()
+            .map(|&s| match c {
+                None => solve(s, &|p| ritz(s, p), FEM_SPREAD),
+                Some(c) => solve(
+                    s,
+                    &|p| ritz(s, p) * (1.0 + c.at(x, p - first, s)),
+                    INTERPOLATED_SPREAD,
+                ),
+            })
+            .collect()
+    };
+    let transpose = |rows: Vec<Vec<f64>>| -> Vec<Vec<f64>> {
+        (0..count)
+            .map(|k| rows.iter().map(|r| r[k]).collect())
+            .collect()
+    };
+    let segment = |nodes: Vec<usize>, values: Vec<Vec<f64>>| Segment {
+        range: range.clone(),
+        nodes,
+        values,
+    };
+    if count == 0 {
+        return Some((segment(Vec::new(), Vec::new()), 0.0));
+    }
+    let mut n = 5;
+    let run = &x[range.clone()];
+    if run.len() < 2 * n {
+        let all: Vec<usize> = range.clone().collect();
+        let values = transpose(by_node(&all, None)?);
+        return Some((segment(all, values), 0.0));
+    }
+    let lobatto_run = |n: usize| -> Vec<usize> {
+        lobatto(run, n)
+            .into_iter()
+            .map(|s| s + range.start)
+            .collect()
+    };
+    let nodes = lobatto_run(n);
+    let values = transpose(by_node(&nodes, None)?);
+    let mut c = segment(nodes, values);
+    loop {
+        let checks: Vec<usize> = lobatto_run(2 * n - 1)
+            .into_iter()
+            .filter(|s| !c.nodes.contains(s))
+            .collect();
+        if checks.is_empty() {
+            return Some((c, 0.0));
         }
+        let exact = by_node(&checks, Some(&c))?;
+        let mut error: f64 = 0.0;
+        for (row, &s) in exact.iter().zip(&checks) {
+            for (k, v) in row.iter().enumerate() {
+                error = error.max((v - c.at(x, k, s)).abs());
+            }
+        }
+        // Join the checks to the nodes (their exact values are known).
+        let mut merged: Vec<(usize, Vec<f64>)> = c
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(j, &s)| (s, (0..count).map(|k| c.values[k][j]).collect()))
+            .chain(checks.iter().copied().zip(exact))
+            .collect();
+        merged.sort_by_key(|(s, _)| *s);
+        let nodes = merged.iter().map(|(s, _)| *s).collect();
+        let values = transpose(merged.into_iter().map(|(_, v)| v).collect());
+        if error <= CORRECTION_TOLERANCE {
+            // The check error bounds the coarser interpolant; the finer one
+            // (all nodes) is used, which is at least as good on a smooth
+            // correction.
+            return Some((segment(nodes, values), error));
+        }
+        n = 2 * n - 1;
+        if n > MAX_NODES {
+            return None;
+        }
+        c = segment(nodes, values);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_split_at_a_crossing_and_not_elsewhere() {
+        // Root 1 constant at 140, root 2 a line 120 + 40 x on 0..1 in 41 steps: the sorted
+        // roots come closest at x = 0.5 (index 20), which becomes a run of its own.
+        let x: Vec<f64> = (0..=40).map(|i| i as f64 / 40.0).collect();
+        let rising = |s: usize| 120.0 + 40.0 * x[s] + 1e-3;
+        let sorted = |s: usize, k: usize| {
+            let (a, b) = (140.0_f64.min(rising(s)), 140.0_f64.max(rising(s)));
+            [1.0, a, b][k]
+        };
+        let runs = crossing_free_runs(x.len(), 1, 2, &sorted);
+        assert_eq!(runs, vec![0..20, 20..21, 21..41]);
+        // Roots far apart everywhere (gap above CROSSING_GAP): one run.
+        let apart = |s: usize, k: usize| [1.0, 100.0 + x[s], 140.0][k];
+        assert_eq!(crossing_free_runs(x.len(), 1, 2, &apart), vec![0..41]);
     }
 }
