@@ -46,6 +46,8 @@ pub enum Quantity {
     Dimensionless,
     /// Translational (radial bearing) stiffness, N/m.
     LinearStiffness,
+    /// Linear gear-mesh stiffness along the line of action of one mesh, N/m.
+    MeshStiffness,
     /// Absolute temperature, K.
     Temperature,
     /// Absolute pressure, Pa.
@@ -90,7 +92,7 @@ impl Quantity {
             Quantity::Rigidity => "N m^2",
             Quantity::InertiaPerLength => "kg m",
             Quantity::Dimensionless => "",
-            Quantity::LinearStiffness => "N/m",
+            Quantity::LinearStiffness | Quantity::MeshStiffness => "N/m",
             Quantity::Temperature => "K",
             Quantity::Pressure => "Pa",
             Quantity::MassFlow => "kg/s",
@@ -210,7 +212,7 @@ impl Quantity {
                 ("lb in^2/in", 0.453_592_37 * 0.0254),
             ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
-            Quantity::LinearStiffness => &[
+            Quantity::LinearStiffness | Quantity::MeshStiffness => &[
                 ("n/m", 1.0),
                 ("kn/m", 1.0e3),
                 ("mn/m", 1.0e6),
@@ -346,6 +348,7 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::InertiaPerLength => "inertia per length",
         Quantity::Dimensionless => "plain number",
         Quantity::LinearStiffness => "radial stiffness",
+        Quantity::MeshStiffness => "mesh stiffness",
         Quantity::Temperature => "absolute temperature",
         Quantity::Pressure => "absolute pressure",
         Quantity::MassFlow => "mass flow",

@@ -22,6 +22,7 @@ use super::modes::{
 };
 use crate::assembly::constrained::ConstrainedSystem;
 use crate::elements::shaft::{elements_for, linear_element};
+use crate::model::planetary::PlanetSpin;
 use crate::model::{Model, ShaftKind};
 
 /// Largest problem solved densely; larger ones go to sparse Lanczos
@@ -234,7 +235,8 @@ pub(crate) fn rigid_mode(model: &Model, system: &ConstrainedSystem) -> Vec<f64> 
 
 /// The rigid-body motions of a model with planetaries in generalized
 /// coordinates: each coordinate is a node angle (or a shaft-interior angle,
-/// which follows the shaft's first node; blade deflections are zero).
+/// which follows the shaft's first node; blade deflections are zero; a
+/// planet-spin coordinate turns as the ideal meshes say, both being unstrained).
 pub(crate) fn rigid_modes(model: &Model, system: &ConstrainedSystem) -> Vec<Vec<f64>> {
     let mut owner: Vec<Option<usize>> = system.coordinate_node.clone();
     for (shaft, interior) in model.shafts.iter().zip(&system.interior) {
@@ -244,9 +246,31 @@ pub(crate) fn rigid_modes(model: &Model, system: &ConstrainedSystem) -> Vec<Vec<
             }
         }
     }
+    let mut planet_of: Vec<Option<usize>> = vec![None; system.n];
+    for (i, spin) in system.planet_spin.iter().enumerate() {
+        if let PlanetSpin::Coordinate(d) = *spin {
+            if let [(q, _)] = system.physical_to_q[d][..] {
+                planet_of[q] = Some(i);
+            }
+        }
+    }
     crate::assembly::kinematic::rigid_motions(model)
         .iter()
-        .map(|v| owner.iter().map(|o| o.map_or(0.0, |i| v[i])).collect())
+        .map(|v| {
+            owner
+                .iter()
+                .zip(&planet_of)
+                .map(|(o, p)| match (o, p) {
+                    (Some(i), _) => v[*i],
+                    (None, Some(p)) => model.planetaries[*p]
+                        .planet_spin()
+                        .iter()
+                        .map(|&(node, c)| c * v[node])
+                        .sum(),
+                    (None, None) => 0.0,
+                })
+                .collect()
+        })
         .collect()
 }
 
@@ -496,6 +520,9 @@ pub(crate) fn mode_at(
     }
     // Kinetic-energy inertia theta^T M theta (coordinate independent).
     let modal_inertia = system.kinetic_energy2(&theta);
+    let planet_spin = (0..model.planetaries.len())
+        .map(|i| system.planet_angle(model, i, &theta))
+        .collect();
     Mode {
         frequency_hz: omega / (2.0 * std::f64::consts::PI),
         rigid,
@@ -504,6 +531,7 @@ pub(crate) fn mode_at(
         shaft_torque,
         gear_torque,
         modal_inertia,
+        planet_spin,
         rotor_inertia: system
             .blades
             .iter()

@@ -74,6 +74,9 @@ pub struct Mode {
     /// Generalised inertia phi^T M phi of the normalised shape, kg m^2
     /// (referred to the reference speed).
     pub modal_inertia: f64,
+    /// Absolute spin angle of each planetary's planets (by planetary index),
+    /// same scaling as `shape_own_speed` (empty for the TMM, which has no planetaries).
+    pub planet_spin: Vec<f64>,
     /// Part of `modal_inertia` that is each rotor's blades (by rotor index):
     /// their total motion, rigid rotation with the hub included.
     pub rotor_inertia: Vec<f64>,

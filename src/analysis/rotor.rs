@@ -286,6 +286,7 @@ fn blade_mode(model: &Model, omega: f64, kind: ModeKind) -> Mode {
             .map(|g| g.mesh_stiffness.map(|_| 0.0))
             .collect(),
         modal_inertia: 0.0,
+        planet_spin: vec![0.0; model.planetaries.len()],
         // The drive train is at rest: nothing of the modal inertia is referred to it.
         rotor_inertia: vec![0.0; model.rotors.len()],
         kind,

@@ -585,6 +585,8 @@ fn make_mode(
         shaft_torque,
         gear_torque,
         modal_inertia,
+        // The TMM refuses models with planetaries.
+        planet_spin: Vec::new(),
         rotor_inertia,
         kind: ModeKind::default(),
     }

@@ -16,9 +16,13 @@
 //! eliminated exactly, each node angle a combination of several q. The
 //! planets' spin adds the rank-one inertia rows `N J_p (w_p)^2` with
 //! `w_p = (r_c w_c - r_s w_s) / r_p`, the orbit `N m_p r_c^2` on the carrier.
+//! A compliant planetary mesh is a spring row on the mesh deflection
+//! ([`crate::model::Planetary::mesh_springs`]); with both meshes compliant
+//! the planet spin is a physical DOF of its own (after the blade DOFs).
 
 use crate::elements::rotating_beam::assemble_collective;
 use crate::elements::shaft::linear_element;
+use crate::model::planetary::PlanetSpin;
 use crate::model::{Model, ShaftKind};
 
 /// Default number of cubic beam elements per blade: with h^4 convergence,
@@ -52,10 +56,11 @@ pub struct BladeBlock {
 }
 
 /// One row of the incidence matrix: strain = sum coeff * theta[dof], stiffness k.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct SpringRow {
-    /// Physical DOFs and their coefficients in the strain.
-    pub terms: [(usize, f64); 2],
+    /// Physical DOFs and their coefficients in the strain (two for shafts
+    /// and gears, three for a planetary mesh).
+    pub terms: Vec<(usize, f64)>,
     /// Spring stiffness, N m/rad.
     pub stiffness: f64,
 }
@@ -107,6 +112,9 @@ pub struct ConstrainedSystem {
     pub interior: Vec<Vec<usize>>,
     /// Rotors' blades (collective lag).
     pub blades: Vec<BladeBlock>,
+    /// For each planetary: its planet spin, a physical DOF of its own (both
+    /// meshes compliant) or kinematic.
+    pub planet_spin: Vec<PlanetSpin>,
 }
 
 impl ConstrainedSystem {
@@ -127,7 +135,7 @@ impl ConstrainedSystem {
         for (i, shaft) in model.shafts.iter().enumerate() {
             match shaft.kind {
                 ShaftKind::Lumped { stiffness } => springs.push(SpringRow {
-                    terms: [(shaft.first, 1.0), (shaft.second, -1.0)],
+                    terms: vec![(shaft.first, 1.0), (shaft.second, -1.0)],
                     stiffness,
                 }),
                 ShaftKind::Continuous {
@@ -145,7 +153,7 @@ impl ConstrainedSystem {
                     chain.push(shaft.second);
                     for w in chain.windows(2) {
                         springs.push(SpringRow {
-                            terms: [(w[0], 1.0), (w[1], -1.0)],
+                            terms: vec![(w[0], 1.0), (w[1], -1.0)],
                             stiffness: k_e,
                         });
                         mass_blocks.push(MassBlock {
@@ -199,21 +207,34 @@ impl ConstrainedSystem {
             if let Some(k) = gear.mesh_stiffness {
                 // Mesh deflection referred to the first wheel: theta_first - ratio theta_second.
                 springs.push(SpringRow {
-                    terms: [(gear.first, 1.0), (gear.second, -gear.ratio)],
+                    terms: vec![(gear.first, 1.0), (gear.second, -gear.ratio)],
                     stiffness: k,
                 });
             }
         }
         let mut inertia_rows = Vec::new();
+        let mut planet_spin = Vec::with_capacity(model.planetaries.len());
         for p in &model.planetaries {
             lumped[p.carrier] += p.orbit_inertia();
-            let spin = p.planet_spin();
-            if p.planet_inertia > 0.0 {
-                inertia_rows.push(InertiaRow {
-                    terms: spin,
-                    inertia: p.planets as f64 * p.planet_inertia,
-                });
+            let spin_inertia = p.planets as f64 * p.planet_inertia;
+            let spin = if p.needs_planet_coordinate() {
+                lumped.push(spin_inertia);
+                next += 1;
+                PlanetSpin::Coordinate(next - 1)
+            } else {
+                if spin_inertia > 0.0 {
+                    let t = p.planet_spin_terms(PlanetSpin::Kinematic);
+                    inertia_rows.push(InertiaRow {
+                        terms: [t[0], t[1]],
+                        inertia: spin_inertia,
+                    });
+                }
+                PlanetSpin::Kinematic
+            };
+            for (_, terms, stiffness) in p.mesh_springs(spin) {
+                springs.push(SpringRow { terms, stiffness });
             }
+            planet_spin.push(spin);
         }
         let (physical_to_q, coordinate_node) = if model.planetaries.is_empty() {
             group_map(model, next)
@@ -230,7 +251,17 @@ impl ConstrainedSystem {
             inertia_rows,
             interior,
             blades,
+            planet_spin,
         }
+    }
+
+    /// The planets' absolute spin angle of planetary `i` from physical angles.
+    pub fn planet_angle(&self, model: &Model, i: usize, theta: &[f64]) -> f64 {
+        model.planetaries[i]
+            .planet_spin_terms(self.planet_spin[i])
+            .iter()
+            .map(|&(d, c)| c * theta[d])
+            .sum()
     }
 
     /// The map of a physical DOF when it is a single term `theta = c q`

@@ -179,9 +179,10 @@ impl Affine {
     }
 }
 
-/// The ideal constraints on angles: ideal gears and planetaries.
+/// The ideal constraints on angles: ideal gears and planetaries whose
+/// meshes are both ideal (a compliant mesh is a spring, not a row).
 fn ideal_rows(model: &Model) -> Vec<(Source, Row)> {
-    gear_and_planetary_rows(model, |g| g.mesh_stiffness.is_none())
+    gear_and_planetary_rows(model, |g| g.mesh_stiffness.is_none(), |p| p.is_ideal())
 }
 
 /// Every connection as rigid (steady rotation): shafts, all gears, planetaries.
@@ -197,15 +198,16 @@ fn rigid_rows(model: &Model) -> Vec<(Source, Row)> {
             )
         })
         .collect();
-    rows.extend(gear_and_planetary_rows(model, |_| true));
+    rows.extend(gear_and_planetary_rows(model, |_| true, |_| true));
     rows
 }
 
-/// The rows of the gears that `take` admits (`theta_1 - ratio theta_2 = 0`) and of every
-/// planetary (Willis).
+/// The rows of the gears that `take` admits (`theta_1 - ratio theta_2 = 0`) and of the
+/// planetaries that `take_planetary` admits (Willis).
 fn gear_and_planetary_rows(
     model: &Model,
     take: impl Fn(&crate::model::Gear) -> bool,
+    take_planetary: impl Fn(&crate::model::Planetary) -> bool,
 ) -> Vec<(Source, Row)> {
     let gears = model.gears.iter().enumerate().filter(|(_, g)| take(g));
     let mut rows: Vec<(Source, Row)> = gears
@@ -216,7 +218,7 @@ fn gear_and_planetary_rows(
             )
         })
         .collect();
-    for (i, p) in model.planetaries.iter().enumerate() {
+    for (i, p) in model.planetaries.iter().enumerate().filter(|(_, p)| take_planetary(p)) {
         rows.push((Source::Planetary(i), Row::homogeneous(p.willis().to_vec())));
     }
     rows

@@ -25,6 +25,7 @@
 use super::constrained::{Combination, ConstrainedSystem};
 use crate::control::dense;
 use crate::control::matrix::Matrix;
+use crate::model::planetary::PlanetSpin;
 use crate::model::{Model, ShaftKind};
 
 /// What to linearize and about which speed.
@@ -93,6 +94,14 @@ pub enum LinearizeError {
         name: String,
         /// `; did you mean ...` or a list of shafts.
         hint: String,
+    },
+    /// The planet spin of a planetary with both meshes compliant has no inertia.
+    #[error("the planets of planetary `{planetary}` (defined at {origin}) have no spin inertia, but with both meshes compliant their spin is a coordinate of the state-space model and needs inertia: give planet_inertia > 0 (or make one mesh ideal)")]
+    MasslessPlanet {
+        /// The planetary.
+        planetary: String,
+        /// Where it was defined.
+        origin: String,
     },
     /// A degree of freedom has no inertia, so M is singular.
     #[error("node `{node}` (defined at {origin}) and every node geared rigidly to it have no inertia: the state-space model needs inertia on every degree of freedom; give one of them an inertia > 0")]
@@ -339,6 +348,13 @@ fn check_masses(
         if mass[(q, q)] > 0.0 {
             continue;
         }
+        if let Some((_, i)) = planet_coordinates(sys).find(|p| p.0 == q) {
+            let p = &model.planetaries[i];
+            return Err(LinearizeError::MasslessPlanet {
+                planetary: p.name.clone(),
+                origin: p.origin.to_string(),
+            });
+        }
         let (name, origin) = match sys.coordinate_node[q] {
             Some(i) => (
                 model.nodes[i].name.clone(),
@@ -440,6 +456,9 @@ fn state_names(model: &Model, sys: &ConstrainedSystem) -> Vec<String> {
             }
         }
     }
+    for (q, i) in planet_coordinates(sys) {
+        base[q] = Some((format!("{}.planet", model.planetaries[i].name), true));
+    }
     let base: Vec<(String, bool)> = base
         .into_iter()
         .enumerate()
@@ -463,4 +482,19 @@ fn state_names(model: &Model, sys: &ConstrainedSystem) -> Vec<String> {
         }
     }));
     names
+}
+
+/// The planet-spin coordinates of planetaries with both meshes compliant:
+/// `(q, planetary index)`.
+fn planet_coordinates(sys: &ConstrainedSystem) -> impl Iterator<Item = (usize, usize)> + '_ {
+    sys.planet_spin
+        .iter()
+        .enumerate()
+        .filter_map(|(i, spin)| match *spin {
+            PlanetSpin::Coordinate(d) => match sys.physical_to_q[d][..] {
+                [(q, _)] => Some((q, i)),
+                _ => None,
+            },
+            PlanetSpin::Kinematic => None,
+        })
 }

@@ -23,6 +23,9 @@ const KEYS: &[&str] = &[
     "planets",
     "planet_inertia",
     "planet_mass",
+    "mesh_stiffness",
+    "sun_mesh_stiffness",
+    "ring_mesh_stiffness",
     "source",
     "note",
 ];
@@ -46,6 +49,8 @@ pub struct RawPlanetary {
     pub planet_mass: f64,
     /// Carrier arm, m, when radii or a module are known.
     pub carrier_radius: Option<f64>,
+    /// Sun-planet and ring-planet mesh stiffness of one planet, N/m (`None`: ideal).
+    pub mesh_stiffness: [Option<f64>; 2],
 }
 
 /// Read a `[[planetary]]` of a model file.
@@ -99,15 +104,7 @@ pub fn read_planetary(
     for key in ["source", "note"] {
         f.string(sink, key);
     }
-    if f.has("mesh_stiffness") {
-        f.raw("mesh_stiffness");
-        sink.error(
-            f.span_of("mesh_stiffness"),
-            Some(&element),
-            "compliant planetary meshes are not modelled yet: the meshes of a [[planetary]] are ideal",
-            "remove mesh_stiffness; put the mesh compliance into the shafts of the sun, carrier or ring",
-        );
-    }
+    let meshes = mesh_stiffness(sink, &mut f, &element);
     f.finish(sink, KEYS);
 
     let (name, planets) = (name?, planets?);
@@ -175,7 +172,18 @@ pub fn read_planetary(
         );
         return None;
     }
+    let meshes = meshes?;
+    if meshes.iter().any(Option::is_some) && carrier_radius.is_none() {
+        sink.error(
+            meshes_span(t, &span),
+            Some(&element),
+            "a compliant mesh needs the pitch radii in metres (its stiffness is in N/m), which tooth counts alone do not give",
+            "add module = \"<m>\" (pitch radius = module x teeth / 2) or give radii instead of teeth",
+        );
+        return None;
+    }
     Some(RawPlanetary {
+        mesh_stiffness: meshes,
         name,
         members,
         z_sun: p.z_sun,
@@ -189,4 +197,51 @@ pub fn read_planetary(
 
 fn f_span(t: &DeTable<'_>, key: &str, or: &Range<usize>) -> Range<usize> {
     t.get(key).map_or_else(|| or.clone(), |v| v.span())
+}
+
+/// `mesh_stiffness` (both meshes) or `sun_mesh_stiffness` / `ring_mesh_stiffness`
+/// (each; a missing one stays ideal), N/m per planet mesh, each > 0 and finite.
+/// `None` when a value is bad (already reported).
+fn mesh_stiffness(
+    sink: &mut Sink<'_>,
+    f: &mut Fields<'_, '_>,
+    element: &str,
+) -> Option<[Option<f64>; 2]> {
+    let mut ok = true;
+    let mut read = |f: &mut Fields<'_, '_>, sink: &mut Sink<'_>, key: &str| {
+        if !f.has(key) {
+            return None;
+        }
+        let got = f.positive(sink, key, Quantity::MeshStiffness).map(|x| x.0);
+        ok &= got.is_some();
+        got
+    };
+    let both = read(f, sink, "mesh_stiffness");
+    let sun = read(f, sink, "sun_mesh_stiffness");
+    let ring = read(f, sink, "ring_mesh_stiffness");
+    if f.has("mesh_stiffness") {
+        for key in ["sun_mesh_stiffness", "ring_mesh_stiffness"] {
+            if f.has(key) {
+                sink.error(
+                    f.span_of(key),
+                    Some(element),
+                    format!("`{key}` and `mesh_stiffness` both given: `mesh_stiffness` already sets both meshes"),
+                    format!("keep either mesh_stiffness (one value for both meshes) or the per-mesh keys, not both; remove `{key}` or `mesh_stiffness`"),
+                );
+                ok = false;
+            }
+        }
+    }
+    ok.then(|| match both {
+        Some(k) => [Some(k), Some(k)],
+        None => [sun, ring],
+    })
+}
+
+/// The span of the first mesh key present (for the missing-radii message).
+fn meshes_span(t: &DeTable<'_>, or: &Range<usize>) -> Range<usize> {
+    ["mesh_stiffness", "sun_mesh_stiffness", "ring_mesh_stiffness"]
+        .iter()
+        .find_map(|k| t.get(*k).map(|v| v.span()))
+        .unwrap_or_else(|| or.clone())
 }

@@ -236,6 +236,8 @@ fn resolve_planetaries(
                 planet_inertia: p.planet_inertia,
                 planet_mass: p.planet_mass,
                 carrier_radius: p.carrier_radius,
+                sun_mesh_stiffness: p.mesh_stiffness[0],
+                ring_mesh_stiffness: p.mesh_stiffness[1],
                 origin: raw.origin(&p.name),
             });
         }

@@ -127,7 +127,7 @@ pub fn to_json(model: &Model, result: &ModalResult) -> Value {
                     torque.insert(g.name.clone(), json!({"first": t, "second": t}));
                 }
             }
-            json!({
+            let mut mode = json!({
                 "index": i + 1,
                 "frequency_hz": m.frequency_hz,
                 "frequency_per_rev": m.frequency_hz / per_rev,
@@ -140,7 +140,11 @@ pub fn to_json(model: &Model, result: &ModalResult) -> Value {
                 "blade_motion": m.kind.blade_motion.map(|b| b.name()),
                 "rotor_symmetry": m.kind.symmetry.map(|s| s.name()),
                 "rotor": m.kind.rotor.map(|r| model.rotors[r].name.clone()),
-            })
+            });
+            if !model.planetaries.is_empty() {
+                mode["planet_spin"] = planet_map(model, &m.planet_spin);
+            }
+            mode
         })
         .collect();
     json!({
@@ -201,4 +205,15 @@ pub fn csv_field(s: &str) -> String {
     } else {
         s.to_string()
     }
+}
+
+/// `{planetary: planet spin angle}`; empty without planetaries.
+fn planet_map(model: &Model, spin: &[f64]) -> Value {
+    let map: Map<String, Value> = model
+        .planetaries
+        .iter()
+        .zip(spin)
+        .map(|(p, x)| (p.name.clone(), json!(x)))
+        .collect();
+    Value::Object(map)
 }

@@ -1208,6 +1208,7 @@ stiffness = 100.0
             shaft_torque: vec![[0.0; 2]; n.saturating_sub(1)],
             gear_torque: Vec::new(),
             modal_inertia: 1.0,
+            planet_spin: Vec::new(),
             rotor_inertia: Vec::new(),
             kind: Default::default(),
         }

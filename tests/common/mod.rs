@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod jacobi;
+
 use rotordrive::analysis::{self, Method, ModalParams, ModalResult, Selection};
 use rotordrive::model::Model;
 
