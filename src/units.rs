@@ -218,6 +218,8 @@ impl Quantity {
                 ("mn/m", 1.0e6),
                 ("n/mm", 1.0e3),
                 ("kn/mm", 1.0e6),
+                ("mn/mm", 1.0e9),
+                ("n/um", 1.0e6),
                 ("lbf/in", 4.448_221_615_260_5 / 0.0254),
             ],
             // Absolute temperatures only: an offset scale (degC) is refused, not guessed.
@@ -466,6 +468,11 @@ mod tests {
         }
         assert!((parse_quantity("79.3 GPa", Quantity::Modulus).unwrap() - 79.3e9).abs() < 1.0);
         assert!((parse_quantity("12.5 ft", Quantity::Length).unwrap() - 3.81).abs() < 1e-12);
+        // Mesh stiffness: 1.5 MN/mm = 1.5e6 N / 1e-3 m; N/um = 1e6 N/m (definitions).
+        for s in ["1.5e9 N/m", "1.5 MN/mm", "1500 N/um", "1.5e6 kN/m", "1500 kN/mm"] {
+            let v = parse_quantity(s, Quantity::MeshStiffness).unwrap();
+            assert!((v - 1.5e9).abs() < 1e-3, "{s} -> {v}");
+        }
     }
 
     #[test]

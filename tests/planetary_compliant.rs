@@ -349,3 +349,81 @@ fn stiff_meshes_converge_to_the_ideal_model_like_one_over_k() {
         }
     }
 }
+
+/// Engine - shaft - sun, carrier - shaft - rotor, ring held; both meshes compliant.
+const GEARBOX: &str = r#"
+[reference]
+node = "carrier"
+speed = "258 rpm"
+[[node]]
+name = "engine"
+inertia = 0.5
+[[node]]
+name = "sun"
+inertia = 0.02
+[[node]]
+name = "carrier"
+inertia = 1.5
+[[node]]
+name = "housing"
+inertia = 0.0
+fixed = true
+[[node]]
+name = "rotor"
+inertia = 9000.0
+[[shaft]]
+between = ["engine", "sun"]
+stiffness = 2.0e4
+[[shaft]]
+between = ["carrier", "rotor"]
+stiffness = 3.0e6
+[[planetary]]
+name = "main"
+sun = "sun"
+carrier = "carrier"
+ring = "housing"
+teeth = { sun = 62, ring = 228, planet = 83 }
+planets = 5
+module = "4 mm"
+planet_inertia = 0.05
+planet_mass = 6.0
+mesh_stiffness = "1 MN/mm"
+"#;
+
+#[test]
+fn modes_json_linearize_and_control_design_take_compliant_meshes() {
+    let dir = std::env::temp_dir().join(format!("rotordrive-compliant-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("gearbox.toml");
+    std::fs::write(&path, GEARBOX).unwrap();
+    let p = path.to_str().unwrap();
+    let (code, out, err) = rotordrive(&["modes", p, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("\"planet_spin\"") && out.contains("\"main\":"), "{out}");
+    let (code, out, err) = rotordrive(&["linearize", p, "--input", "engine", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("\"main.planet.angle\"") && out.contains("\"main.planet.speed\""),
+        "{out}"
+    );
+    let (code, out, err) = rotordrive(&["control-design", p, "--input", "engine"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("closed zeta"), "{out}");
+
+    // A massless planet with both meshes compliant has no state-space form.
+    let massless = dir.join("massless.toml");
+    std::fs::write(
+        &massless,
+        GEARBOX.replace("planet_inertia = 0.05", "planet_inertia = 0.0"),
+    )
+    .unwrap();
+    let (code, out, err) = rotordrive(&["linearize", massless.to_str().unwrap(), "--input", "engine"]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("massless.toml:28:8") && err.contains("give planet_inertia > 0"),
+        "{err}"
+    );
+    // The modes condense it (the meshes in series) and still answer.
+    let (code, _, err) = rotordrive(&["modes", massless.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+}
