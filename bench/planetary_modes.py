@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Wall-clock of `rotordrive modes --method fem` on the shipped compound-split
-model, beside the same command on the tree model it was derived from.
+model, beside the same command on the tree model it was derived from
+(further model files may follow N on the command line: they replace the
+default pair).
 Whole process (file reading and JSON writing included); run from the
 package root after `cargo build --release`. Prints median and minimum of N runs."""
 import statistics
@@ -25,6 +27,7 @@ def timed(model):
 
 with open("/proc/loadavg") as f:
     print("load average:", f.read().split()[:3])
-for model in ["models/uh60a_compound_split.toml", "models/uh60a.toml"]:
+MODELS = sys.argv[2:] or ["models/uh60a_compound_split.toml", "models/uh60a.toml"]
+for model in MODELS:
     med, low = timed(model)
     print(f"{model}: median {med:.2f} ms, min {low:.2f} ms over {N} runs")
