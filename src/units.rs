@@ -469,7 +469,13 @@ mod tests {
         assert!((parse_quantity("79.3 GPa", Quantity::Modulus).unwrap() - 79.3e9).abs() < 1.0);
         assert!((parse_quantity("12.5 ft", Quantity::Length).unwrap() - 3.81).abs() < 1e-12);
         // Mesh stiffness: 1.5 MN/mm = 1.5e6 N / 1e-3 m; N/um = 1e6 N/m (definitions).
-        for s in ["1.5e9 N/m", "1.5 MN/mm", "1500 N/um", "1.5e6 kN/m", "1500 kN/mm"] {
+        for s in [
+            "1.5e9 N/m",
+            "1.5 MN/mm",
+            "1500 N/um",
+            "1.5e6 kN/m",
+            "1500 kN/mm",
+        ] {
             let v = parse_quantity(s, Quantity::MeshStiffness).unwrap();
             assert!((v - 1.5e9).abs() < 1e-3, "{s} -> {v}");
         }

@@ -179,7 +179,15 @@ const RP: f64 = 0.05;
 /// d_sp = r_s th_s - r_c th_c + r_p phi_p, d_rp = r_r th_r - r_c th_c - r_p phi_p.
 fn free_both_compliant(ks: f64, kr: f64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let n = 7;
-    let inertia = [0.03, 0.4 + 3.0 * 1.2 * RC * RC, 0.9, 3.0 * 0.002, 0.2, 5.0, 1.1];
+    let inertia = [
+        0.03,
+        0.4 + 3.0 * 1.2 * RC * RC,
+        0.9,
+        3.0 * 0.002,
+        0.2,
+        5.0,
+        1.1,
+    ];
     let mut m = vec![vec![0.0; n]; n];
     for (i, j) in inertia.iter().enumerate() {
         add_rank_one(&mut m, &unit(n, i), *j);
@@ -265,7 +273,11 @@ fn free_planetary_with_compliant_meshes_matches_hand_lagrangians() {
     for (meshes, (k, m), elastic) in cases {
         let hand = hand_hz(&k, &m, 2);
         assert_eq!(hand.len(), elastic);
-        let fem = solve(&model(&free(&meshes)), Method::Fem, Selection::Count(elastic));
+        let fem = solve(
+            &model(&free(&meshes)),
+            Method::Fem,
+            Selection::Count(elastic),
+        );
         // Two rigid-body modes: the meshes unstrained leave the Willis row.
         assert_eq!(fem.modes.iter().filter(|m| m.rigid).count(), 2, "{meshes}");
         let got = elastic_hz(&fem);
@@ -328,7 +340,10 @@ fn stiff_meshes_converge_to_the_ideal_model_like_one_over_k() {
             );
             let got = elastic_hz(&r);
             assert_eq!(got.len(), 3);
-            (s, got.iter().zip(&ideal).map(|(a, b)| rel(*a, *b)).collect())
+            (
+                s,
+                got.iter().zip(&ideal).map(|(a, b)| rel(*a, *b)).collect(),
+            )
         })
         .collect();
     for mode in 0..3 {
@@ -399,7 +414,10 @@ fn modes_json_linearize_and_control_design_take_compliant_meshes() {
     let p = path.to_str().unwrap();
     let (code, out, err) = rotordrive(&["modes", p, "--format", "json"]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("\"planet_spin\"") && out.contains("\"main\":"), "{out}");
+    assert!(
+        out.contains("\"planet_spin\"") && out.contains("\"main\":"),
+        "{out}"
+    );
     let (code, out, err) = rotordrive(&["linearize", p, "--input", "engine", "--format", "json"]);
     assert_eq!(code, 0, "{err}");
     assert!(
@@ -417,7 +435,8 @@ fn modes_json_linearize_and_control_design_take_compliant_meshes() {
         GEARBOX.replace("planet_inertia = 0.05", "planet_inertia = 0.0"),
     )
     .unwrap();
-    let (code, out, err) = rotordrive(&["linearize", massless.to_str().unwrap(), "--input", "engine"]);
+    let (code, out, err) =
+        rotordrive(&["linearize", massless.to_str().unwrap(), "--input", "engine"]);
     assert_eq!(code, 2, "{out}{err}");
     assert!(
         err.contains("massless.toml:28:8") && err.contains("give planet_inertia > 0"),

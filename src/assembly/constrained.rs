@@ -231,8 +231,11 @@ impl ConstrainedSystem {
                 }
                 PlanetSpin::Kinematic
             };
-            for (_, terms, stiffness) in p.mesh_springs(spin) {
-                springs.push(SpringRow { terms, stiffness });
+            for mesh in p.mesh_springs(spin) {
+                springs.push(SpringRow {
+                    terms: mesh.terms,
+                    stiffness: mesh.stiffness,
+                });
             }
             planet_spin.push(spin);
         }

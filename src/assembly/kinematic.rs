@@ -218,7 +218,12 @@ fn gear_and_planetary_rows(
             )
         })
         .collect();
-    for (i, p) in model.planetaries.iter().enumerate().filter(|(_, p)| take_planetary(p)) {
+    for (i, p) in model
+        .planetaries
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| take_planetary(p))
+    {
         rows.push((Source::Planetary(i), Row::homogeneous(p.willis().to_vec())));
     }
     rows

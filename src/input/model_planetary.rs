@@ -30,6 +30,13 @@ const KEYS: &[&str] = &[
     "note",
 ];
 
+/// The keys that make a mesh compliant.
+const MESH_KEYS: [&str; 3] = [
+    "mesh_stiffness",
+    "sun_mesh_stiffness",
+    "ring_mesh_stiffness",
+];
+
 /// A planetary as read (member names not yet resolved).
 #[derive(Clone, Debug)]
 pub struct RawPlanetary {
@@ -232,15 +239,16 @@ fn mesh_stiffness(
             }
         }
     }
-    ok.then(|| match both {
+    let meshes = match both {
         Some(k) => [Some(k), Some(k)],
         None => [sun, ring],
-    })
+    };
+    ok.then_some(meshes)
 }
 
 /// The span of the first mesh key present (for the missing-radii message).
 fn meshes_span(t: &DeTable<'_>, or: &Range<usize>) -> Range<usize> {
-    ["mesh_stiffness", "sun_mesh_stiffness", "ring_mesh_stiffness"]
+    MESH_KEYS
         .iter()
         .find_map(|k| t.get(*k).map(|v| v.span()))
         .unwrap_or_else(|| or.clone())

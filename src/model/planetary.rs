@@ -48,13 +48,14 @@ pub struct Planetary {
     pub origin: Origin,
 }
 
-/// The two meshes of a planetary.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mesh {
-    /// Sun-planet.
-    Sun,
-    /// Ring-planet.
-    Ring,
+/// A compliant mesh as a spring: strain energy `stiffness d^2 / 2` with the
+/// deflection `d = sum c theta[dof]` (m).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshSpring {
+    /// Physical DOFs and their coefficients in the deflection, m per rad.
+    pub terms: Vec<(usize, f64)>,
+    /// `N k` for N planets in phase, N/m.
+    pub stiffness: f64,
 }
 
 /// The planet spin angle `phi_p` in the terms of the assembly: either its own
@@ -126,13 +127,12 @@ impl Planetary {
         Some([rs, rr, rc, 0.5 * (rr - rs)])
     }
 
-    /// The compliant meshes as springs: deflection terms over physical DOFs
-    /// (m per rad) and stiffness `N k` (N/m), so the strain energy is
-    /// `N k d^2 / 2`. `d_sp = r_s th_s - r_c th_c + r_p phi_p`,
+    /// The compliant meshes as springs over physical DOFs, so the strain
+    /// energy is `N k d^2 / 2`. `d_sp = r_s th_s - r_c th_c + r_p phi_p`,
     /// `d_rp = r_r th_r - r_c th_c - r_p phi_p`, with `phi_p` from
     /// [`Self::planet_spin_terms`]. Empty for an ideal planetary or when the
     /// radii are unknown (the reader refuses that).
-    pub fn mesh_springs(&self, spin: PlanetSpin) -> Vec<(Mesh, Vec<(usize, f64)>, f64)> {
+    pub fn mesh_springs(&self, spin: PlanetSpin) -> Vec<MeshSpring> {
         let Some([rs, rr, rc, rp]) = self.radii() else {
             return Vec::new();
         };
@@ -140,16 +140,19 @@ impl Planetary {
         let phi = self.planet_spin_terms(spin);
         let mut out = Vec::new();
         let meshes = [
-            (Mesh::Sun, self.sun_mesh_stiffness, self.sun, rs, rp),
-            (Mesh::Ring, self.ring_mesh_stiffness, self.ring, rr, -rp),
+            (self.sun_mesh_stiffness, self.sun, rs, rp),
+            (self.ring_mesh_stiffness, self.ring, rr, -rp),
         ];
-        for (mesh, k, member, r_member, r_planet) in meshes {
+        for (k, member, r_member, r_planet) in meshes {
             let Some(k) = k else { continue };
             let mut terms = vec![(member, r_member), (self.carrier, -rc)];
             for &(dof, c) in &phi {
                 add_term(&mut terms, dof, r_planet * c);
             }
-            out.push((mesh, terms, n * k));
+            out.push(MeshSpring {
+                terms,
+                stiffness: n * k,
+            });
         }
         out
     }
