@@ -46,6 +46,8 @@ pub enum Quantity {
     Dimensionless,
     /// Translational (radial bearing) stiffness, N/m.
     LinearStiffness,
+    /// Linear gear-mesh stiffness along the line of action of one mesh, N/m.
+    MeshStiffness,
     /// Absolute temperature, K.
     Temperature,
     /// Absolute pressure, Pa.
@@ -90,7 +92,7 @@ impl Quantity {
             Quantity::Rigidity => "N m^2",
             Quantity::InertiaPerLength => "kg m",
             Quantity::Dimensionless => "",
-            Quantity::LinearStiffness => "N/m",
+            Quantity::LinearStiffness | Quantity::MeshStiffness => "N/m",
             Quantity::Temperature => "K",
             Quantity::Pressure => "Pa",
             Quantity::MassFlow => "kg/s",
@@ -210,12 +212,14 @@ impl Quantity {
                 ("lb in^2/in", 0.453_592_37 * 0.0254),
             ],
             Quantity::Dimensionless => &[("", 1.0), ("%", 0.01)],
-            Quantity::LinearStiffness => &[
+            Quantity::LinearStiffness | Quantity::MeshStiffness => &[
                 ("n/m", 1.0),
                 ("kn/m", 1.0e3),
                 ("mn/m", 1.0e6),
                 ("n/mm", 1.0e3),
                 ("kn/mm", 1.0e6),
+                ("mn/mm", 1.0e9),
+                ("n/um", 1.0e6),
                 ("lbf/in", 4.448_221_615_260_5 / 0.0254),
             ],
             // Absolute temperatures only: an offset scale (degC) is refused, not guessed.
@@ -346,6 +350,7 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::InertiaPerLength => "inertia per length",
         Quantity::Dimensionless => "plain number",
         Quantity::LinearStiffness => "radial stiffness",
+        Quantity::MeshStiffness => "mesh stiffness",
         Quantity::Temperature => "absolute temperature",
         Quantity::Pressure => "absolute pressure",
         Quantity::MassFlow => "mass flow",
@@ -463,6 +468,17 @@ mod tests {
         }
         assert!((parse_quantity("79.3 GPa", Quantity::Modulus).unwrap() - 79.3e9).abs() < 1.0);
         assert!((parse_quantity("12.5 ft", Quantity::Length).unwrap() - 3.81).abs() < 1e-12);
+        // Mesh stiffness: 1.5 MN/mm = 1.5e6 N / 1e-3 m; N/um = 1e6 N/m (definitions).
+        for s in [
+            "1.5e9 N/m",
+            "1.5 MN/mm",
+            "1500 N/um",
+            "1.5e6 kN/m",
+            "1500 kN/mm",
+        ] {
+            let v = parse_quantity(s, Quantity::MeshStiffness).unwrap();
+            assert!((v - 1.5e9).abs() < 1e-3, "{s} -> {v}");
+        }
     }
 
     #[test]
