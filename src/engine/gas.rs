@@ -81,11 +81,88 @@ impl Inversion {
     }
 }
 
+/// Polynomial coefficients of one mixture in powers of T itself (K), not of
+/// Tz = T/1000: the air and products terms added once per mixture and the
+/// scale 1000^-i folded in, so that each property is one Horner chain without
+/// a division. Same polynomials as [`A`] and [`B`]; only the rounding differs
+/// (a few ulps, BENCHMARKS.md "Coupled two-engine run").
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Coefficients {
+    /// cp = sum cp[i] T^i, J/(kg K).
+    cp: [f64; 9],
+    /// h_raw = T sum h[i] T^i, J/kg.
+    h: [f64; 9],
+    /// phi_raw = log ln(T/1000) + T sum phi[i] T^i, J/(kg K).
+    phi: [f64; 8],
+    /// The ln coefficient of phi_raw (1000 (A0 + w B0)), J/(kg K).
+    log: f64,
+}
+
+impl Coefficients {
+    /// The scaled coefficients of the polynomial `p` (in Tz, kJ/(kg K)); const, so
+    /// that air's and the products correction's are computed at compile time.
+    const fn scaled(p: [f64; 9]) -> Self {
+        let mut c = Coefficients {
+            cp: [0.0; 9],
+            h: [0.0; 9],
+            phi: [0.0; 8],
+            log: 1000.0 * p[0],
+        };
+        // 1000 J per kJ, and Tz^i = T^i / 1000^i.
+        let mut scale = 1000.0;
+        let mut i = 0;
+        while i < 9 {
+            c.cp[i] = p[i] * scale;
+            // h: the integral of Tz^i is Tz^(i+1)/(i+1), times 1000 K per unit Tz.
+            c.h[i] = p[i] / (i as f64 + 1.0) * scale;
+            if i > 0 {
+                // phi: the integral of Tz^(i-1) is Tz^i / i; one power of T is outside.
+                c.phi[i - 1] = p[i] / i as f64 * scale;
+            }
+            scale /= 1000.0;
+            i += 1;
+        }
+        c
+    }
+
+    /// Air plus `w` = f/(1+f) times the products correction.
+    fn mixture(w: f64) -> Self {
+        let mix = |a: f64, b: f64| a + w * b;
+        Coefficients {
+            cp: std::array::from_fn(|i| mix(AIR_POLY.cp[i], FUEL_POLY.cp[i])),
+            h: std::array::from_fn(|i| mix(AIR_POLY.h[i], FUEL_POLY.h[i])),
+            phi: std::array::from_fn(|i| mix(AIR_POLY.phi[i], FUEL_POLY.phi[i])),
+            log: mix(AIR_POLY.log, FUEL_POLY.log),
+        }
+    }
+}
+
+/// [`A`] and [`B`] (padded with a zero) scaled.
+const AIR_POLY: Coefficients = Coefficients::scaled(A);
+const FUEL_POLY: Coefficients = Coefficients::scaled([
+    B[0], B[1], B[2], B[3], B[4], B[5], B[6], B[7], 0.0,
+]);
+
+/// ln 1000: phi_raw needs ln Tz = ln T - ln 1000.
+const LN_1000: f64 = 3.0 * std::f64::consts::LN_10;
+
+/// Horner's rule: sum c[i] x^i.
+#[inline(always)]
+fn horner<const N: usize>(c: &[f64; N], x: f64) -> f64 {
+    let mut acc = c[N - 1];
+    let mut i = N - 1;
+    while i > 0 {
+        i -= 1;
+        acc = acc * x + c[i];
+    }
+    acc
+}
+
 /// A gas of given fuel-air ratio: the factor of the products correction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gas {
-    /// f/(1+f).
-    weight: f64,
+    /// This mixture's polynomials.
+    coefficients: Coefficients,
     /// Raw enthalpy and entropy function at T_REF (cached: every property call needs them).
     h_ref: f64,
     phi_ref: f64,
@@ -94,7 +171,7 @@ pub struct Gas {
 impl Gas {
     /// Air (f = 0).
     pub const AIR: Gas = Gas {
-        weight: 0.0,
+        coefficients: AIR_POLY,
         h_ref: AIR_H_REF,
         phi_ref: AIR_PHI_REF,
     };
@@ -103,7 +180,7 @@ impl Gas {
     pub fn products(far: f64) -> Gas {
         let weight = far / (1.0 + far);
         Gas {
-            weight,
+            coefficients: Coefficients::mixture(weight),
             h_ref: AIR_H_REF + weight * FUEL_H_REF,
             phi_ref: AIR_PHI_REF + weight * FUEL_PHI_REF,
         }
@@ -111,16 +188,7 @@ impl Gas {
 
     /// Specific heat at constant pressure, J/(kg K).
     pub fn cp(&self, t: f64) -> f64 {
-        let z = t / 1000.0;
-        let mut air = 0.0;
-        for a in A.iter().rev() {
-            air = air * z + a;
-        }
-        let mut fuel = 0.0;
-        for b in B.iter().rev() {
-            fuel = fuel * z + b;
-        }
-        1000.0 * (air + self.weight * fuel)
+        horner(&self.coefficients.cp, t)
     }
 
     /// Sensible enthalpy h(T) - h(T_REF), J/kg.
@@ -192,31 +260,14 @@ impl Gas {
 
     /// h without the reference offset: integral of the polynomial, J/kg.
     fn h_raw(&self, t: f64) -> f64 {
-        let z = t / 1000.0;
-        let mut air = 0.0;
-        for (i, a) in A.iter().enumerate().rev() {
-            air = air * z + a / (i as f64 + 1.0);
-        }
-        let mut fuel = 0.0;
-        for (i, b) in B.iter().enumerate().rev() {
-            fuel = fuel * z + b / (i as f64 + 1.0);
-        }
-        1.0e6 * z * (air + self.weight * fuel)
+        t * horner(&self.coefficients.h, t)
     }
 
-    /// phi without the reference offset: A0 ln z + sum A_i z^i / i, J/(kg K).
+    /// phi without the reference offset: A0 ln Tz + sum A_i Tz^i / i (with the
+    /// products terms), J/(kg K).
     fn phi_raw(&self, t: f64) -> f64 {
-        let z = t / 1000.0;
-        let mut air = 0.0;
-        for (i, a) in A.iter().enumerate().skip(1).rev() {
-            air = air * z + a / i as f64;
-        }
-        let mut fuel = 0.0;
-        for (i, b) in B.iter().enumerate().skip(1).rev() {
-            fuel = fuel * z + b / i as f64;
-        }
-        let log = z.ln();
-        1000.0 * (A[0] * log + z * air + self.weight * (B[0] * log + z * fuel))
+        let c = &self.coefficients;
+        c.log * (t.ln() - LN_1000) + t * horner(&c.phi, t)
     }
 }
 

@@ -634,7 +634,9 @@ impl<'a> Prepared<'a> {
     ) -> usize {
         let integ = &self.integrator;
         let scenario = integ.scenario;
-        let coeff = integ.system.coefficients(st.t);
+        // Each output DOF's own coefficient: all of them (`coefficients`) cost a Vec
+        // and the powf of every node, per output row.
+        let coeff = |dof: usize| integ.system.coefficient(dof, st.t);
         let mut col = 0;
         let mut push = |x: f64| {
             columns[col].push(x);
@@ -649,7 +651,7 @@ impl<'a> Prepared<'a> {
             };
             let speed = match prescribed {
                 Some(c) => scenario.speeds[c.speed].profile.value(st.t),
-                None => coeff[node].map_or(0.0, |(q, c, _)| c * st.v[q]),
+                None => coeff(node).map_or(0.0, |(q, c, _)| c * st.v[q]),
             };
             push(angle);
             push(speed);
@@ -666,7 +668,7 @@ impl<'a> Prepared<'a> {
                         (1, Some(g)) => -integ.system.ratio(g, st.t).0,
                         _ => c,
                     };
-                    coeff[dof].map_or(0.0, |(q, cq, _)| c * cq * st.v[q])
+                    coeff(dof).map_or(0.0, |(q, cq, _)| c * cq * st.v[q])
                 })
                 .sum();
             let torque = if integ.active[k] {
