@@ -4,7 +4,7 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 use clap::Args;
-use rotordrive::signal::to_csv;
+use rotordrive::signal::CsvStream;
 use rotordrive::simulate;
 
 use super::output::{emit, CliError};
@@ -60,7 +60,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             let _ = err.flush();
         }
     };
-    let result = prepared.run(&mut progress);
+    // The CSV is formatted on a second thread as the rows come (the same text as
+    // `to_csv`); it is written below, atomically, only if the run succeeds.
+    let mut csv = None;
+    let result = prepared.run_with_rows(&mut progress, &mut |row| {
+        csv.get_or_insert_with(|| CsvStream::new(row.len()))
+            .push(row)
+    });
     if show {
         eprintln!();
     }
@@ -72,8 +78,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         );
     }
     let names: Vec<&str> = result.names.iter().map(String::as_str).collect();
-    let columns: Vec<&[f64]> = result.columns.iter().map(Vec::as_slice).collect();
-    let text = to_csv(&names, &columns);
+    let text = csv
+        .unwrap_or_else(|| CsvStream::new(names.len()))
+        .finish(&names);
     if let Some(plot) = &args.plot {
         let title = format!("{}: {}", model.name, args.scenario.display());
         rotordrive::report::history::time_histories(plot, &title, &result.names, &result.columns)

@@ -83,8 +83,8 @@ impl Inversion {
 
 /// Polynomial coefficients of one mixture in powers of T itself (K), not of
 /// Tz = T/1000: the air and products terms added once per mixture and the
-/// scale 1000^-i folded in, so that each property is one Horner chain without
-/// a division. Same polynomials as [`A`] and [`B`]; only the rounding differs
+/// scale 1000^-i folded in, so that each property is one polynomial without a
+/// division. Same polynomials as [`A`] and [`B`]; only the rounding differs
 /// (a few ulps, BENCHMARKS.md "Coupled two-engine run").
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Coefficients {
@@ -146,7 +146,10 @@ const FUEL_POLY: Coefficients = Coefficients::scaled([
 /// ln 1000: phi_raw needs ln Tz = ln T - ln 1000.
 const LN_1000: f64 = 3.0 * std::f64::consts::LN_10;
 
-/// Horner's rule: sum c[i] x^i.
+/// Horner's rule: sum c[i] x^i. For h and phi, whose rounding sets where the
+/// inversions land: Estrin's scheme ([`estrin8`]) rounds about twice as far from
+/// the exact polynomial near 2000 K (an inversion then lands 1.2e-11 K from
+/// bisection's root, beyond the 1e-11 K of the test).
 #[inline(always)]
 fn horner<const N: usize>(c: &[f64; N], x: f64) -> f64 {
     let mut acc = c[N - 1];
@@ -156,6 +159,20 @@ fn horner<const N: usize>(c: &[f64; N], x: f64) -> f64 {
         acc = acc * x + c[i];
     }
     acc
+}
+
+/// sum c[i] x^i for degree 8 by Estrin's scheme: the pairs c[2k] + c[2k+1] x are
+/// independent, so the longest dependent chain is four multiply-adds instead of
+/// Horner's eight. For cp: in a Newton step cp and then a division run beside
+/// h or phi, and were the longer chain; cp only sets the step's slope (and the
+/// combustor's cv), not where the inversion converges.
+#[inline(always)]
+fn estrin8(c: &[f64; 9], x: f64) -> f64 {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let low = (c[0] + c[1] * x) + (c[2] + c[3] * x) * x2;
+    let high = (c[4] + c[5] * x) + (c[6] + c[7] * x) * x2;
+    low + (high + c[8] * x4) * x4
 }
 
 /// A gas of given fuel-air ratio: the factor of the products correction.
@@ -188,7 +205,7 @@ impl Gas {
 
     /// Specific heat at constant pressure, J/(kg K).
     pub fn cp(&self, t: f64) -> f64 {
-        horner(&self.coefficients.cp, t)
+        estrin8(&self.coefficients.cp, t)
     }
 
     /// Sensible enthalpy h(T) - h(T_REF), J/kg.

@@ -13,7 +13,9 @@
 //!   response of `scipy.signal.butter(..., output="sos", fs=fs)`;
 //! - [`filtfilt`]: [`sosfilt`] and zero-phase [`sosfiltfilt`] as scipy's;
 //! - [`number`]: shortest round-trip text of a float ([`push_number`]), as `format!`;
-//! - [`table`]: named numeric columns of a CSV time history ([`Table`]).
+//! - [`table`]: named numeric columns of a CSV time history ([`Table`]);
+//! - [`csv_stream`]: CSV rows formatted on a second thread as a run produces them
+//!   ([`CsvStream`]), the same text as [`to_csv`].
 //!
 //! Every failure is a [`SignalError`] carrying the offending index or value.
 //!
@@ -21,6 +23,7 @@
 //! `tests/reference/scipy_signal_refs.py`.
 
 pub mod butterworth;
+pub mod csv_stream;
 mod error;
 pub mod filtfilt;
 pub mod number;
@@ -33,6 +36,7 @@ pub mod window;
 #[cfg(test)]
 mod reference_tests;
 
+pub use csv_stream::CsvStream;
 pub use butterworth::{butter, magnitude_response, Band, Section, MAX_ORDER};
 pub use error::SignalError;
 pub use filtfilt::{filtfilt_padlen, sosfilt, sosfilt_with_state, sosfilt_zi, sosfiltfilt};

@@ -1,7 +1,7 @@
 //! Columns of a CSV time-history file (a header of names, then numbers), as written by
 //! `rotordrive simulate` or by `numpy.savetxt(..., delimiter=",", header=..., comments="")`.
 
-use super::number::push_number;
+use super::csv_stream::push_row;
 use std::collections::BTreeMap;
 
 /// Why a CSV table could not be read.
@@ -160,13 +160,7 @@ pub fn to_csv(names: &[&str], columns: &[&[f64]]) -> String {
     out.push_str(&names.join(","));
     out.push('\n');
     for r in 0..rows {
-        for (c, col) in columns.iter().enumerate() {
-            if c > 0 {
-                out.push(',');
-            }
-            push_number(&mut out, col[r]);
-        }
-        out.push('\n');
+        push_row(&mut out, columns.iter().map(|col| col[r]));
     }
     out
 }

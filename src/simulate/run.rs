@@ -476,7 +476,21 @@ impl<'a> Prepared<'a> {
     ///
     /// # Errors
     /// [`SimulateError::Failed`] if the state stops being finite or a clutch chatters.
-    pub fn run(mut self, progress: &mut dyn FnMut(f64)) -> Result<SimResult, SimulateError> {
+    pub fn run(self, progress: &mut dyn FnMut(f64)) -> Result<SimResult, SimulateError> {
+        self.run_with_rows(progress, &mut |_| {})
+    }
+
+    /// [`Self::run`], handing each output row (the values of [`SimResult::names`], in
+    /// order) to `row` as soon as it is complete: a CSV can be formatted while the
+    /// run goes on (`signal::CsvStream`).
+    ///
+    /// # Errors
+    /// As [`Self::run`].
+    pub fn run_with_rows(
+        mut self,
+        progress: &mut dyn FnMut(f64),
+        row: &mut dyn FnMut(&[f64]),
+    ) -> Result<SimResult, SimulateError> {
         let scenario = self.integrator.scenario;
         let model = self.integrator.model;
         let set = &scenario.settings;
@@ -547,6 +561,7 @@ impl<'a> Prepared<'a> {
             names.extend(c.column_names(model));
         }
         let mut columns = vec![Vec::with_capacity(samples + 1); names.len()];
+        let mut values = Vec::with_capacity(names.len());
         let mut st = self.initial.clone();
         let mut steps = 0;
         let report_every = (samples / 100).max(1);
@@ -604,6 +619,9 @@ impl<'a> Prepared<'a> {
                     col += 1;
                 });
             }
+            values.clear();
+            values.extend(columns.iter().map(|c| c[i]));
+            row(&values);
             if i % report_every == 0 {
                 progress(i as f64 / samples.max(1) as f64);
             }
