@@ -139,9 +139,8 @@ impl Coefficients {
 
 /// [`A`] and [`B`] (padded with a zero) scaled.
 const AIR_POLY: Coefficients = Coefficients::scaled(A);
-const FUEL_POLY: Coefficients = Coefficients::scaled([
-    B[0], B[1], B[2], B[3], B[4], B[5], B[6], B[7], 0.0,
-]);
+const FUEL_POLY: Coefficients =
+    Coefficients::scaled([B[0], B[1], B[2], B[3], B[4], B[5], B[6], B[7], 0.0]);
 
 /// ln 1000: phi_raw needs ln Tz = ln T - ln 1000.
 const LN_1000: f64 = 3.0 * std::f64::consts::LN_10;

@@ -147,7 +147,13 @@ mod tests {
         let a: Vec<f64> = (0..rows).map(|i| i as f64 * 1e-3).collect();
         let b: Vec<f64> = (0..rows).map(|i| (i as f64 / 3.0).sin() * 1e-7).collect();
         let c: Vec<f64> = (0..rows)
-            .map(|i| if i % 5 == 0 { -0.0 } else { 6.02e23 / (i as f64) })
+            .map(|i| {
+                if i % 5 == 0 {
+                    -0.0
+                } else {
+                    6.02e23 / (i as f64)
+                }
+            })
             .collect();
         let mut stream = CsvStream::new(3);
         for i in 0..rows {

@@ -36,8 +36,8 @@ pub mod window;
 #[cfg(test)]
 mod reference_tests;
 
-pub use csv_stream::CsvStream;
 pub use butterworth::{butter, magnitude_response, Band, Section, MAX_ORDER};
+pub use csv_stream::CsvStream;
 pub use error::SignalError;
 pub use filtfilt::{filtfilt_padlen, sosfilt, sosfilt_with_state, sosfilt_zi, sosfiltfilt};
 pub use number::push_number;
