@@ -85,7 +85,7 @@ impl Inversion {
 /// Tz = T/1000: the air and products terms added once per mixture and the
 /// scale 1000^-i folded in, so that each property is one polynomial without a
 /// division. Same polynomials as [`A`] and [`B`]; only the rounding differs
-/// (a few ulps, BENCHMARKS.md "Coupled two-engine run").
+/// (a few ulps, BENCHMARKS.md "Coupled two-engine run at 100x").
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Coefficients {
     /// cp = sum cp[i] T^i, J/(kg K).

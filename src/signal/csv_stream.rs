@@ -1,7 +1,7 @@
 //! CSV rows formatted on a second thread while a simulation produces them.
 //!
 //! Formatting the numbers of a long time history (shortest round-trip text) costs
-//! about a sixth of a coupled engine run (BENCHMARKS.md, "Coupled two-engine run");
+//! about a tenth of a coupled engine run (BENCHMARKS.md, "Coupled two-engine run at 100x");
 //! done as the rows arrive, on another core, it no longer adds to the run's wall
 //! time. The text is byte for byte what [`super::to_csv`] writes for the same
 //! columns: both lay out a row with [`push_row`]. Rows travel in batches through a
