@@ -476,7 +476,21 @@ impl<'a> Prepared<'a> {
     ///
     /// # Errors
     /// [`SimulateError::Failed`] if the state stops being finite or a clutch chatters.
-    pub fn run(mut self, progress: &mut dyn FnMut(f64)) -> Result<SimResult, SimulateError> {
+    pub fn run(self, progress: &mut dyn FnMut(f64)) -> Result<SimResult, SimulateError> {
+        self.run_with_rows(progress, &mut |_| {})
+    }
+
+    /// [`Self::run`], handing each output row (the values of [`SimResult::names`], in
+    /// order) to `row` as soon as it is complete: a CSV can be formatted while the
+    /// run goes on (`signal::CsvStream`).
+    ///
+    /// # Errors
+    /// As [`Self::run`].
+    pub fn run_with_rows(
+        mut self,
+        progress: &mut dyn FnMut(f64),
+        row: &mut dyn FnMut(&[f64]),
+    ) -> Result<SimResult, SimulateError> {
         let scenario = self.integrator.scenario;
         let model = self.integrator.model;
         let set = &scenario.settings;
@@ -547,6 +561,7 @@ impl<'a> Prepared<'a> {
             names.extend(c.column_names(model));
         }
         let mut columns = vec![Vec::with_capacity(samples + 1); names.len()];
+        let mut values = Vec::with_capacity(names.len());
         let mut st = self.initial.clone();
         let mut steps = 0;
         let report_every = (samples / 100).max(1);
@@ -604,6 +619,9 @@ impl<'a> Prepared<'a> {
                     col += 1;
                 });
             }
+            values.clear();
+            values.extend(columns.iter().map(|c| c[i]));
+            row(&values);
             if i % report_every == 0 {
                 progress(i as f64 / samples.max(1) as f64);
             }
@@ -634,7 +652,9 @@ impl<'a> Prepared<'a> {
     ) -> usize {
         let integ = &self.integrator;
         let scenario = integ.scenario;
-        let coeff = integ.system.coefficients(st.t);
+        // Each output DOF's own coefficient: all of them (`coefficients`) cost a Vec
+        // and the powf of every node, per output row.
+        let coeff = |dof: usize| integ.system.coefficient(dof, st.t);
         let mut col = 0;
         let mut push = |x: f64| {
             columns[col].push(x);
@@ -649,7 +669,7 @@ impl<'a> Prepared<'a> {
             };
             let speed = match prescribed {
                 Some(c) => scenario.speeds[c.speed].profile.value(st.t),
-                None => coeff[node].map_or(0.0, |(q, c, _)| c * st.v[q]),
+                None => coeff(node).map_or(0.0, |(q, c, _)| c * st.v[q]),
             };
             push(angle);
             push(speed);
@@ -666,7 +686,7 @@ impl<'a> Prepared<'a> {
                         (1, Some(g)) => -integ.system.ratio(g, st.t).0,
                         _ => c,
                     };
-                    coeff[dof].map_or(0.0, |(q, cq, _)| c * cq * st.v[q])
+                    coeff(dof).map_or(0.0, |(q, cq, _)| c * cq * st.v[q])
                 })
                 .sum();
             let torque = if integ.active[k] {
