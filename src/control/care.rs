@@ -14,7 +14,8 @@
 //!    Q (`pbh.rs`), to report the offending mode;
 //! 5. Newton-Kleinman refinement in defect-correction form: with
 //!    `F = A - G S` and the residual `Res(S)`, solve the Lyapunov equation
-//!    `F^T D + D F + Res(S) = 0` (sign function again) and set `S += D`,
+//!    `F^T D + D F + Res(S) = 0` (a sign iteration replayed from the stored
+//!    steps of step 3, `replay.rs`) and set `S += D`,
 //!    until the relative residual of the *unscaled* problem stops improving;
 //! 6. check that `A - G S` is Hurwitz; a closed-loop pole within
 //!    `1e-9 ||A_bal||_F` of the axis gets a PBH test at that pole, since an
@@ -187,20 +188,20 @@ pub(crate) fn solve(p: &Problem) -> Result<Solved, ControlError> {
 
 /// Sign function, refinement and the closed-loop check.
 fn attempt(p: &Problem, sc: &Scaled) -> Result<Solved, ControlError> {
-    let (mut s_sc, sign_iterations) = sign::care_sign(&sc.a, &sc.g, &sc.q)?;
+    let (mut s_sc, sign_iterations, sign_steps) = sign::care_sign(&sc.a, &sc.g, &sc.q)?;
     let mut s = sc.unscale(&s_sc);
     let (_, mut best) = residual(&p.a, &p.bt, &p.q, &s);
     let mut history = vec![best];
     let mut refinement_steps = 0;
-    // Refinement needs a stabilizing start, A - G S Hurwitz: the Lyapunov
-    // sign iteration checks that itself (its F converges to -I only then)
-    // and fails otherwise, which ends the refinement.
+    // Refinement needs a stabilizing start, A - G S Hurwitz: the replayed
+    // Lyapunov iteration checks that itself (its F converges to -I only
+    // then) and fails otherwise, which ends the refinement.
     let target = target_residual(p.a.rows());
     if best >= target {
         for _ in 0..MAX_REFINE {
             let (res_sc, _) = residual(&sc.a, &sc.bt, &sc.q, &s_sc);
-            let f = sc.a.sub(&sc.g.mul(&s_sc));
-            let Ok((delta, _)) = sign::lyapunov_sign(&f, &res_sc) else {
+            // F^T D + D F + Res = 0, F = A - G S, from the stored sign steps.
+            let Ok(delta) = sign_steps.lyapunov(&s_sc, &res_sc) else {
                 break;
             };
             let cand_sc = s_sc.add(&delta).symmetrize();

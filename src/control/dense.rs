@@ -14,11 +14,16 @@
 //! (see `sign.rs`).
 
 use super::matrix::Matrix;
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::lblt::factor::{
+    cholesky_in_place as lblt_in_place, cholesky_in_place_scratch as lblt_scratch, LbltParams,
+};
 use faer::linalg::matmul::matmul as gemm;
 use faer::linalg::matmul::triangular::{matmul as triangular_matmul, BlockStructure};
-use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
+use faer::linalg::solvers::{Solve, SolveLstsq};
 use faer::linalg::triangular_inverse::invert_unit_lower_triangular;
-use faer::{c64, Accum, Mat, MatMut, MatRef, Par, Side};
+use faer::{c64, Accum, Mat, MatMut, MatRef, Par, Side, Spec};
 
 /// Zero-copy view of the row-major storage.
 fn view(m: &Matrix) -> MatRef<'_, f64> {
@@ -43,6 +48,7 @@ fn from_faer(m: &Mat<f64>) -> Matrix {
 
 /// The transpose of the column-major `m` as a row-major [`Matrix`]: a copy
 /// of contiguous columns.
+#[cfg(test)]
 fn from_faer_t(m: &Mat<f64>) -> Matrix {
     let (r, c) = (m.nrows(), m.ncols());
     let mut data = Vec::with_capacity(r * c);
@@ -63,13 +69,45 @@ pub(crate) fn matmul(a: &Matrix, b: &Matrix, transpose_a: bool) -> Matrix {
     out
 }
 
+/// The congruence `m^T w m` of a symmetric `w` (n x n, both): `y = w m` by
+/// GEMM, then only the lower half of `m^T y` (faer's triangular product,
+/// half the flops of a second GEMM), mirrored, so the result is exactly
+/// symmetric.
+pub(crate) fn congruence(m: &Matrix, w: &Matrix) -> Matrix {
+    let n = m.rows();
+    let y = matmul(w, m, false);
+    let mut out = Matrix::zeros(n, n);
+    let dst = MatMut::from_row_major_slice_mut(out.as_mut_slice(), n, n);
+    triangular_matmul(
+        dst,
+        BlockStructure::TriangularLower,
+        Accum::Replace,
+        view_t(m),
+        BlockStructure::Rectangular,
+        view(&y),
+        BlockStructure::Rectangular,
+        1.0,
+        Par::Seq,
+    );
+    let data = out.as_mut_slice();
+    for i in 0..n {
+        for j in 0..i {
+            data[j * n + i] = data[i * n + j];
+        }
+    }
+    out
+}
+
 /// Inverse by LU with partial pivoting, and `ln |det|`. `None` if a pivot is
 /// zero or anything is not finite.
 ///
 /// The row-major storage of `m` read column-major is `m^T`; its inverse
 /// `m^-T`, column-major, read row-major is `m^-1`. So LU runs on `m^T`
 /// (same determinant, same stability) and nothing is copied strided.
+/// (Used by the Lyapunov sign iteration the refinement is tested against.)
+#[cfg(test)]
 pub(crate) fn inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
+    use faer::linalg::solvers::DenseSolveCore;
     let lu = view_t(m).partial_piv_lu();
     let u = lu.U();
     let mut logdet = 0.0;
@@ -86,9 +124,11 @@ pub(crate) fn inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
 
 /// Inverse of a symmetric (indefinite) matrix by the Bunch-Kaufman
 /// factorisation `W = P^T L B L^T P` (L unit lower, B block diagonal with
-/// 1 x 1 and 2 x 2 blocks), and `ln |det|` from the blocks of B. The lower
-/// triangle is read; the inverse is exactly symmetric. `None` if a block is
-/// singular or anything is not finite.
+/// 1 x 1 and 2 x 2 blocks), and `ln |det|` from the blocks of B. The upper
+/// triangle is read (as the lower triangle of the column-major view, with no
+/// strided copy; the matrices of the sign iteration are exactly symmetric);
+/// the inverse is exactly symmetric. `None` if a block is singular or
+/// anything is not finite.
 ///
 /// `W^-1 = P^T (L^-T B^-1 L^-1) P` is formed as LAPACK `sytri` does: invert
 /// L (`n^3/3` flops), scale its rows by `B^-1`, and only the lower half of
@@ -96,10 +136,26 @@ pub(crate) fn inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
 /// `n^3` flops in all, against `2.3 n^3` for solving with the identity.
 pub(crate) fn symmetric_inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
     let n = m.rows();
-    let f = view(m).lblt(Side::Lower);
-    let (d, e) = (f.B_diag().column_vector(), f.B_subdiag().column_vector());
+    // Exactly symmetric, so the row-major storage read column-major (faer's
+    // preferred layout, a contiguous copy) is m itself.
+    let mut f = view_t(m).to_owned();
+    let mut subdiag = Diag::<f64>::zeros(n);
+    let (mut perm, mut perm_inv) = (vec![0usize; n], vec![0usize; n]);
+    let params: Spec<LbltParams, f64> = Default::default();
+    let mut mem = MemBuffer::new(lblt_scratch::<usize, f64>(n, Par::Seq, params));
+    lblt_in_place(
+        f.as_mut(),
+        subdiag.as_mut(),
+        &mut perm,
+        &mut perm_inv,
+        Par::Seq,
+        MemStack::new(&mut mem),
+        params,
+    );
+    let e = subdiag.column_vector();
+    // L is the strict lower triangle of f (unit diagonal implied).
     let mut linv = Mat::<f64>::zeros(n, n);
-    invert_unit_lower_triangular(linv.as_mut(), f.L(), Par::Seq);
+    invert_unit_lower_triangular(linv.as_mut(), f.as_ref(), Par::Seq);
     for i in 0..n {
         linv[(i, i)] = 1.0;
     }
@@ -110,7 +166,7 @@ pub(crate) fn symmetric_inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
     while i < n {
         if i + 1 < n && e[i] != 0.0 {
             // 2 x 2 block [[a, b], [b, c]]: inverse [[c, -b], [-b, a]] / det.
-            let (a, b, c) = (d[i], e[i], d[i + 1]);
+            let (a, b, c) = (f[(i, i)], e[i], f[(i + 1, i + 1)]);
             let det = a * c - b * b;
             if det == 0.0 || !det.is_finite() {
                 return None;
@@ -123,7 +179,7 @@ pub(crate) fn symmetric_inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
             }
             i += 2;
         } else {
-            let a = d[i];
+            let a = f[(i, i)];
             if a == 0.0 || !a.is_finite() {
                 return None;
             }
@@ -147,7 +203,6 @@ pub(crate) fn symmetric_inverse_logdet(m: &Matrix) -> Option<(Matrix, f64)> {
         Par::Seq,
     );
     // (P b)_i = b_perm[i], so W^-1[perm[i], perm[j]] = Z[i, j].
-    let perm = f.P().arrays().0;
     let mut inv = Matrix::zeros(n, n);
     for j in 0..n {
         for i in j..n {
@@ -343,6 +398,27 @@ mod tests {
                 assert!((inv[(i, j)] - want[i][j]).abs() < 1e-15, "{i}{j}");
             }
         }
+    }
+
+    #[test]
+    fn congruence_is_the_exactly_symmetric_triple_product() {
+        // Second method: the two plain products. Same sums in a different
+        // order: a few ulps of the O(n^2) entries (1e-13 relative).
+        let n = 7;
+        let m = Matrix::from_fn(n, n, |i, j| {
+            ((i * n + j) as f64 * 0.37).sin() + (i == j) as u8 as f64
+        });
+        let w = Matrix::from_fn(n, n, |i, j| ((i + j) as f64).cos() + (i * j) as f64 * 0.1);
+        let want = m.t().mul(&w).mul(&m);
+        let got = congruence(&m, &w);
+        assert_eq!(got, got.t(), "exactly symmetric");
+        assert!(got.sub(&want).max_abs() <= 1e-13 * want.max_abs());
+        // 2 x 2 by hand: m = [[1, 2], [0, 1]], w = [[1, 0], [0, -1]]:
+        // m^T w m = [[1, 2], [2, 3]].
+        let m = Matrix::from_rows(&[vec![1.0, 2.0], vec![0.0, 1.0]], 2);
+        let w = Matrix::from_rows(&[vec![1.0, 0.0], vec![0.0, -1.0]], 2);
+        let want = Matrix::from_rows(&[vec![1.0, 2.0], vec![2.0, 3.0]], 2);
+        assert_eq!(congruence(&m, &w), want);
     }
 
     #[test]

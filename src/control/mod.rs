@@ -24,6 +24,7 @@ mod error;
 mod lqr;
 pub(crate) mod matrix;
 mod pbh;
+mod replay;
 mod scaling;
 mod sign;
 mod validate;

@@ -10,49 +10,54 @@
 //!   `sign(H) = -J W_inf` has the stable invariant subspace `[I; S]` as the
 //!   kernel of `sign(H) + I`, and S follows from an overdetermined
 //!   least-squares problem.
-//! * [`lyapunov_sign`]: `F^T X + X F + W = 0` for stable F from the sign of
-//!   `[[F^T, W], [0, -F]] = [[-I, 2X], [0, I]]` after convergence.
+//! * `lyapunov_sign` (tests only: the refinement replays the Hamiltonian
+//!   steps instead, `replay.rs`): `F^T X + X F + W = 0` for stable F from the
+//!   sign of `[[F^T, W], [0, -F]] = [[-I, 2X], [0, I]]` after convergence.
 //!
 //! Determinant scaling `c = |det|^(-1/dim)` (Byers) makes both converge in a
 //! few tens of steps even when the eigenvalues span many decades; it is
 //! switched off near convergence to keep the final quadratic phase.
+//!
+//! Stopping: in the unscaled quadratic phase the error left after a step of
+//! relative size `delta` is about `C delta^2` (measured `C` = 2.2-2.4 on the
+//! stiff 60-state chain: steps 1.2e-3, 3.2e-6, 2.4e-11 in a row), so the
+//! iteration stops as soon as `4 delta^2` is below the accuracy it is asked
+//! for instead of taking a confirming step whose size is already known to be
+//! at the rounding level.
 
 use super::dense;
 use super::error::ControlError;
 use super::matrix::Matrix;
+use super::replay::SignHistory;
 
 /// Upper bound on Newton steps of the sign iteration.
 const MAX_ITER: usize = 100;
 /// Relative step below which determinant scaling is switched off.
 const SCALING_OFF: f64 = 1e-2;
-/// Relative step after which one last step is taken and the iteration stops.
-const CONVERGED: f64 = 1e-10;
+/// Relative accuracy asked of the iterate: the rounding unit (stop once
+/// `4 delta^2 <= eps`, i.e. after a step below ~7e-9).
+const TOL: f64 = f64::EPSILON;
 
 /// Tracks the relative step of a sign iteration and decides when to stop.
 struct Stopper {
     prev: f64,
-    last_step: bool,
 }
 
 impl Stopper {
     fn new() -> Self {
         Stopper {
             prev: f64::INFINITY,
-            last_step: false,
         }
     }
 
-    /// `true` when the iteration should stop after this step.
-    fn done(&mut self, delta: f64) -> bool {
-        if self.last_step {
-            return true;
-        }
+    /// `true` when the iteration should stop after this step of relative
+    /// size `delta`: it was unscaled (`scaled == false`, the quadratic phase)
+    /// and the predicted error `4 delta^2` is at most `tol`, or the steps
+    /// stagnated at the rounding level.
+    fn done(&mut self, delta: f64, scaled: bool, tol: f64) -> bool {
         let stagnated = self.prev < 1e-6 && delta > 0.5 * self.prev;
         self.prev = delta;
-        if delta < CONVERGED {
-            self.last_step = true;
-        }
-        stagnated
+        stagnated || (!scaled && 4.0 * delta * delta <= tol)
     }
 }
 
@@ -113,12 +118,13 @@ fn hamiltonian_step(w: &mut Matrix, x: &Matrix, alpha: f64, beta: f64) -> f64 {
 }
 
 /// Stabilizing solution of `A^T S + S A - S G S + Q = 0` by the Hamiltonian
-/// sign function; returns `(S, Newton steps)`.
+/// sign function; returns `(S, Newton steps, the steps' scalings and
+/// inverses)`, the last for the refinement's Lyapunov solves (`replay.rs`).
 pub(crate) fn care_sign(
     a: &Matrix,
     g: &Matrix,
     q: &Matrix,
-) -> Result<(Matrix, usize), ControlError> {
+) -> Result<(Matrix, usize, SignHistory), ControlError> {
     let n = a.rows();
     // W = J H = [[-Q, -A^T], [-A, G]] (symmetric).
     let mut w = Matrix::zeros(2 * n, 2 * n);
@@ -130,6 +136,7 @@ pub(crate) fn care_sign(
     let mut scaling = true;
     let mut delta = f64::INFINITY;
     let mut iterations = 0;
+    let mut history = SignHistory::new();
     loop {
         if iterations == MAX_ITER {
             return Err(no_convergence("Hamiltonian", iterations, delta));
@@ -144,13 +151,15 @@ pub(crate) fn care_sign(
             1.0
         };
         delta = hamiltonian_step(&mut w, &x, 0.5 * c, 0.5 / c);
+        history.record(c, &x);
         if !delta.is_finite() {
             return Err(singular("Hamiltonian", iterations));
         }
+        let scaled = scaling;
         if delta < SCALING_OFF {
             scaling = false;
         }
-        if stop.done(delta) {
+        if stop.done(delta, scaled, TOL) {
             break;
         }
     }
@@ -166,16 +175,19 @@ pub(crate) fn care_sign(
     if !s.max_abs().is_finite() {
         return Err(singular("Hamiltonian (subspace extraction)", iterations));
     }
-    Ok((s, iterations))
+    Ok((s, iterations, history))
 }
 
-/// Solution X of `F^T X + X F + W = 0` for stable `F` (symmetric `W`);
-/// returns `(X, Newton steps)`.
+/// Solution X of `F^T X + X F + W = 0` for stable `F` (symmetric `W`) by
+/// its own sign iteration; returns `(X, Newton steps)`. The refinement
+/// replays the Hamiltonian iteration instead (`replay.rs`); this is the
+/// second method its tests compare with.
 ///
 /// The iterate of F converges to `sign(F)`, which is `-I` exactly when F is
 /// Hurwitz; any eigenvalue in the right half-plane leaves an eigenvalue `+1`
 /// and `||F_inf + I||_2 >= 2`. So the iteration itself proves stability: an
 /// error if the limit is not `-I` (no eigenvalue solver needed).
+#[cfg(test)]
 pub(crate) fn lyapunov_sign(f: &Matrix, w: &Matrix) -> Result<(Matrix, usize), ControlError> {
     let n = f.rows();
     let mut f = f.clone();
@@ -197,18 +209,19 @@ pub(crate) fn lyapunov_sign(f: &Matrix, w: &Matrix) -> Result<(Matrix, usize), C
             1.0
         };
         let (alpha, beta) = (0.5 * c, 0.5 / c);
-        let mut wnext = finv.tmul(&w).mul(&finv);
+        // F^-T W F^-1 is exactly symmetric, and so is the combination.
+        let mut wnext = dense::congruence(&finv, &w);
         wnext.axpby_in_place(beta, &w, alpha);
-        wnext.symmetrize_in_place();
         w = wnext;
         delta = f.axpby_in_place(alpha, &finv, beta);
         if !delta.is_finite() {
             return Err(singular("Lyapunov", iterations));
         }
+        let scaled = scaling;
         if delta < SCALING_OFF {
             scaling = false;
         }
-        if stop.done(delta) {
+        if stop.done(delta, scaled, TOL) {
             break;
         }
     }
@@ -236,7 +249,7 @@ mod tests {
     fn scalar_care_matches_closed_form() {
         // a s + s a - g s^2 + q = 0 with a = -1, g = 4, q = 3:
         // s = (a + sqrt(a^2 + g q)) / g = (sqrt(13) - 1) / 4.
-        let (s, _) = care_sign(
+        let (s, _, _) = care_sign(
             &Matrix::from_rows(&[vec![-1.0]], 1),
             &Matrix::from_rows(&[vec![4.0]], 1),
             &Matrix::from_rows(&[vec![3.0]], 1),
