@@ -6,6 +6,7 @@
 mod common;
 
 use common::jacobi::{add_rank_one, generalized_eigenvalues, unit};
+use common::planetary::FREE_PLANETARY;
 use common::{elastic_hz, model, rel, rotordrive, solve};
 use rotordrive::analysis::{Method, Selection};
 use rotordrive::assembly::constrained::ConstrainedSystem;
@@ -104,50 +105,6 @@ ratio = "290:62"
     assert!(rel(m.speed_ratio[1], 290.0 / 62.0) < 1e-14);
 }
 
-/// A free planetary: sun, carrier, ring each on a shaft to an inertia.
-const FREE: &str = r#"
-[reference]
-node = "carrier"
-speed = 100.0
-[[node]]
-name = "sun"
-inertia = 0.03
-[[node]]
-name = "carrier"
-inertia = 0.4
-[[node]]
-name = "ring"
-inertia = 0.9
-[[node]]
-name = "a"
-inertia = 0.2
-[[node]]
-name = "b"
-inertia = 5.0
-[[node]]
-name = "c"
-inertia = 1.1
-speed = 50.0
-[[shaft]]
-between = ["sun", "a"]
-stiffness = 3.0e3
-[[shaft]]
-between = ["carrier", "b"]
-stiffness = 8.0e4
-[[shaft]]
-between = ["ring", "c"]
-stiffness = 2.5e4
-[[planetary]]
-name = "free"
-sun = "sun"
-carrier = "carrier"
-ring = "ring"
-radii = { sun = "50 mm", ring = "150 mm" }
-planets = 3
-planet_inertia = 0.002
-planet_mass = 1.2
-"#;
-
 /// The free planetary's Lagrangian by hand on x = (th_s, th_c, th_a, th_b, th_c2):
 /// th_r = ((r_s + r_r) th_c - r_s th_s) / r_r (Willis), planet spin
 /// w_p = (r_c w_c - r_s w_s) / r_p with r_c = 0.1, r_p = 0.05.
@@ -188,7 +145,7 @@ fn free_planetary_matches_a_hand_lagrangian() {
         .iter()
         .map(|l| l.sqrt() / (2.0 * std::f64::consts::PI))
         .collect();
-    let fem = solve(&model(FREE), Method::Fem, Selection::Count(3));
+    let fem = solve(&model(FREE_PLANETARY), Method::Fem, Selection::Count(3));
     assert_eq!(fem.modes.iter().filter(|m| m.rigid).count(), 2);
     let got = elastic_hz(&fem);
     assert_eq!(got.len(), 3);
@@ -211,7 +168,7 @@ fn free_planetary_matches_a_hand_lagrangian() {
 fn speeds_come_from_the_willis_equation() {
     // Carrier 100 rad/s (reference), ring 50 rad/s given:
     // w_s = ((r_s + r_r) w_c - r_r w_r) / r_s = (0.2 * 100 - 0.15 * 50) / 0.05 = 250.
-    let m = model(FREE);
+    let m = model(FREE_PLANETARY);
     let expect = [2.5, 1.0, 0.5, 2.5, 1.0, 0.5];
     for (got, want) in m.speed_ratio.iter().zip(expect) {
         // 1e-14: a 2x2 elimination of exact decimal data.

@@ -6,6 +6,7 @@
 mod common;
 
 use common::jacobi::{add_rank_one, generalized_eigenvalues, unit};
+use common::planetary::FREE_PLANETARY;
 use common::{elastic_hz, model, rel, rotordrive, solve};
 use rotordrive::analysis::{Method, Selection};
 use rotordrive::assembly::constrained::ConstrainedSystem;
@@ -121,51 +122,7 @@ ring_mesh_stiffness = "300 kN/mm"
 /// The free planetary of tests/planetary.rs (three shafts to inertias,
 /// planet inertia and mass), with `meshes` added to the planetary.
 fn free(meshes: &str) -> String {
-    format!(
-        r#"
-[reference]
-node = "carrier"
-speed = 100.0
-[[node]]
-name = "sun"
-inertia = 0.03
-[[node]]
-name = "carrier"
-inertia = 0.4
-[[node]]
-name = "ring"
-inertia = 0.9
-[[node]]
-name = "a"
-inertia = 0.2
-[[node]]
-name = "b"
-inertia = 5.0
-[[node]]
-name = "c"
-inertia = 1.1
-speed = 50.0
-[[shaft]]
-between = ["sun", "a"]
-stiffness = 3.0e3
-[[shaft]]
-between = ["carrier", "b"]
-stiffness = 8.0e4
-[[shaft]]
-between = ["ring", "c"]
-stiffness = 2.5e4
-[[planetary]]
-name = "free"
-sun = "sun"
-carrier = "carrier"
-ring = "ring"
-radii = {{ sun = "50 mm", ring = "150 mm" }}
-planets = 3
-planet_inertia = 0.002
-planet_mass = 1.2
-{meshes}
-"#
-    )
+    format!("{FREE_PLANETARY}{meshes}\n")
 }
 
 const RS: f64 = 0.05;

@@ -238,12 +238,7 @@ impl Reader<'_, '_> {
         span: Range<usize>,
         element: &str,
     ) -> Option<Vec<f64>> {
-        let values: Option<Vec<f64>> = match v {
-            DeValue::Array(items) if !items.is_empty() => {
-                items.iter().map(|x| number_of(x.get_ref())).collect()
-            }
-            _ => None,
-        };
+        let values = number_list(v);
         match values {
             Some(orders) if orders.iter().all(|x| x.is_finite() && *x > 0.0) => Some(orders),
             _ => {
@@ -302,12 +297,7 @@ impl Reader<'_, '_> {
         span: Range<usize>,
         element: &str,
     ) -> Option<Vec<f64>> {
-        let values: Option<Vec<f64>> = match v {
-            DeValue::Array(items) if !items.is_empty() => {
-                items.iter().map(|x| number_of(x.get_ref())).collect()
-            }
-            _ => None,
-        };
+        let values = number_list(v);
         let rule = match &values {
             None => Some("must be a non-empty list of numbers".to_string()),
             Some(s) if s.iter().any(|x| !(x.is_finite() && *x > 0.0)) => {
@@ -333,5 +323,15 @@ impl Reader<'_, '_> {
                 None
             }
         }
+    }
+}
+
+/// A non-empty array of plain numbers (`None` for anything else).
+fn number_list(v: &DeValue<'_>) -> Option<Vec<f64>> {
+    match v {
+        DeValue::Array(items) if !items.is_empty() => {
+            items.iter().map(|x| number_of(x.get_ref())).collect()
+        }
+        _ => None,
     }
 }

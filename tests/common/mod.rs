@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod jacobi;
+pub mod planetary;
 
 use rotordrive::analysis::{self, Method, ModalParams, ModalResult, Selection};
 use rotordrive::model::Model;
