@@ -598,27 +598,12 @@ fn order_amplitude(t: &[f64], phi: &[f64], y: &[f64], n: f64, from: f64) -> f64 
 /// gives back the open loop's 4/rev response, and the targeted mode keeps its damping.
 #[test]
 fn a_command_notch_leaves_the_rotor_order_to_the_open_loop() {
-    let harmonic = r#"
-[simulation]
-duration = 6.0
-step = 1.0e-3
-substeps = 4
-rho_inf = 1.0
-[[speed]]
-node = "engine"
-profile = "constant"
-value = 27.0
-[[torque]]
-node = "rotor"
-amplitude = 500.0
-order = 4
-of = "rotor"
-[initial]
-speed = 27.0
-[output]
-nodes = ["rotor"]
-shafts = ["mast"]
-"#;
+    // PULSE with the pulse replaced by a steady 4/rev torque, over 6 s.
+    let harmonic = PULSE.replace("duration = 4.0", "duration = 6.0").replace(
+        "value = 2000.0\nstart = 0.5\nduration = 0.01\n",
+        "amplitude = 500.0\norder = 4\nof = \"rotor\"\n",
+    );
+    assert!(harmonic.contains("order = 4") && harmonic.contains("duration = 6.0"));
     let run = |body: &str| {
         let (model, sc) = scenario(body).unwrap();
         simulate::prepare(&model, &sc)
