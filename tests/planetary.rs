@@ -6,53 +6,19 @@
 mod common;
 
 use common::jacobi::{add_rank_one, generalized_eigenvalues, unit};
-use common::planetary::FREE_PLANETARY;
+use common::planetary::{FREE_PLANETARY, RING_FIXED_PLANETARY};
 use common::{elastic_hz, model, rel, rotordrive, solve};
 use rotordrive::analysis::{Method, Selection};
 use rotordrive::assembly::constrained::ConstrainedSystem;
 use rotordrive::input::planetary::load_transmission_file;
 
-const RING_FIXED: &str = r#"
-[reference]
-node = "carrier"
-speed = "258 rpm"
-[[node]]
-name = "engine"
-inertia = 0.5
-[[node]]
-name = "sun"
-inertia = 0.02
-[[node]]
-name = "carrier"
-inertia = 1.5
-[[node]]
-name = "housing"
-inertia = 0.0
-fixed = true
-[[node]]
-name = "rotor"
-inertia = 9000.0
-[[shaft]]
-between = ["engine", "sun"]
-stiffness = 2.0e4
-[[shaft]]
-between = ["carrier", "rotor"]
-stiffness = 3.0e6
-[[planetary]]
-name = "main"
-sun = "sun"
-carrier = "carrier"
-ring = "housing"
-teeth = { sun = 62, ring = 228, planet = 83 }
-planets = 5
-module = "4 mm"
-planet_inertia = 0.05
-planet_mass = 6.0
-"#;
-
 #[test]
 fn ring_fixed_planetary_is_a_gear_with_the_reflected_planet_inertia() {
-    let fem = solve(&model(RING_FIXED), Method::Fem, Selection::Count(3));
+    let fem = solve(
+        &model(RING_FIXED_PLANETARY),
+        Method::Fem,
+        Selection::Count(3),
+    );
     // By hand: ring held, w_s = (1 + z_r/z_s) w_c; the planet spin
     // w_p = (r_c w_c - r_s w_s)/r_p = (r_c - r_s - r_r) w_c / r_p = -r_c w_c / r_p,
     // so the planets add N (J_p r_c^2 / r_p^2 + m_p r_c^2) to the carrier.
@@ -100,7 +66,7 @@ ratio = "290:62"
     assert_eq!(fem.modes.iter().filter(|m| m.rigid).count(), 1);
     // The housing stands still: its speed ratio is 0, and the sun turns
     // 1 + 228/62 times faster than the carrier (the reference).
-    let m = model(RING_FIXED);
+    let m = model(RING_FIXED_PLANETARY);
     assert_eq!(m.speed_ratio[3], 0.0);
     assert!(rel(m.speed_ratio[1], 290.0 / 62.0) < 1e-14);
 }
@@ -375,7 +341,7 @@ fn the_tmm_refuses_planetaries_and_the_cli_defaults_to_fem() {
     let dir = std::env::temp_dir().join(format!("rotordrive-planetary-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("ring_fixed.toml");
-    std::fs::write(&path, RING_FIXED).unwrap();
+    std::fs::write(&path, RING_FIXED_PLANETARY).unwrap();
     let p = path.to_str().unwrap();
     let (code, out, err) = rotordrive(&["modes", p, "--method", "tmm"]);
     assert_eq!(code, 2, "{out}{err}");

@@ -6,7 +6,7 @@
 mod common;
 
 use common::jacobi::{add_rank_one, generalized_eigenvalues, unit};
-use common::planetary::FREE_PLANETARY;
+use common::planetary::{FREE_PLANETARY, RING_FIXED_PLANETARY};
 use common::{elastic_hz, model, rel, rotordrive, solve};
 use rotordrive::analysis::{Method, Selection};
 use rotordrive::assembly::constrained::ConstrainedSystem;
@@ -323,51 +323,16 @@ fn stiff_meshes_converge_to_the_ideal_model_like_one_over_k() {
 }
 
 /// Engine - shaft - sun, carrier - shaft - rotor, ring held; both meshes compliant.
-const GEARBOX: &str = r#"
-[reference]
-node = "carrier"
-speed = "258 rpm"
-[[node]]
-name = "engine"
-inertia = 0.5
-[[node]]
-name = "sun"
-inertia = 0.02
-[[node]]
-name = "carrier"
-inertia = 1.5
-[[node]]
-name = "housing"
-inertia = 0.0
-fixed = true
-[[node]]
-name = "rotor"
-inertia = 9000.0
-[[shaft]]
-between = ["engine", "sun"]
-stiffness = 2.0e4
-[[shaft]]
-between = ["carrier", "rotor"]
-stiffness = 3.0e6
-[[planetary]]
-name = "main"
-sun = "sun"
-carrier = "carrier"
-ring = "housing"
-teeth = { sun = 62, ring = 228, planet = 83 }
-planets = 5
-module = "4 mm"
-planet_inertia = 0.05
-planet_mass = 6.0
-mesh_stiffness = "1 MN/mm"
-"#;
+fn gearbox() -> String {
+    format!("{RING_FIXED_PLANETARY}mesh_stiffness = \"1 MN/mm\"\n")
+}
 
 #[test]
 fn modes_json_linearize_and_control_design_take_compliant_meshes() {
     let dir = std::env::temp_dir().join(format!("rotordrive-compliant-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("gearbox.toml");
-    std::fs::write(&path, GEARBOX).unwrap();
+    std::fs::write(&path, gearbox()).unwrap();
     let p = path.to_str().unwrap();
     let (code, out, err) = rotordrive(&["modes", p, "--format", "json"]);
     assert_eq!(code, 0, "{err}");
@@ -389,7 +354,7 @@ fn modes_json_linearize_and_control_design_take_compliant_meshes() {
     let massless = dir.join("massless.toml");
     std::fs::write(
         &massless,
-        GEARBOX.replace("planet_inertia = 0.05", "planet_inertia = 0.0"),
+        gearbox().replace("planet_inertia = 0.05", "planet_inertia = 0.0"),
     )
     .unwrap();
     let (code, out, err) =

@@ -44,3 +44,43 @@ planets = 3
 planet_inertia = 0.002
 planet_mass = 1.2
 "#;
+
+/// Engine - shaft - sun, carrier - shaft - rotor, ring held (a housing); tooth counts,
+/// module, planet inertia and mass (ideal meshes; append mesh keys to make them compliant).
+pub const RING_FIXED_PLANETARY: &str = r#"
+[reference]
+node = "carrier"
+speed = "258 rpm"
+[[node]]
+name = "engine"
+inertia = 0.5
+[[node]]
+name = "sun"
+inertia = 0.02
+[[node]]
+name = "carrier"
+inertia = 1.5
+[[node]]
+name = "housing"
+inertia = 0.0
+fixed = true
+[[node]]
+name = "rotor"
+inertia = 9000.0
+[[shaft]]
+between = ["engine", "sun"]
+stiffness = 2.0e4
+[[shaft]]
+between = ["carrier", "rotor"]
+stiffness = 3.0e6
+[[planetary]]
+name = "main"
+sun = "sun"
+carrier = "carrier"
+ring = "housing"
+teeth = { sun = 62, ring = 228, planet = 83 }
+planets = 5
+module = "4 mm"
+planet_inertia = 0.05
+planet_mass = 6.0
+"#;
