@@ -108,7 +108,7 @@ fn crossing_free_runs(
     ritz: &(dyn Fn(usize, usize) -> f64 + Sync),
 ) -> Vec<std::ops::Range<usize>> {
     let gap = |s: usize, k: usize| ritz(s, k + 1) / ritz(s, k) - 1.0;
-    let mut singles: Vec<usize> = (1..len.saturating_sub(1))
+    let singles: Vec<usize> = (1..len.saturating_sub(1))
         .filter(|&s| {
             (first..first + count.saturating_sub(1)).any(|k| {
                 let g = gap(s, k);
@@ -116,7 +116,6 @@ fn crossing_free_runs(
             })
         })
         .collect();
-    singles.dedup();
     let mut runs = Vec::new();
     let mut start = 0;
     for &s in &singles {
