@@ -4,7 +4,7 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 use clap::Args;
-use rotordrive::signal::CsvStream;
+use rotordrive::signal::{to_csv, CsvStream};
 use rotordrive::simulate;
 
 use super::output::{emit, CliError};
@@ -78,9 +78,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         );
     }
     let names: Vec<&str> = result.names.iter().map(String::as_str).collect();
+    // Should the formatter thread have failed, the table is written from the result.
     let text = csv
         .unwrap_or_else(|| CsvStream::new(names.len()))
-        .finish(&names);
+        .finish(&names)
+        .unwrap_or_else(|| {
+            let columns: Vec<&[f64]> = result.columns.iter().map(Vec::as_slice).collect();
+            to_csv(&names, &columns)
+        });
     if let Some(plot) = &args.plot {
         let title = format!("{}: {}", model.name, args.scenario.display());
         rotordrive::report::history::time_histories(plot, &title, &result.names, &result.columns)

@@ -46,6 +46,8 @@ pub struct CsvStream {
     width: usize,
     batch: Vec<f64>,
     formatter: Formatter,
+    /// The formatter thread went away with rows it had been given.
+    lost: bool,
 }
 
 impl CsvStream {
@@ -73,6 +75,7 @@ impl CsvStream {
             width,
             batch: Vec::with_capacity(ROWS_PER_BATCH * width),
             formatter,
+            lost: false,
         }
     }
 
@@ -85,24 +88,27 @@ impl CsvStream {
         }
     }
 
-    /// The CSV text: the header of `names`, then every row pushed, in order.
-    pub fn finish(mut self, names: &[&str]) -> String {
+    /// The CSV text: the header of `names`, then every row pushed, in order;
+    /// `None` if the formatter thread failed and rows were lost (the caller
+    /// then writes the table another way, e.g. [`super::to_csv`]).
+    pub fn finish(mut self, names: &[&str]) -> Option<String> {
         self.send();
         let body = match self.formatter {
             Formatter::Thread { sender, handle } => {
                 drop(sender);
-                // The formatter only formats numbers: it cannot panic short of
-                // running out of memory, which would end the process anyway.
-                handle.join().unwrap_or_default()
+                handle.join().ok()?
             }
             Formatter::Here(body) => body,
         };
+        if self.lost {
+            return None;
+        }
         let header = names.join(",");
         let mut text = String::with_capacity(header.len() + 1 + body.len());
         text.push_str(&header);
         text.push('\n');
         text.push_str(&body);
-        text
+        Some(text)
     }
 
     /// Hand the current batch to the formatter.
@@ -116,13 +122,11 @@ impl CsvStream {
         );
         match &mut self.formatter {
             Formatter::Thread { sender, .. } => {
-                if let Err(returned) = sender.send(batch) {
-                    // The formatter is gone: format here from now on.
-                    let mut here = String::new();
-                    for row in returned.0.chunks(self.width.max(1)) {
-                        push_row(&mut here, row.iter().copied());
-                    }
-                    self.formatter = Formatter::Here(here);
+                if sender.send(batch).is_err() {
+                    // The formatter is gone with the rows it had: the text is
+                    // incomplete, which `finish` reports.
+                    self.lost = true;
+                    self.formatter = Formatter::Here(String::new());
                 }
             }
             Formatter::Here(out) => {
@@ -160,11 +164,14 @@ mod tests {
             stream.push(&[a[i], b[i], c[i]]);
         }
         let names = ["time", "x", "y"];
-        assert_eq!(stream.finish(&names), to_csv(&names, &[&a, &b, &c]));
+        assert_eq!(stream.finish(&names), Some(to_csv(&names, &[&a, &b, &c])));
     }
 
     #[test]
     fn an_empty_stream_is_the_header_alone() {
-        assert_eq!(CsvStream::new(2).finish(&["a", "b"]), "a,b\n");
+        assert_eq!(
+            CsvStream::new(2).finish(&["a", "b"]).as_deref(),
+            Some("a,b\n")
+        );
     }
 }
