@@ -76,6 +76,11 @@ pub struct ControllerSpec {
 }
 
 impl ControllerSpec {
+    /// The controller period, s: `sample`, or the scenario's output step `step`.
+    pub fn period(&self, step: f64) -> f64 {
+        self.sample.unwrap_or(step)
+    }
+
     /// The defaults of `rotordrive control-design` on these input nodes.
     pub fn new(inputs: Vec<NodeId>) -> Self {
         ControllerSpec {
@@ -159,7 +164,7 @@ impl Controller {
             (None, Vec::new(), Vec::new(), Vec::new())
         };
         let m = spec.inputs.len();
-        let period = spec.sample.unwrap_or(scenario.settings.step);
+        let period = spec.period(scenario.settings.step);
         Ok(Controller {
             period,
             next_sample: 0.0,

@@ -211,7 +211,7 @@ impl Reader<'_, '_> {
             }
         }
         if let Some(&order) = spec.notch_orders.iter().max_by(|a, b| a.total_cmp(b)) {
-            let period = spec.sample.unwrap_or(scenario.settings.step);
+            let period = spec.period(scenario.settings.step);
             let top = spec.speeds[spec.speeds.len() - 1] * self.model.reference.speed;
             let line = order * top / std::f64::consts::TAU;
             if line >= 0.5 / period {
