@@ -61,7 +61,9 @@ impl CommandNotch {
             self.sections.push(notch_section(w0, self.quality));
         }
         if self.states.is_empty() {
-            // Start at the steady state of the first command (unit DC gain per section).
+            // Start at the steady state of the first command: `sosfilt_zi`'s state for a
+            // unit DC gain, written out because `sosfilt_zi` refuses the standstill notch
+            // (w0 = 0: numerator and denominator both (1 - z^-1)^2, DC gain 0/0).
             self.states = command
                 .iter()
                 .map(|&u| {
