@@ -65,7 +65,7 @@ pub fn read_input(path: &Path) -> Result<String, CliError> {
     })
 }
 
-/// Write `text` to `path` atomically (temporary file, then rename), or to stdout for `None`.
+/// Write `text` to `path` whole or not at all ([`rotordrive::report::file`]), or to stdout for `None`.
 pub fn emit(path: Option<&Path>, text: &str) -> Result<(), CliError> {
     let Some(path) = path else {
         let mut out = std::io::stdout().lock();
@@ -73,14 +73,10 @@ pub fn emit(path: Option<&Path>, text: &str) -> Result<(), CliError> {
         let _ = out.write_all(text.as_bytes());
         return Ok(());
     };
-    let fail = |source| CliError::Write {
-        path: path.display().to_string(),
-        source,
-    };
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, text).map_err(fail)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
+    rotordrive::report::file::write_atomically(path, text.as_bytes()).map_err(|source| {
+        CliError::Write {
+            path: path.display().to_string(),
+            source,
+        }
     })
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use super::plot::{register_bundled_font, write_atomically, PlotError, FONT};
+use super::plot::{register_bundled_font, write_svg_text, PlotError, FONT};
 
 /// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,7 +72,7 @@ pub fn write_svg(chart: &Chart, path: &Path) -> Result<(), PlotError> {
         path: path.to_path_buf(),
         message,
     })?;
-    write_atomically(path, &svg)
+    write_svg_text(path, &svg)
 }
 
 fn bounds(chart: &Chart) -> ((f64, f64), (f64, f64)) {

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::plot::{font, register_bundled_font, write_atomically, PlotError};
+use super::plot::{font, register_bundled_font, write_svg_text, PlotError};
 
 const WIDTH: u32 = 900;
 const PANEL_HEIGHT: u32 = 220;
@@ -83,5 +83,5 @@ pub fn time_histories(
         }
         root.present().map_err(e)?;
     }
-    write_atomically(path, &svg)
+    write_svg_text(path, &svg)
 }

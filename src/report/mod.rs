@@ -7,6 +7,7 @@ pub mod chart;
 pub mod check;
 pub mod control;
 pub mod critical_speeds;
+pub mod file;
 pub mod history;
 pub mod linear;
 pub mod modes;

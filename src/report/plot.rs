@@ -170,7 +170,7 @@ pub fn mode_shapes(
             message,
         }
     })?;
-    write_atomically(path, &svg)
+    write_svg_text(path, &svg)
 }
 
 /// One mode to draw.
@@ -249,18 +249,10 @@ pub(crate) fn register_bundled_font() -> Result<(), PlotError> {
     }
 }
 
-pub(crate) fn write_atomically(path: &Path, text: &str) -> Result<(), PlotError> {
-    let fail = |source| PlotError::Io {
+pub(crate) fn write_svg_text(path: &Path, svg: &str) -> Result<(), PlotError> {
+    super::file::write_atomically(path, svg.as_bytes()).map_err(|source| PlotError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".partial");
-    let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, text).map_err(fail)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
     })
 }
 
