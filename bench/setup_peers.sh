@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Create bench/.venv and install the pinned peer tools (numpy, scipy, opentorsion).
+# Create bench/.venv and install the pinned peer tools (numpy, scipy, opentorsion, python-control + slycot).
 # Idempotent: an existing venv is reused; pip does nothing when the pins are met.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -35,4 +35,4 @@ else
     echo "setup_peers: installing pinned packages into $venv"
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$here/requirements.txt"
 fi
-"$venv/bin/python" -c 'import numpy, scipy, opentorsion; from importlib.metadata import version as v; print("setup_peers: numpy", numpy.__version__, "scipy", scipy.__version__, "opentorsion", v("opentorsion"))'
+"$venv/bin/python" -c 'import numpy, scipy, opentorsion, control, slycot; from importlib.metadata import version as v; print("setup_peers: numpy", numpy.__version__, "scipy", scipy.__version__, "opentorsion", v("opentorsion"))'
