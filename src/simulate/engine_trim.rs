@@ -142,14 +142,15 @@ pub(super) fn start(
 
 /// Strains of every elastic row such that the springs carry the torques at t = 0:
 /// `K x = f` with x orthogonal (through M) to the steady spin `v` (or, with prescribed
-/// speeds, with those coordinates held), strains `s = B x`.
+/// speeds, with those coordinates held) and x obeying the planetaries' Willis rows,
+/// strains `s = B x`.
 fn static_twist(integ: &Integrator<'_>, st: &mut State) -> Result<(), SimulateError> {
     let sys = &integ.system;
     let mats = sys.matrices(0.0, &integ.active, &integ.rotor_speeds(st, 0.0));
     let n = sys.n;
     let mut rhs = integ.forcing(0.0, st, &mats.coefficients);
-    let extra = integ.constraints.len().max(1);
-    let mut a = Matrix::zeros(n + extra);
+    let held = integ.constraints.len().max(1);
+    let mut a = Matrix::zeros(n + held + integ.loops.len());
     for i in 0..n {
         for j in 0..n {
             a.add(i, j, mats.stiffness.get(i, j));
@@ -169,6 +170,13 @@ fn static_twist(integ: &Integrator<'_>, st: &mut State) -> Result<(), SimulateEr
             a.add(c.q, n + k, 1.0);
             rhs.push(0.0);
         }
+    }
+    for (k, w) in integ.loops.iter().enumerate() {
+        for (q, ac, _) in w.in_coordinates(&mats.coefficients) {
+            a.add(n + held + k, q, ac);
+            a.add(q, n + held + k, ac);
+        }
+        rhs.push(0.0);
     }
     let lu = Lu::new(&a).map_err(|e| {
         SimulateError::setup(

@@ -1,6 +1,6 @@
 //! Time stepping: the generalized-alpha step on the system of [`super::system`], with
-//! prescribed speeds as constraints (Lagrange multipliers), freewheel events located
-//! inside the step, and the output samples.
+//! prescribed speeds and the Willis relations of planetary gear sets as constraints
+//! (Lagrange multipliers), freewheel events located inside the step, and the output samples.
 
 use crate::model::Model;
 
@@ -24,7 +24,9 @@ pub struct State {
     pub vd: Vec<f64>,
     /// Rates of s.
     pub sd: Vec<f64>,
-    /// Constraint multipliers of the last solve (minus the driving torque per unit c).
+    /// Constraint multipliers of the last solve: the prescribed speeds first (minus the
+    /// driving torque per unit c), then the Willis rows (the tangential tooth force of
+    /// the planetary per unit tooth count, with sign).
     pub lambda: Vec<f64>,
 }
 
@@ -48,6 +50,37 @@ pub struct Constraint {
     pub q: usize,
     /// Index into `scenario.speeds`.
     pub speed: usize,
+}
+
+/// A planetary's Willis relation on the generalized velocities,
+/// `sum_j a_j c_j(t) v_{q_j} = 0` (a clamped member drops out; terms on one q add).
+#[derive(Clone, Debug)]
+pub struct WillisRow {
+    /// Index into `model.planetaries`.
+    pub planetary: usize,
+    /// (physical DOF, Willis coefficient a_j) of sun, carrier and ring.
+    pub terms: [(usize, f64); 3],
+}
+
+impl WillisRow {
+    /// The row of planetary `i` of the model.
+    pub fn of(model: &Model, i: usize) -> Self {
+        WillisRow {
+            planetary: i,
+            terms: model.planetaries[i].willis(),
+        }
+    }
+
+    /// `(q, a c, a c')` of each member that is not clamped, with the coefficients
+    /// `coefficients` of one time.
+    pub fn in_coordinates<'c>(
+        &'c self,
+        coefficients: &'c [Coefficient],
+    ) -> impl Iterator<Item = (usize, f64, f64)> + 'c {
+        self.terms.iter().filter_map(move |&(dof, a)| {
+            coefficients[dof].map(|(q, c, c_rate)| (q, a * c, a * c_rate))
+        })
+    }
 }
 
 /// One freewheel: its row and state.
@@ -92,8 +125,10 @@ pub struct Integrator<'a> {
     pub system: System,
     /// Method parameters.
     pub params: AlphaParams,
-    /// Prescribed speeds.
+    /// Prescribed speeds (multipliers `0..constraints.len()`).
     pub constraints: Vec<Constraint>,
+    /// Willis rows of the planetaries (multipliers after those of the prescribed speeds).
+    pub loops: Vec<WillisRow>,
     /// Freewheels.
     pub clutches: Vec<Clutch>,
     /// Row activity (false: open clutch).
@@ -119,6 +154,7 @@ impl<'a> Integrator<'a> {
         scenario: &'a Scenario,
         system: System,
         constraints: Vec<Constraint>,
+        loops: Vec<WillisRow>,
         clutches: Vec<Clutch>,
     ) -> Self {
         let active = vec![true; system.rows.len()];
@@ -128,6 +164,7 @@ impl<'a> Integrator<'a> {
             params: AlphaParams::new(scenario.settings.rho_inf),
             system,
             constraints,
+            loops,
             clutches,
             active,
             events: Vec::new(),
@@ -303,14 +340,19 @@ impl<'a> Integrator<'a> {
         self.system.rows.len() - self.model.nodes.len() + node
     }
 
-    /// The (n + constraints) saddle matrix [[H, C^T], [C, 0]] factorized at step h.
+    /// Number of multipliers: prescribed speeds and Willis rows.
+    pub fn multipliers(&self) -> usize {
+        self.constraints.len() + self.loops.len()
+    }
+
+    /// The (n + multipliers) saddle matrix [[H, C^T], [C, 0]] factorized at step h.
     fn factor(&mut self, t: f64, h: f64, speeds: &[f64]) -> Result<(), SimulateError> {
         let p = self.params;
         let t_a = t + p.alpha_f * h;
         let mats = self.system.matrices(t_a, &self.active, speeds);
         let coeff_end = self.system.coefficients(t + h);
         let n = self.system.n;
-        let nc = self.constraints.len();
+        let nc = self.multipliers();
         let beta = p.alpha_f * p.gamma * h;
         let mut a = Matrix::zeros(n + nc);
         for i in 0..n {
@@ -325,6 +367,13 @@ impl<'a> Integrator<'a> {
             let coeff = coeff_end[c.dof].map_or(0.0, |x| x.1);
             a.add(n + k, c.q, coeff);
             a.add(c.q, n + k, coeff);
+        }
+        let first_loop = n + self.constraints.len();
+        for (k, w) in self.loops.iter().enumerate() {
+            for (q, ac, _) in w.in_coordinates(&coeff_end) {
+                a.add(first_loop + k, q, ac);
+                a.add(q, first_loop + k, ac);
+            }
         }
         let lu = Lu::new(&a).map_err(|e| SimulateError::Failed {
             time: t,
@@ -445,6 +494,14 @@ impl<'a> Integrator<'a> {
             // c v_{n+1} = target with v_{n+1} = v_hat + gamma h a.
             w.rhs.push((target - coeff * w.v_hat[c.q]) / (g * h));
         }
+        for row in &self.loops {
+            // sum a c v_{n+1} = 0 with v_{n+1} = v_hat + gamma h a.
+            let now: f64 = row
+                .in_coordinates(coeff_end)
+                .map(|(q, ac, _)| ac * w.v_hat[q])
+                .sum();
+            w.rhs.push(-now / (g * h));
+        }
         // The blade stiffness at this step's speeds: sigma_b = scale d(Omega_b^2).
         let scale = beta * beta / am;
         w.sigma.clear();
@@ -491,7 +548,7 @@ impl<'a> Integrator<'a> {
         let speeds = self.rotor_speeds(st, t);
         let mats = self.system.matrices(t, &self.active, &speeds);
         let n = self.system.n;
-        let nc = self.constraints.len();
+        let nc = self.multipliers();
         let mut a = Matrix::zeros(n + nc);
         for i in 0..n {
             for j in 0..n {
@@ -520,6 +577,17 @@ impl<'a> Integrator<'a> {
             a.add(c.q, n + k, coeff);
             let g_rate = self.scenario.speeds[c.speed].profile.rate(t);
             rhs.push(g_rate - rate * st.v[c.q]);
+        }
+        let first_loop = n + self.constraints.len();
+        for (k, w) in self.loops.iter().enumerate() {
+            // d/dt sum a c v = 0: sum a c v' = -sum a c' v.
+            let mut rate = 0.0;
+            for (q, ac, ac_rate) in w.in_coordinates(&mats.coefficients) {
+                a.add(first_loop + k, q, ac);
+                a.add(q, first_loop + k, ac);
+                rate += ac_rate * st.v[q];
+            }
+            rhs.push(-rate);
         }
         let lu = Lu::new(&a).map_err(|e| {
             SimulateError::setup(

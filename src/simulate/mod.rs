@@ -50,6 +50,7 @@ mod engine_trim;
 pub mod engines;
 mod error;
 pub mod integrate;
+pub mod planetary;
 pub mod profile;
 pub mod read;
 pub mod run;

@@ -10,7 +10,8 @@ use super::alpha::{oscillator_errors, AlphaParams};
 use super::blades::reduce_rotors;
 use super::controller::Controller;
 use super::engines::{EngineNote, Engines};
-use super::integrate::{Clutch, ClutchEvent, Constraint, Integrator, State};
+use super::integrate::{Clutch, ClutchEvent, Constraint, Integrator, State, WillisRow};
+use super::planetary::{check_independent, null_space, steady_node_speeds, willis_rows};
 use super::scenario::{Scenario, AUTO_PERIOD_ERROR, MAX_AUTO_SUBSTEPS};
 use super::system::{Owner, System};
 use super::SimulateError;
@@ -72,15 +73,7 @@ pub fn prepare<'a>(
     model: &'a Model,
     scenario: &'a Scenario,
 ) -> Result<Prepared<'a>, SimulateError> {
-    if let Some(p) = model.planetaries.first() {
-        return Err(SimulateError::setup(
-            format!(
-                "the model has a planetary gear set (`{}`, {}); the time-domain system propagates one coefficient per node and does not take planetaries yet",
-                p.name, p.origin
-            ),
-            "analyse this model with `modes --method fem`, `linearize` or `control-design`; simulate the transmission's kinematics with `kinematics`",
-        ));
-    }
+    let loops = willis_rows(model, scenario)?;
     let set = &scenario.settings;
     // Shaft discretisation resolves the Nyquist frequency of the output step.
     let h_int = set.step;
@@ -119,6 +112,7 @@ pub fn prepare<'a>(
         .collect();
     let system = System::new(model, &elements, schedule, reduce_rotors(model)?);
     let constraints = constraints(model, scenario, &system)?;
+    check_independent(model, scenario, &system, &constraints, &loops)?;
     let mut clutches = Vec::new();
     for f in &scenario.freewheels {
         let row = system
@@ -154,8 +148,14 @@ pub fn prepare<'a>(
         }
     }
     let mut warnings = Vec::new();
-    let (highest_mode_hz, substeps) =
-        check_resolution(model, scenario, &system, &constraints, &mut warnings)?;
+    let (highest_mode_hz, substeps) = check_resolution(
+        model,
+        scenario,
+        &system,
+        &constraints,
+        &loops,
+        &mut warnings,
+    )?;
     let controller = match &scenario.controller {
         Some(spec) => Some(Controller::new(
             model,
@@ -166,7 +166,7 @@ pub fn prepare<'a>(
         )?),
         None => None,
     };
-    let mut integrator = Integrator::new(model, scenario, system, constraints, clutches);
+    let mut integrator = Integrator::new(model, scenario, system, constraints, loops, clutches);
     let mut initial = initial_state(model, scenario, &integrator, &mut warnings)?;
     let engines = super::engine_trim::start(
         model,
@@ -250,26 +250,35 @@ fn check_resolution(
     scenario: &Scenario,
     system: &System,
     constraints: &[Constraint],
+    loops: &[WillisRow],
     warnings: &mut Vec<String>,
 ) -> Result<(f64, usize), SimulateError> {
     let set = &scenario.settings;
     // Blades at their reference speed (where the basis was built).
     let speeds = system.reference_rotor_speeds();
     let mats = system.matrices(0.0, &vec![true; system.rows.len()], &speeds);
-    let keep: Vec<usize> = (0..system.n)
-        .filter(|q| !constraints.iter().any(|c| c.q == *q))
-        .collect();
-    let triplets = |m: &super::dense::Matrix| -> Vec<(usize, usize, f64)> {
+    // The motions every constraint allows, v = T y: T^T K T and T^T M T (with prescribed
+    // speeds only, T selects the coordinates that are not prescribed).
+    let (basis, free) = null_space(system.n, constraints, loops, &mats.coefficients);
+    let project = |m: &super::dense::Matrix| -> Vec<(usize, usize, f64)> {
         let mut t = Vec::new();
-        for (a, &i) in keep.iter().enumerate() {
-            for (b, &j) in keep.iter().enumerate() {
-                t.push((a, b, m.get(i, j)));
+        for (i, bi) in basis.iter().enumerate() {
+            for (j, bj) in basis.iter().enumerate() {
+                let mij = m.get(i, j);
+                if mij == 0.0 {
+                    continue;
+                }
+                for &(a, ca) in bi {
+                    for &(b, cb) in bj {
+                        t.push((a, b, ca * mij * cb));
+                    }
+                }
             }
         }
         t
     };
-    let k = Dense::from_triplets(keep.len(), &triplets(&mats.stiffness));
-    let m = Dense::from_triplets(keep.len(), &triplets(&mats.mass));
+    let k = Dense::from_triplets(free, &project(&mats.stiffness));
+    let m = Dense::from_triplets(free, &project(&mats.mass));
     let Ok(values) = symmetric_definite_eigenvalues(&k, &m) else {
         // Singular mass: reported with the node's name when the initial rates are solved.
         return Ok((f64::NAN, set.substeps.unwrap_or(1)));
@@ -345,7 +354,17 @@ fn initial_state(
     let n = system.n;
     let coeff = system.coefficients(0.0);
     let mut v = vec![0.0; n];
-    if let Some(omega) = scenario.initial.speed {
+    if !model.planetaries.is_empty() {
+        // Loops: the rigid kinematics give every node's speed, consistent with the Willis
+        // rows and with the speeds given in the scenario.
+        let speeds =
+            with_interior_speeds(model, system, steady_node_speeds(model, scenario, system)?);
+        for (dof, c) in coeff.iter().enumerate() {
+            if let Some((q, cq, _)) = c {
+                v[*q] = speeds[dof] / cq;
+            }
+        }
+    } else if let Some(omega) = scenario.initial.speed {
         let speeds = steady_speeds(model, system, omega);
         for (dof, c) in coeff.iter().enumerate() {
             if let Some((q, cq, _)) = c {
@@ -403,7 +422,7 @@ fn initial_state(
         s: vec![0.0; rows],
         vd: vec![0.0; n],
         sd: vec![0.0; rows],
-        lambda: vec![0.0; integ.constraints.len()],
+        lambda: vec![0.0; integ.multipliers()],
     })
 }
 
@@ -431,12 +450,18 @@ fn steady_speeds(model: &Model, system: &System, omega: f64) -> Vec<f64> {
             }
         }
     }
-    let mut out: Vec<f64> = speed
+    let out: Vec<f64> = speed
         .iter()
         .zip(&model.nodes)
         .map(|(&w, node)| if w.is_nan() || node.fixed { 0.0 } else { w })
         .collect();
-    // Interior DOFs of continuous shafts turn with the shaft.
+    with_interior_speeds(model, system, out)
+}
+
+/// Node speeds extended to every physical DOF: interior DOFs of continuous shafts turn
+/// with the shaft, blade coordinates are at rest.
+fn with_interior_speeds(model: &Model, system: &System, mut out: Vec<f64>) -> Vec<f64> {
+    let n_nodes = model.nodes.len();
     out.resize(system.n_physical, 0.0);
     for row in &system.rows {
         if let Owner::Shaft { shaft, .. } = row.owner {

@@ -105,8 +105,9 @@ pub struct System {
     lumped: Vec<f64>,
     /// Consistent shaft-element masses.
     blocks: Vec<MassBlock>,
-    /// Blade mass on physical DOFs (Ritz pairs and their coupling with the hub).
-    blade_mass: Vec<(usize, usize, f64)>,
+    /// Mass coupling physical DOFs beyond the lumped and shaft masses: blade Ritz pairs
+    /// and their coupling with the hub, the planets' spin on sun and carrier.
+    coupled_mass: Vec<(usize, usize, f64)>,
     /// Elastic blades.
     pub blades: Vec<BladeCoords>,
     links: Vec<Option<Link>>,
@@ -204,7 +205,7 @@ impl System {
             }
         }
         let mut blade_dofs = Vec::new();
-        let mut blade_mass = Vec::new();
+        let mut coupled_mass = Vec::new();
         for r in &reduced {
             lumped[r.hub] += r.rigid_inertia;
             let dofs: Vec<usize> = (next..next + r.len()).collect();
@@ -213,10 +214,10 @@ impl System {
             let mut row_ids = Vec::new();
             for (i, &d) in dofs.iter().enumerate() {
                 for (j, &e) in dofs.iter().enumerate() {
-                    blade_mass.push((d, e, r.mass[i][j]));
+                    coupled_mass.push((d, e, r.mass[i][j]));
                 }
-                blade_mass.push((d, r.hub, r.coupling[i]));
-                blade_mass.push((r.hub, d, r.coupling[i]));
+                coupled_mass.push((d, r.hub, r.coupling[i]));
+                coupled_mass.push((r.hub, d, r.coupling[i]));
                 row_ids.push(rows.len());
                 rows.push(Row {
                     terms: [(d, 1.0), (d, 0.0)],
@@ -230,6 +231,21 @@ impl System {
                 });
             }
             blade_dofs.push((dofs, row_ids));
+        }
+        for p in &model.planetaries {
+            // The orbiting planets turn with the carrier; their spin w_p = a w_c + b w_s
+            // (ideal sun mesh) gives the kinetic energy N J_p w_p^2 / 2, a rank-one
+            // coupling of carrier and sun (as in crate::assembly::constrained).
+            lumped[p.carrier] += p.orbit_inertia();
+            let spin_inertia = p.planets as f64 * p.planet_inertia;
+            if spin_inertia > 0.0 {
+                let spin = p.planet_spin();
+                for &(a, ca) in &spin {
+                    for &(b, cb) in &spin {
+                        coupled_mass.push((a, b, spin_inertia * ca * cb));
+                    }
+                }
+            }
         }
         for node in 0..n_nodes {
             rows.push(Row {
@@ -259,7 +275,7 @@ impl System {
             rows,
             lumped,
             blocks,
-            blade_mass,
+            coupled_mass,
             blades,
             links,
             base_ratio: model.gears.iter().map(|g| g.ratio).collect(),
@@ -351,7 +367,7 @@ impl System {
                 }
             }
         }
-        for &(a, b, m) in &self.blade_mass {
+        for &(a, b, m) in &self.coupled_mass {
             add_mass(a, b, m);
         }
         for (b, &omega) in self.blades.iter().zip(rotor_speeds) {

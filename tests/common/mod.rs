@@ -3,6 +3,7 @@
 
 pub mod jacobi;
 pub mod planetary;
+pub mod spectrum;
 
 use rotordrive::analysis::{self, Method, ModalParams, ModalResult, Selection};
 use rotordrive::model::Model;

@@ -1,0 +1,236 @@
+//! Planetary gear sets in the time domain: their Willis rows as velocity constraints,
+//! the check that no constraint repeats what the others already impose, the null space
+//! of all constraints (for the resolution check) and the steady start of a model with
+//! loops.
+//!
+//! Sun, carrier and ring keep their own coordinates (ideal gears still share one); each
+//! planetary adds the row `z_s w_s - (z_s + z_r) w_c + z_r w_r = 0`, enforced like a
+//! prescribed speed by a Lagrange multiplier ([`super::integrate::WillisRow`]).
+
+use crate::assembly::elimination::{eliminate, Row};
+use crate::assembly::kinematic::{speed_ratios, KinematicError};
+use crate::model::Model;
+
+use super::integrate::{Constraint, WillisRow};
+use super::scenario::Scenario;
+use super::system::{Coefficient, System};
+use super::SimulateError;
+
+/// The Willis rows of the model's planetaries.
+///
+/// # Errors
+/// [`SimulateError::Setup`] for a planetary with a compliant mesh (not simulated) or a
+/// `[controller]` on a model with planetaries.
+pub fn willis_rows(model: &Model, scenario: &Scenario) -> Result<Vec<WillisRow>, SimulateError> {
+    if let (Some(p), Some(_)) = (model.planetaries.first(), &scenario.controller) {
+        return Err(SimulateError::setup(
+            format!(
+                "the scenario has a [controller] and the model a planetary gear set (`{}`, {}); \
+                 the controller's design maps each machine to one coordinate and does not take \
+                 the Willis constraints of planetaries",
+                p.name, p.origin
+            ),
+            "remove [controller] and prescribe the machine speeds by [[speed]], or design the \
+             loop with `control-design` and simulate it on a model without planetaries",
+        ));
+    }
+    if let Some(p) = model.planetaries.iter().find(|p| !p.is_ideal()) {
+        return Err(SimulateError::setup(
+            format!(
+                "planetary `{}` ({}) has a compliant mesh (sun_mesh_stiffness / ring_mesh_stiffness); \
+                 `simulate` takes planetaries with ideal meshes only",
+                p.name, p.origin
+            ),
+            "remove the mesh stiffnesses for the time-domain run (the meshes are then rigid), or \
+             study the compliant meshes with `modes --method fem`, `linearize` or `control-design`",
+        ));
+    }
+    Ok((0..model.planetaries.len())
+        .map(|i| WillisRow::of(model, i))
+        .collect())
+}
+
+/// Every constraint as a row over the generalized velocities at one time: the prescribed
+/// speeds (`c v_q`) first, then the Willis rows.
+pub fn constraint_rows(
+    constraints: &[Constraint],
+    loops: &[WillisRow],
+    coefficients: &[Coefficient],
+) -> Vec<Row> {
+    let speeds = constraints.iter().map(|c| {
+        let coeff = coefficients[c.dof].map_or(1.0, |x| x.1);
+        Row::homogeneous(vec![(c.q, coeff)])
+    });
+    let willis = loops.iter().map(|w| {
+        Row::homogeneous(
+            w.in_coordinates(coefficients)
+                .map(|(q, ac, _)| (q, ac))
+                .collect(),
+        )
+    });
+    speeds.chain(willis).collect()
+}
+
+/// Check that no constraint follows from the others (the saddle matrix would be
+/// singular): the Willis rows are taken first, then the prescribed speeds in their
+/// order, and the first row that adds nothing is reported with its nodes.
+///
+/// # Errors
+/// [`SimulateError::Setup`] naming the redundant `[[speed]]` or planetary.
+pub fn check_independent(
+    model: &Model,
+    scenario: &Scenario,
+    system: &System,
+    constraints: &[Constraint],
+    loops: &[WillisRow],
+) -> Result<(), SimulateError> {
+    if loops.is_empty() {
+        // Prescribed speeds alone are checked one per gear group where they are read.
+        return Ok(());
+    }
+    let coefficients = system.coefficients(0.0);
+    let rows = constraint_rows(constraints, loops, &coefficients);
+    let nc = constraints.len();
+    // Willis rows first: a [[speed]] is what the user adds on top of the model.
+    let order: Vec<usize> = (nc..rows.len()).chain(0..nc).collect();
+    for (taken, &r) in order.iter().enumerate() {
+        let set: Vec<Row> = order[..=taken].iter().map(|&k| rows[k].clone()).collect();
+        if eliminate(&set, system.n).dependent.is_empty() {
+            continue;
+        }
+        let planetaries: Vec<String> = loops
+            .iter()
+            .map(|w| format!("`{}`", model.planetaries[w.planetary].name))
+            .collect();
+        let (message, help) = if r < nc {
+            let sp = &scenario.speeds[constraints[r].speed];
+            (
+                format!(
+                    "[[speed]] at {}: the speed of node `{}` already follows from the other \
+                     prescribed speeds through the Willis relations of planetary {}; the \
+                     constraints are redundant",
+                    sp.origin,
+                    model.nodes[sp.node].name,
+                    planetaries.join(", ")
+                ),
+                "prescribe as many speeds as the planetaries leave free (remove this [[speed]])",
+            )
+        } else {
+            let p = &model.planetaries[loops[r - nc].planetary];
+            let members: Vec<String> = [p.sun, p.carrier, p.ring]
+                .iter()
+                .map(|&i| format!("`{}`", model.nodes[i].name))
+                .collect();
+            (
+                format!(
+                    "planetary `{}` ({}): its Willis relation on nodes {} follows from the other \
+                     planetaries and the ideal gears (or its members are clamped), so it adds no \
+                     constraint",
+                    p.name,
+                    p.origin,
+                    members.join(", ")
+                ),
+                "check which members are fixed or joined by ideal gears; one of them should not be",
+            )
+        };
+        return Err(SimulateError::setup(message, help));
+    }
+    Ok(())
+}
+
+/// A null-space basis of the constraint rows: `basis[q]` holds the (k, c) of coordinate
+/// q on the k free motions (`v = T y`), and the number of free motions.
+pub fn null_space(
+    n: usize,
+    constraints: &[Constraint],
+    loops: &[WillisRow],
+    coefficients: &[Coefficient],
+) -> (Vec<Vec<(usize, f64)>>, usize) {
+    let e = eliminate(&constraint_rows(constraints, loops, coefficients), n);
+    (e.columns, e.free.len())
+}
+
+/// Steady speed (rad/s) of every model node of a model with planetaries: rigid
+/// kinematics ([`speed_ratios`]) with the reference node at `[initial] speed`, the
+/// speeds of `[initial] nodes` and of every `[[speed]]` at t = 0 given, and the model's
+/// own steady speeds (its `[[node]] speed`) on whatever these leave free. Gear ratios
+/// are those of t = 0. All zero when the scenario starts at rest.
+///
+/// # Errors
+/// [`SimulateError::Setup`] when speeds are given without a reference speed, contradict
+/// each other, or leave a speed free.
+pub fn steady_node_speeds(
+    model: &Model,
+    scenario: &Scenario,
+    system: &System,
+) -> Result<Vec<f64>, SimulateError> {
+    let at_start: Vec<(usize, f64)> = scenario
+        .initial
+        .node_speeds
+        .iter()
+        .copied()
+        .chain(
+            scenario
+                .speeds
+                .iter()
+                .map(|s| (s.node, s.profile.value(0.0))),
+        )
+        .collect();
+    let Some(omega) = scenario.initial.speed else {
+        if let Some(&(node, _)) = at_start.iter().find(|x| x.1 != 0.0) {
+            return Err(SimulateError::setup(
+                format!(
+                    "node `{}` starts turning, but [initial] gives no speed: a model with \
+                     planetaries needs the reference speed to find the steady speeds of the others",
+                    model.nodes[node].name
+                ),
+                format!(
+                    "give [initial] speed = <speed of the reference node `{}`>",
+                    model.nodes[model.reference.node].name
+                ),
+            ));
+        }
+        return Ok(vec![0.0; model.nodes.len()]);
+    };
+    if omega == 0.0 {
+        return Err(SimulateError::setup(
+            "[initial] speed = 0 with planetaries: the node speeds are ratios of the reference speed",
+            "leave out [initial] speed to start at rest",
+        ));
+    }
+    let mut kinematic = model.clone();
+    for (g, gear) in kinematic.gears.iter_mut().enumerate() {
+        gear.ratio = system.ratio(g, 0.0).0;
+    }
+    let mut given: Vec<(usize, f64)> = at_start.iter().map(|&(i, w)| (i, w / omega)).collect();
+    let refuse = |e: KinematicError| {
+        SimulateError::setup(
+            format!("the steady start at [initial] speed = {omega} rad/s: {e}"),
+            format!(
+                "{}; the speeds of [initial] nodes and of every [[speed]] at t = 0 count as given",
+                e.help()
+            ),
+        )
+    };
+    let mut result = speed_ratios(&kinematic, &given);
+    // Fill the free speeds from the model's steady state, node by node; a model speed the
+    // scenario's speeds already contradict is skipped.
+    for node in 0..model.nodes.len() {
+        if !matches!(result, Err(KinematicError::SpeedsFree { .. })) {
+            break;
+        }
+        if given.iter().any(|g| g.0 == node) || model.nodes[node].fixed {
+            continue;
+        }
+        given.push((node, model.speed_ratio[node]));
+        match speed_ratios(&kinematic, &given) {
+            r @ (Ok(_) | Err(KinematicError::SpeedsFree { .. })) => result = r,
+            Err(_) => {
+                given.pop();
+            }
+        }
+    }
+    result
+        .map(|r| r.iter().map(|x| x * omega).collect())
+        .map_err(refuse)
+}
