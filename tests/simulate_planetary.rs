@@ -18,7 +18,8 @@ use rotordrive::simulate::{load_scenario_text, prepare, SimResult, SimulateError
 /// A two-stage compound split (arrangement A of models/uh60a/drivetrain_compound_split.toml:
 /// suns on the input, carriers on the output, rings on two machines through 12:1 gears)
 /// between an engine and a rotor. Two speeds are free: the rotor's (reference) and the
-/// engine's.
+/// engine's. The machines come before the rings, so that a ring turns at its gear's
+/// ratio times the machine's coordinate (a ratio schedule changes the Willis row).
 const COMPOUND_SPLIT: &str = r#"
 [reference]
 node = "rotor"
@@ -34,17 +35,17 @@ inertia = 0.05
 name = "output"
 inertia = 0.2
 [[node]]
-name = "ring_a"
-inertia = 0.3
-[[node]]
-name = "ring_b"
-inertia = 0.25
-[[node]]
 name = "em1"
 inertia = 0.08
 [[node]]
 name = "em2"
 inertia = 0.08
+[[node]]
+name = "ring_a"
+inertia = 0.3
+[[node]]
+name = "ring_b"
+inertia = 0.25
 [[node]]
 name = "rotor"
 inertia = 40.0
@@ -225,6 +226,10 @@ fn willis_holds_at_every_sample_under_torques_and_a_ratio_schedule() {
         to = 10.0
         start = 0.2
         duration = 0.5
+        [[torque]]
+        node = "input"
+        value = 20.0
+        start = 0.4
         [output]
         nodes = ["input", "output", "ring_a", "ring_b", "em1"]
         "#,
@@ -250,10 +255,10 @@ fn a_compound_split_started_steady_stays_at_the_kinematic_speeds() {
         ("engine", w_in),
         ("input", w_in),
         ("output", w_out),
-        ("ring_a", ra),
-        ("ring_b", rb),
         ("em1", 12.0 * ra),
         ("em2", 12.0 * rb),
+        ("ring_a", ra),
+        ("ring_b", rb),
         ("rotor", w_out),
     ];
     let m = model(COMPOUND_SPLIT);
@@ -316,7 +321,8 @@ fn a_compound_split_started_steady_stays_at_the_kinematic_speeds() {
 }
 
 /// The compound split with every connection rigid: input (engine and suns), output
-/// (carriers and rotor), two rings each geared 12:1 to a machine.
+/// (carriers and rotor), two rings each geared 12:1 to a machine (machines first, as in
+/// COMPOUND_SPLIT).
 const RIGID_SPLIT: &str = r#"
 [reference]
 node = "output"
@@ -329,18 +335,19 @@ speed = 420.0
 name = "output"
 inertia = 40.2
 [[node]]
-name = "ring_a"
-inertia = 0.3
-[[node]]
-name = "ring_b"
-inertia = 0.25
-[[node]]
 name = "em1"
 inertia = 0.08
 [[node]]
 name = "em2"
 inertia = 0.08
+[[node]]
+name = "ring_a"
+inertia = 0.3
+[[node]]
+name = "ring_b"
+inertia = 0.25
 [[gear]]
+name = "gearbox 1"
 between = ["em1", "ring_a"]
 ratio = 12.0
 [[gear]]
@@ -490,13 +497,10 @@ fn energy_is_conserved_without_sources_and_changes_by_the_work_done() {
     // A pulse, then free: the energy after it stays where the pulse left it.
     let r = run_on(FREE_PLANETARY, &scenario("value = 30.0\nduration = 0.01"));
     let e = col(&r, "energy");
-    let after = 0.01 / 2.0e-4;
-    let e0 = free_planetary_energy(&r, after as usize);
-    assert!(
-        e[after as usize] > e[0] * (1.0 + 1e-6),
-        "the pulse did work"
-    );
-    for i in after as usize..e.len() {
+    let after = (0.01 / 2.0e-4) as usize;
+    let e0 = free_planetary_energy(&r, after);
+    assert!(e[after] > e[0] * (1.0 + 1e-6), "the pulse did work");
+    for (i, &code) in e.iter().enumerate().skip(after) {
         let hand = free_planetary_energy(&r, i);
         // The trapezoidal rule (rho_inf = 1) conserves the quadratic energy of a linear
         // system exactly; the Willis multipliers do no work (C v = 0 at both ends of a
@@ -504,9 +508,8 @@ fn energy_is_conserved_without_sources_and_changes_by_the_work_done() {
         // with the hand sum (planet spin and orbit included) to rounding.
         assert!(rel(hand, e0) < 1e-11, "sample {i}: {hand} vs {e0}");
         assert!(
-            rel(e[i], hand) < 1e-12,
-            "sample {i}: code {} vs hand {hand}",
-            e[i]
+            rel(code, hand) < 1e-12,
+            "sample {i}: code {code} vs hand {hand}"
         );
     }
     // A constant torque from t = 0.1 s: E(t) - E(0) = work of the torque, integrated
@@ -596,4 +599,68 @@ fn redundant_or_unsupported_planetary_input_is_refused_before_running() {
         msg.contains("node `ring`") && msg.contains("[initial] speed"),
         "{msg}"
     );
+}
+
+/// Kinetic energy of RIGID_SPLIT from its output speeds (as in the hand accelerations).
+fn rigid_split_energy(r: &SimResult, i: usize) -> f64 {
+    let w = |n: &str| col(r, &format!("{n}.speed"))[i];
+    let (rc1, rc2) = (0.003 * 108.0 / 4.0, 0.003 * 90.0 / 4.0);
+    let orbit = 4.0 * 0.8 * rc1 * rc1 + 3.0 * 0.5 * rc2 * rc2;
+    let spin_1 = (108.0 * w("output") - 48.0 * w("input")) / 60.0;
+    let spin_2 = (90.0 * w("output") - 60.0 * w("input")) / 30.0;
+    let nodes = [
+        ("input", 0.65),
+        ("output", 40.2 + orbit),
+        ("ring_a", 0.3),
+        ("ring_b", 0.25),
+        ("em1", 0.08),
+        ("em2", 0.08),
+    ];
+    let mut e: f64 = nodes.iter().map(|(n, j)| 0.5 * j * w(n) * w(n)).sum();
+    e += 0.5 * (4.0 * 0.004 * spin_1 * spin_1 + 3.0 * 0.002 * spin_2 * spin_2);
+    e
+}
+
+#[test]
+fn a_variator_gear_ratio_change_conserves_the_energy_of_the_rigid_split() {
+    // The ratio of machine 1's gearbox changes linearly from t = 0 (so the start's rates
+    // carry the c' terms of the Willis row); no torques. The ideal constraints do no
+    // work: the energy is exact in the equations and conserved by the method to its
+    // second-order error (as for a single gear, tests/simulate.rs).
+    let run_at = |step: f64| {
+        run_on(
+            RIGID_SPLIT,
+            &format!(
+                r#"
+                model = "m.toml"
+                [simulation]
+                duration = 1.0
+                step = {step}
+                [initial]
+                speed = 27.0
+                [[ratio]]
+                gear = "gearbox 1"
+                profile = "table"
+                table = [[-1.0, 14.0], [1.0, 10.0]]
+                [output]
+                nodes = ["input", "output", "ring_a", "ring_b", "em1", "em2"]
+                "#
+            ),
+        )
+    };
+    let energy_error = |r: &SimResult| {
+        (0..r.columns[0].len())
+            .map(|i| rel(rigid_split_energy(r, i), rigid_split_energy(r, 0)))
+            .fold(0.0, f64::max)
+    };
+    let (a, b) = (run_at(2.0e-3), run_at(1.0e-3));
+    let (e1, e2) = (energy_error(&a), energy_error(&b));
+    // Second order: halving the step divides the error by 4 (+- 0.5).
+    // 1e-8 bounds the second-order error of this smooth run (a reaction applied at the
+    // step end instead of t + alpha_f h gave 6e-6, first order).
+    assert!(e1 < 1e-8, "{e1}");
+    assert!((e1 / e2 - 4.0).abs() < 0.5, "{e1} / {e2}");
+    // The machine speed did change (em1 = ratio x ring_a).
+    let em1 = col(&b, "em1.speed");
+    assert!(rel(em1[em1.len() - 1], em1[0]) > 0.05);
 }

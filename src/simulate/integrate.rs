@@ -368,10 +368,15 @@ impl<'a> Integrator<'a> {
             a.add(n + k, c.q, coeff);
             a.add(c.q, n + k, coeff);
         }
+        // The row holds at the step's end (t + h); its reaction acts with the other forces
+        // at t + alpha_f h (with a scheduled ratio the two differ, and a reaction at the
+        // end would be a first-order error).
         let first_loop = n + self.constraints.len();
         for (k, w) in self.loops.iter().enumerate() {
             for (q, ac, _) in w.in_coordinates(&coeff_end) {
                 a.add(first_loop + k, q, ac);
+            }
+            for (q, ac, _) in w.in_coordinates(&mats.coefficients) {
                 a.add(q, first_loop + k, ac);
             }
         }
