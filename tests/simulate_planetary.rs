@@ -664,3 +664,76 @@ fn a_variator_gear_ratio_change_conserves_the_energy_of_the_rigid_split() {
     let em1 = col(&b, "em1.speed");
     assert!(rel(em1[em1.len() - 1], em1[0]) > 0.05);
 }
+
+#[test]
+fn shipped_compound_split_speed_change_follows_the_variator_kinematics() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/scenarios/uh60a_compound_split_speed_change.toml"
+    );
+    let (m, sc) = rotordrive::simulate::load_scenario(path).unwrap_or_else(|e| panic!("{e}"));
+    let r = prepare(&m, &sc)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .run(&mut |_| {})
+        .unwrap();
+    let em1_reference = sc
+        .speeds
+        .iter()
+        .find(|s| m.nodes[s.node].name == "em1_speed_control")
+        .unwrap();
+    // Rigid kinematics by hand: compound-split input w_in = 20 900 rpm / 3.63478 / (5750 /
+    // 3982) (input module and main bevel), stage 1 Willis 24 w_in - 108 w_out + 84 w_ring = 0
+    // with w_ring = em1 / 12, final stage (ring held) w_out = (1 + 228 / 62) Omega.
+    let w_in = 20900.0 * PI / 30.0 / 3.63478260869565 / (5750.0 / 3982.0);
+    let kinematic = |t: f64| {
+        let w_ring = em1_reference.profile.value(t) / 12.0;
+        (24.0 * w_in + 84.0 * w_ring) / 108.0 / (1.0 + 228.0 / 62.0)
+    };
+    let (t, hub) = (col(&r, "time"), col(&r, "hub.speed"));
+    assert!(rel(kinematic(0.0), 27.0) < 1e-12 && rel(kinematic(13.0), 21.6) < 1e-12);
+    for (&ti, &w) in t.iter().zip(hub) {
+        // The rotor lags the kinematic speed by the rate of the elastic twist between the
+        // prescribed references and the hub. The 37 kN m load puts ~250 N m on each
+        // machine (its drive torque), a twist of 250 / 710.6 = 0.35 rad of the speed loop
+        // at machine speed, 0.35 / 19 = 0.018 rad at the rotor (em1 / rotor = 518.8 / 27);
+        // the undamped ringing this leaves moves at most at the lowest drive-train mode
+        // (0.67 Hz, `modes`), so the speed error stays below 2 pi 0.67 x 0.018 = 0.08 rad/s.
+        assert!(
+            (w - kinematic(ti)).abs() < 0.08,
+            "t = {ti}: {w} vs {}",
+            kinematic(ti)
+        );
+    }
+    // Ends at 80 % (hold, 10..16 s) and back at 100 % (20..26 s): the mean over the last
+    // 4 s of each, where the ringing (period 1.5 s, amplitude below 0.08 rad/s) averages to
+    // within 0.1 %.
+    let mean = |from: f64, to: f64| {
+        let w: Vec<f64> = t
+            .iter()
+            .zip(hub)
+            .filter(|(&ti, _)| ti >= from && ti < to)
+            .map(|(_, &w)| w)
+            .collect();
+        w.iter().sum::<f64>() / w.len() as f64
+    };
+    assert!(rel(mean(12.0, 16.0), 21.6) < 1e-3, "{}", mean(12.0, 16.0));
+    assert!(rel(mean(22.0, 26.0), 27.0) < 1e-3, "{}", mean(22.0, 26.0));
+    // The mast carries the rotor's drag: the mean torque in the holds is near 37 kN m.
+    let torque = col(&r, "mast.torque");
+    let mean_torque: f64 = torque[12000..16000].iter().sum::<f64>() / 4000.0;
+    assert!(rel(mean_torque, 37000.0) < 0.1, "{mean_torque}");
+    // The Willis relations hold on the simulated speeds.
+    // Stage 1 with w_ring = em1 / 12: 24 w_in - 108 w_out + 7 w_em1 = 0 (1e-10 as above).
+    let (wi, wo, we) = (
+        col(&r, "cs_input.speed"),
+        col(&r, "cs_output.speed"),
+        col(&r, "em1.speed"),
+    );
+    for i in 0..wi.len() {
+        let residual = 24.0 * wi[i] - 108.0 * wo[i] + 7.0 * we[i];
+        assert!(
+            residual.abs() < 1e-10 * 108.0 * wo[i],
+            "sample {i}: {residual}"
+        );
+    }
+}
