@@ -18,6 +18,11 @@
 //! so a ratio change does not wind up the springs. Node angles for the output are extra
 //! rows with zero stiffness.
 //!
+//! Planetary gear sets keep sun, carrier and ring in their own groups; their Willis
+//! relations are velocity constraints of the integrator ([`super::planetary`]), and the
+//! planets' orbit and spin inertia are physical masses here (the spin a rank-one
+//! coupling of sun and carrier).
+//!
 //! Elastic blades ([`super::blades`]) add their Ritz velocities as extra coordinates
 //! (coefficient 1, so their mass couples with the hub through `T^T M T` and `G`) and
 //! their Ritz displacements as rows with unit incidence; the rows of one rotor share
