@@ -599,6 +599,67 @@ fn redundant_or_unsupported_planetary_input_is_refused_before_running() {
         msg.contains("node `ring`") && msg.contains("[initial] speed"),
         "{msg}"
     );
+    // A [controller] (its gains map each machine to one coordinate) is refused.
+    let msg = setup_error(
+        COMPOUND_SPLIT,
+        r#"
+        model = "m.toml"
+        [simulation]
+        duration = 0.1
+        step = 1.0e-3
+        [initial]
+        speed = 27.0
+        [controller]
+        name = "variator"
+        inputs = ["em1"]
+        speeds = [1.0]
+        max_torque = "300 N m"
+        "#,
+    );
+    assert!(
+        msg.contains("[controller]") && msg.contains("`stage 1`, dir/m.toml:"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn the_cli_refuses_a_redundant_speed_on_a_planetary_with_exit_code_2() {
+    let dir = std::env::temp_dir().join(format!("simulate_planetary_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("m.toml"), FREE_PLANETARY).unwrap();
+    let scenario = dir.join("s.toml");
+    let text = r#"
+        model = "m.toml"
+        [simulation]
+        duration = 0.1
+        step = 1.0e-3
+        [initial]
+        speed = 100.0
+        [[speed]]
+        node = "carrier"
+        value = 100.0
+        [[speed]]
+        node = "ring"
+        value = 50.0
+        [[speed]]
+        node = "sun"
+        value = -50.0
+    "#;
+    std::fs::write(&scenario, text).unwrap();
+    let out = dir.join("out.csv");
+    let (code, _, stderr) = common::rotordrive(&[
+        "simulate",
+        scenario.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("s.toml:") && stderr.contains("node `sun`"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
 /// Kinetic energy of RIGID_SPLIT from its output speeds (as in the hand accelerations).
