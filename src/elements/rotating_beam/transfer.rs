@@ -143,6 +143,31 @@ impl FieldIntegrator {
         x_b: f64,
     ) -> FieldTransfer {
         let problem = Problem::new(blade, bending, omega_rot, omega2);
+        self.propagate(blade, &problem, x_a, x_b)
+    }
+
+    /// [`FieldIntegrator::transfer_squared`] without the hub-rotation load
+    /// (`load` zero): the matrix is the same to the last bit, and a lag
+    /// step then sums four columns instead of five. For the held-hub
+    /// frequency equation, which does not read the load.
+    pub fn transfer_squared_unloaded(
+        &self,
+        blade: &Blade,
+        bending: Bending,
+        omega_rot: f64,
+        omega2: f64,
+        x_a: f64,
+        x_b: f64,
+    ) -> FieldTransfer {
+        let problem = Problem {
+            load2: 0.0,
+            ..Problem::new(blade, bending, omega_rot, omega2)
+        };
+        self.propagate(blade, &problem, x_a, x_b)
+    }
+
+    /// Transfer of `problem` over [x_a, x_b], split at the stations.
+    fn propagate(&self, blade: &Blade, problem: &Problem, x_a: f64, x_b: f64) -> FieldTransfer {
         let mut total = identity();
         let first = blade.interval_index(x_a);
         let last = blade.interval_index(x_b);
@@ -151,8 +176,8 @@ impl FieldIntegrator {
             let s1 = x_b.min(iv.x1);
             if s1 > s0 {
                 let p = match self.method {
-                    Method::Taylor => self.taylor_span(&problem, iv, s0, s1),
-                    Method::Collocation { .. } => self.collocation_span(&problem, iv, s0, s1),
+                    Method::Taylor => self.taylor_span(problem, iv, s0, s1),
+                    Method::Collocation { .. } => self.collocation_span(problem, iv, s0, s1),
                 };
                 total = mul5(&p, &total);
             }
@@ -278,7 +303,8 @@ impl FieldIntegrator {
         let mut e = identity();
         for i in 0..st {
             let w = h * self.rule.weights[i];
-            for r in 0..5 {
+            // Row 4 (phi) of every stage is zero: phi is constant.
+            for r in 0..4 {
                 for c in 0..5 {
                     e[r][c] += w * rhs[(5 * i + r) * 5 + c];
                 }
@@ -393,51 +419,27 @@ impl Problem {
         let up = [us * m0, us * dm * h];
         let bs = self.load2 * l.powi(3) / ei0;
         let bp = [bs * m0 * r, bs * (m0 + dm * r) * h, bs * dm * h * h];
+        let step = Step {
+            big_h,
+            e1,
+            tension: tp,
+            inertia: up,
+            load: bp,
+        };
         let mut out = [[0.0; 5]; 5];
-        for col in 0..5 {
-            // Current coefficient c_n = (w, th, M, S); history of th (n-1..n-3) and w (n-1).
-            let mut c = [0.0; 4];
-            if col < 4 {
-                c[col] = 1.0;
+        // Columns (w, th, M, S, phi) of the propagator, two at a time (the
+        // state of a pair fits the vector registers); the phi column is
+        // zero unless the step is loaded (lag).
+        for first in [0, 2] {
+            let pair = step.columns::<2>(first);
+            for (row, s) in out.iter_mut().zip(pair) {
+                row[first..first + 2].copy_from_slice(&s);
             }
-            let phi = if col == 4 { 1.0 } else { 0.0 };
-            let mut th_hist = [0.0; 3];
-            let mut w_prev = 0.0;
-            let mut sum = c;
-            let mut small = 0;
-            for n in 0..MAX_ORDER {
-                let d = n as f64 + 1.0;
-                let tension =
-                    tp[0] * c[1] + tp[1] * th_hist[0] + tp[2] * th_hist[1] + tp[3] * th_hist[2];
-                let load = bp.get(n).map_or(0.0, |b| b * phi);
-                let next = [
-                    big_h * c[1] / d,
-                    (big_h * c[2] - e1 * n as f64 * c[1]) / d,
-                    big_h * (c[3] + tension) / d,
-                    big_h * (up[0] * c[0] + up[1] * w_prev + load) / d,
-                ];
-                th_hist = [c[1], th_hist[0], th_hist[1]];
-                w_prev = c[0];
-                c = next;
-                let mut size: f64 = 0.0;
-                let mut total: f64 = 0.0;
-                for q in 0..4 {
-                    sum[q] += c[q];
-                    size = size.max(c[q].abs());
-                    total = total.max(sum[q].abs());
-                }
-                // Two small terms in a row (a single one can be a zero of an odd/even pattern).
-                small = if n >= 3 && size <= 1e-17 * total {
-                    small + 1
-                } else {
-                    0
-                };
-                if small == 2 {
-                    break;
-                }
-            }
-            for q in 0..4 {
-                out[q][col] = sum[q];
+        }
+        if self.load2 != 0.0 {
+            let phi = step.columns::<1>(4);
+            for (row, s) in out.iter_mut().zip(phi) {
+                row[4] = s[0];
             }
         }
         out[4][4] = 1.0;
@@ -467,6 +469,115 @@ impl Problem {
     }
 }
 
+/// Dimensionless coefficients of one Taylor step (see `Problem::taylor_step`):
+/// dw^/ds = H th, e(s) dth/ds = H M^, dM^/ds = H (S^ + t(s) th),
+/// dS^/ds = H (u(s) w^ + b(s) phi).
+struct Step {
+    /// H = h k.
+    big_h: f64,
+    /// e(s) = 1 + e1 s.
+    e1: f64,
+    /// t(s) by powers of s.
+    tension: [f64; 4],
+    /// u(s) by powers of s.
+    inertia: [f64; 2],
+    /// b(s) by powers of s.
+    load: [f64; 3],
+}
+
+impl Step {
+    /// The sums over [0, 1] of the `L` columns `first..first + L` of the
+    /// propagator (rows w^, th, M^, S^; column q < 4 started from the unit
+    /// state q, column 4 from phi = 1), advanced together (the recurrence
+    /// is the same for each) so that the order loop and its bookkeeping
+    /// are shared and the lanes vectorise. Each column stops adding terms
+    /// once two in a row fall below 1e-17 of its sum (a single one can be
+    /// a zero of an odd/even pattern).
+    fn columns<const L: usize>(&self, first: usize) -> [[f64; L]; 4] {
+        let [t0, t1, t2, t3] = self.tension;
+        let [u0, u1] = self.inertia;
+        let h = self.big_h;
+        // Current coefficient c_n by row and column; history of th (n-1..n-3) and w (n-1).
+        let mut c = [[0.0; L]; 4];
+        for j in 0..L {
+            if first + j < 4 {
+                c[first + j][j] = 1.0;
+            }
+        }
+        // The lane of phi, if any: the only one the hub-rotation load drives.
+        let loaded = (first..first + L).position(|col| col == 4);
+        let mut sum = c;
+        let mut th_hist = [[0.0; L]; 3];
+        let mut w_prev = [0.0; L];
+        // Consecutive small terms of each column (a count kept as a number to vectorise).
+        let mut small = [0.0f64; L];
+        let mut active = [1.0; L];
+        for n in 0..MAX_ORDER {
+            // The same operations, in the same order, as one column at a time.
+            let d = n as f64 + 1.0;
+            let en = self.e1 * n as f64;
+            let mut load = [0.0; L];
+            if let Some(j) = loaded {
+                load[j] = self.load.get(n).copied().unwrap_or(0.0);
+            }
+            let mut next = [[0.0; L]; 4];
+            for j in 0..L {
+                let tension =
+                    t0 * c[1][j] + t1 * th_hist[0][j] + t2 * th_hist[1][j] + t3 * th_hist[2][j];
+                next[0][j] = h * c[1][j] / d;
+                next[1][j] = (h * c[2][j] - en * c[1][j]) / d;
+                next[2][j] = h * (c[3][j] + tension) / d;
+                next[3][j] = h * (u0 * c[0][j] + u1 * w_prev[j] + load[j]) / d;
+            }
+            th_hist = [c[1], th_hist[0], th_hist[1]];
+            w_prev = c[0];
+            c = next;
+            for q in 0..4 {
+                for j in 0..L {
+                    sum[q][j] += active[j] * c[q][j];
+                }
+            }
+            if n < 3 {
+                continue;
+            }
+            // Lane-wise and branch-free, so that the check vectorises too.
+            let mut size = [0.0f64; L];
+            let mut total = [0.0f64; L];
+            for q in 0..4 {
+                for j in 0..L {
+                    size[j] = larger(size[j], c[q][j].abs());
+                    total[j] = larger(total[j], sum[q][j].abs());
+                }
+            }
+            let mut done = true;
+            for j in 0..L {
+                let is_small = if size[j] <= 1e-17 * total[j] {
+                    1.0
+                } else {
+                    0.0
+                };
+                small[j] = (small[j] + 1.0) * is_small;
+                active[j] *= if small[j] >= 2.0 { 0.0 } else { 1.0 };
+                done &= active[j] == 0.0;
+            }
+            if done {
+                break;
+            }
+        }
+        sum
+    }
+}
+
+/// max(a, b) for numbers (one vector instruction; `f64::max` adds NaN handling).
+#[inline]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
 fn identity() -> M5 {
     let mut e = [[0.0; 5]; 5];
     for (i, row) in e.iter_mut().enumerate() {
@@ -475,18 +586,21 @@ fn identity() -> M5 {
     e
 }
 
+/// Product of two augmented propagators, both with last row (0, 0, 0, 0, 1)
+/// (phi is constant): that row is not multiplied out, and the products
+/// are summed in the order of the full 5x5 product.
 fn mul5(a: &M5, b: &M5) -> M5 {
+    debug_assert!(a[4] == [0.0, 0.0, 0.0, 0.0, 1.0] && b[4] == a[4]);
     let mut c = [[0.0; 5]; 5];
-    for i in 0..5 {
-        for k in 0..5 {
-            let f = a[i][k];
-            if f != 0.0 {
-                for j in 0..5 {
-                    c[i][j] += f * b[k][j];
-                }
+    for (ci, ai) in c.iter_mut().zip(a).take(4) {
+        for (k, bk) in b.iter().enumerate().take(4) {
+            for (cij, bkj) in ci.iter_mut().zip(bk) {
+                *cij += ai[k] * bkj;
             }
         }
+        ci[4] += ai[4];
     }
+    c[4][4] = 1.0;
     c
 }
 
@@ -551,6 +665,89 @@ mod tests {
                 (t.matrix[0][q] - e).abs() < 1e-14 * e.abs().max(1.0),
                 "q={q}"
             );
+        }
+    }
+
+    /// Krylov functions of z: (cosh + cos, sinh + sin, cosh - cos, sinh - sin) / 2.
+    fn krylov(z: f64) -> [f64; 4] {
+        [
+            0.5 * (z.cosh() + z.cos()),
+            0.5 * (z.sinh() + z.sin()),
+            0.5 * (z.cosh() - z.cos()),
+            0.5 * (z.sinh() - z.sin()),
+        ]
+    }
+
+    /// The whole transfer (every column, computed in pairs, and the hub
+    /// load, computed alone) of a non-rotating uniform beam against the
+    /// closed form. With beta^4 = m omega^2 / EI, K_i' = beta K_(i-1)
+    /// (cyclic): row w is (K1, K2/beta, K3/(beta^2 EI), K4/(beta^3 EI)),
+    /// the other rows are its derivatives times (1, EI, EI). The load:
+    /// u = w + (r0 + x) phi obeys the free equation, so from a zero state
+    /// at 0 the load is Phi (r0, 1, 0, 0) - (r0 + x, 1, 0, 0) in lag and
+    /// zero in flap (no hub load). Tolerance 1e-13 of each row's largest
+    /// entry: the Taylor sums are exact to rounding (a few ulps over the
+    /// ~10 steps here, entries up to cosh(4.6) ~ 50).
+    #[test]
+    fn uniform_nonrotating_transfer_and_load_match_closed_form() {
+        let (r0, m, ei, l, omega) = (0.4, 2.0, 3.0, 1.7, 9.0);
+        let blade = Blade::uniform(r0, l, m, ei, Root::Clamped).unwrap();
+        let beta = (m * omega * omega / ei).powf(0.25);
+        let [k1, k2, k3, k4] = krylov(beta * l);
+        let b = beta;
+        let expect = [
+            [k1, k2 / b, k3 / (b * b * ei), k4 / (b * b * b * ei)],
+            [b * k4, k1, k2 / (b * ei), k3 / (b * b * ei)],
+            [ei * b * b * k3, ei * b * k4, k1, k2 / b],
+            [ei * b * b * b * k2, ei * b * b * k3, b * k4, k1],
+        ];
+        let close = |got: &[f64; 4], want: &[f64; 4], what: &str| {
+            let scale = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for q in 0..4 {
+                assert!(
+                    (got[q] - want[q]).abs() <= 1e-13 * scale,
+                    "{what}[{q}]: {} against {}",
+                    got[q],
+                    want[q]
+                );
+            }
+        };
+        for bending in [Bending::Flap, Bending::Lag] {
+            let t = field_transfer(&blade, bending, 0.0, omega, 0.0, l);
+            for (p, row) in expect.iter().enumerate() {
+                close(&t.matrix[p], row, &format!("{bending:?} row {p}"));
+            }
+            let load = match bending {
+                Bending::Flap => [0.0; 4],
+                Bending::Lag => {
+                    let rows = expect.map(|row| r0 * row[0] + row[1]);
+                    [rows[0] - (r0 + l), rows[1] - 1.0, rows[2], rows[3]]
+                }
+            };
+            let scale = [r0 + l, 1.0, ei * b * b, ei * b * b * b];
+            for q in 0..4 {
+                assert!(
+                    (t.load[q] - load[q]).abs() <= 1e-13 * scale[q] * k1,
+                    "{bending:?} load[{q}]: {} against {}",
+                    t.load[q],
+                    load[q]
+                );
+            }
+        }
+    }
+
+    /// Without the hub load a transfer keeps its matrix to the last bit
+    /// (the load column is summed in its own lane) and has no load.
+    #[test]
+    fn unloaded_transfer_keeps_the_matrix() {
+        let integrator = FieldIntegrator::default();
+        for (bending, omega_rot, omega) in CASES {
+            let w2 = omega * omega;
+            let full = integrator.transfer_squared(&tapered(), bending, omega_rot, w2, 0.0, 1.0);
+            let held =
+                integrator.transfer_squared_unloaded(&tapered(), bending, omega_rot, w2, 0.0, 1.0);
+            assert_eq!(held.matrix, full.matrix, "{bending:?} {omega_rot} {omega}");
+            assert_eq!(held.load, [0.0; 4]);
         }
     }
 
