@@ -304,6 +304,19 @@ impl<'a> BladeBranch<'a> {
 
     /// [`BladeBranch::eliminate`] at omega^2 = `omega2` (negative allowed).
     pub fn eliminate_squared(&mut self, omega2: f64) -> Elimination {
+        self.eliminate_with(omega2, true)
+    }
+
+    /// The root stiffness and counts of [`BladeBranch::eliminate`] at
+    /// `omega` without the hub load (the held-hub quantities: `coupling`
+    /// and `hub` come out zero, everything else is the same to the last
+    /// bit, a lag blade costing four transfer columns instead of five).
+    fn eliminate_held(&mut self, omega: f64) -> Elimination {
+        self.eliminate_with(omega * omega, false)
+    }
+
+    /// Elimination at omega^2, with the hub load if `hub_load`.
+    fn eliminate_with(&mut self, omega2: f64, hub_load: bool) -> Elimination {
         self.ensure(omega2.abs().sqrt());
         let r0 = self.blade.root_radius();
         let mut z = [[0.0; 2]; 2];
@@ -312,7 +325,13 @@ impl<'a> BladeBranch<'a> {
         let mut negative = 0;
         let mut log_det = 0.0;
         for w in self.mesh.nodes.windows(2).rev() {
-            let t = self.integrator.transfer_squared(
+            let transfer = if hub_load {
+                FieldIntegrator::transfer_squared
+            } else {
+                FieldIntegrator::transfer_squared_unloaded
+            };
+            let t = transfer(
+                &self.integrator,
                 self.blade,
                 self.bending,
                 self.omega_rot,
@@ -357,7 +376,7 @@ impl<'a> BladeBranch<'a> {
 
     /// Root reaction at `omega` (rad/s); see [`RootReaction`].
     pub fn root_reaction(&mut self, omega: f64) -> RootReaction {
-        let e = self.eliminate(omega);
+        let e = self.eliminate_held(omega);
         match self.blade.root() {
             Root::Clamped => RootReaction {
                 matrix: e.root,
@@ -381,7 +400,7 @@ impl<'a> BladeBranch<'a> {
 
     /// The fixed-hub frequency equation at `omega`; see [`Characteristic`].
     pub fn characteristic(&mut self, omega: f64) -> Characteristic {
-        let e = self.eliminate(omega);
+        let e = self.eliminate_held(omega);
         let (below, log_det) = match self.blade.root() {
             Root::Clamped => (e.negative, e.log_det),
             Root::Hinged { spring } => {
