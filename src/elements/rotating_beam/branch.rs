@@ -307,10 +307,10 @@ impl<'a> BladeBranch<'a> {
         self.eliminate_with(omega2, true)
     }
 
-    /// The root stiffness and counts of [`BladeBranch::eliminate`] at
-    /// `omega` without the hub load (the held-hub quantities: `coupling`
-    /// and `hub` come out zero, everything else is the same to the last
-    /// bit, a lag blade costing four transfer columns instead of five).
+    /// [`BladeBranch::eliminate`] at `omega` without the hub load, for the
+    /// held-hub quantities: `root`, `negative` and `log_det` are the same
+    /// to the last bit, `coupling` and `hub` come out zero, and a lag
+    /// blade costs four transfer columns per step instead of five.
     fn eliminate_held(&mut self, omega: f64) -> Elimination {
         self.eliminate_with(omega * omega, false)
     }
