@@ -8,7 +8,12 @@
 //! 2. scale exactly by powers of two (symplectic balancing of the
 //!    Hamiltonian plus a scalar balancing `||G|| ~ ||Q||`, `scaling.rs`);
 //! 3. Hamiltonian matrix sign function with determinant scaling (`sign.rs`)
-//!    for a first stabilizing S;
+//!    for a first stabilizing S; if its first step shows a stiff problem
+//!    (at least 30 states), the stable eigenvectors of the Hamiltonian
+//!    instead (`eigvec.rs`), refined as in step 5 with the Lyapunov
+//!    equations solved in the closed loop's eigenbasis, and kept only if the
+//!    residual reaches the rounding floor and `A - B K` is clearly Hurwitz
+//!    (otherwise the sign function runs after all);
 //! 4. (only if steps 3, 5 or 6 fail) PBH tests on the scaled problem for
 //!    stabilizability of (A, B) and for imaginary-axis modes unobserved by
 //!    Q (`pbh.rs`), to report the offending mode;
@@ -22,11 +27,12 @@
 //!    unreachable marginal mode of A stays where it is under any feedback.
 
 use super::dense;
+use super::eigvec;
 use super::error::ControlError;
 use super::matrix::Matrix;
 use super::pbh;
 use super::scaling::{self, Scaled};
-use super::sign;
+use super::sign::{self, SignOutcome};
 use super::validate;
 
 /// Upper bound on Newton-Kleinman refinement steps.
@@ -51,7 +57,8 @@ pub struct CareSolution {
     /// `||A^T S + S A - S G S + Q||_F / (||A^T S||_F + ||S A||_F + ||S G S||_F + ||Q||_F)`,
     /// `G = B R^-1 B^T`, evaluated in the original (unscaled) coordinates.
     pub residual: f64,
-    /// Newton steps of the Hamiltonian sign-function iteration.
+    /// Newton steps of the Hamiltonian sign-function iteration (0 when the
+    /// eigenvector path solved the problem).
     pub sign_iterations: usize,
     /// Newton-Kleinman refinement steps whose result was kept.
     pub refinement_steps: usize,
@@ -171,14 +178,52 @@ fn worst(ev: &[(f64, f64)]) -> (f64, f64) {
 /// S, the solution record, the closed-loop eigenvalues.
 pub(crate) type Solved = (Matrix, CareSolution, Vec<(f64, f64)>);
 
+/// Smallest problem for which the eigenvector path is tried: measured on
+/// the stiff chains, it takes 0.29x (n = 40) and 0.46x (n = 60) the time of
+/// the sign function but 1.2x at n = 20 and more below (faer's
+/// eigendecomposition has a large fixed cost), so the threshold lies
+/// between.
+const EIGEN_MIN_STATES: usize = 30;
+/// First sign step (relative size) above which a problem counts as stiff
+/// and goes to the eigenvector path (`sign::care_sign_unless_stiff`):
+/// measured 55-105 on the stiff chains, at most 1.06 on the other reference
+/// cases.
+pub(crate) const STIFF_FIRST_STEP: f64 = 10.0;
+
 /// Solve the validated problem; returns S as a [`Matrix`], the solution
 /// record and the closed-loop eigenvalues `(re, im)` of `A - B K`.
+///
+/// The sign function's first step decides: a stiff problem with at least
+/// [`EIGEN_MIN_STATES`] states goes to the eigenvector path (`eigvec.rs`),
+/// and whenever one of that path's checks fails the sign function solves
+/// the problem from the start.
 pub(crate) fn solve(p: &Problem) -> Result<Solved, ControlError> {
+    let stiff = if p.a.rows() >= EIGEN_MIN_STATES {
+        STIFF_FIRST_STEP
+    } else {
+        f64::INFINITY
+    };
+    solve_with(p, stiff)
+}
+
+/// Solve by the sign function alone.
+#[cfg(test)]
+pub(crate) fn solve_sign(p: &Problem) -> Result<Solved, ControlError> {
+    solve_with(p, f64::INFINITY)
+}
+
+/// The eigenvector path alone; `None` where [`solve`] would fall back.
+#[cfg(test)]
+pub(crate) fn solve_eigen(p: &Problem) -> Option<Solved> {
+    attempt_eigen(p, &Scaled::new(&p.a, &p.bt, &p.q))
+}
+
+fn solve_with(p: &Problem, stiff_first_step: f64) -> Result<Solved, ControlError> {
     let sc = Scaled::new(&p.a, &p.bt, &p.q);
     // The PBH tests cost an SVD per marginal mode, so they run only to
     // explain a failure (an unreachable unstable or imaginary-axis mode
     // always makes the attempt fail: feedback cannot move it).
-    attempt(p, &sc).map_err(|e| match pbh::check(&sc) {
+    attempt(p, &sc, stiff_first_step).map_err(|e| match pbh::check(&sc) {
         Err(diag @ (ControlError::NotStabilizable { .. } | ControlError::NotDetectable { .. })) => {
             diag
         }
@@ -186,22 +231,34 @@ pub(crate) fn solve(p: &Problem) -> Result<Solved, ControlError> {
     })
 }
 
-/// Sign function, refinement and the closed-loop check.
-fn attempt(p: &Problem, sc: &Scaled) -> Result<Solved, ControlError> {
-    let (mut s_sc, sign_iterations, sign_steps) = sign::care_sign(&sc.a, &sc.g, &sc.q)?;
+/// A refined solution: scaled and unscaled S, best relative residual, the
+/// residual history and the number of kept refinement steps.
+struct Refined {
+    s: Matrix,
+    best: f64,
+    history: Vec<f64>,
+    steps: usize,
+}
+
+/// Newton-Kleinman refinement from the scaled `s_sc`: `correct(S, Res)`
+/// returns the solution D of `F^T D + D F + Res = 0` (`F = A - G S`, scaled
+/// problem) or `None`; steps are kept while the unscaled relative residual
+/// falls, until it reaches the rounding floor or stops halving.
+fn refine(
+    p: &Problem,
+    sc: &Scaled,
+    mut s_sc: Matrix,
+    mut correct: impl FnMut(&Matrix, &Matrix) -> Option<Matrix>,
+) -> Refined {
     let mut s = sc.unscale(&s_sc);
     let (_, mut best) = residual(&p.a, &p.bt, &p.q, &s);
     let mut history = vec![best];
-    let mut refinement_steps = 0;
-    // Refinement needs a stabilizing start, A - G S Hurwitz: the replayed
-    // Lyapunov iteration checks that itself (its F converges to -I only
-    // then) and fails otherwise, which ends the refinement.
+    let mut steps = 0;
     let target = target_residual(p.a.rows());
     if best >= target {
         for _ in 0..MAX_REFINE {
             let (res_sc, _) = residual(&sc.a, &sc.bt, &sc.q, &s_sc);
-            // F^T D + D F + Res = 0, F = A - G S, from the stored sign steps.
-            let Ok(delta) = sign_steps.lyapunov(&s_sc, &res_sc) else {
+            let Some(delta) = correct(&s_sc, &res_sc) else {
                 break;
             };
             let cand_sc = s_sc.add(&delta).symmetrize();
@@ -215,16 +272,69 @@ fn attempt(p: &Problem, sc: &Scaled) -> Result<Solved, ControlError> {
             s_sc = cand_sc;
             s = cand;
             best = rel;
-            refinement_steps += 1;
+            steps += 1;
             if gain < 2.0 || best < target {
                 break; // at the rounding floor
             }
         }
     }
-    let poles = closed_loop_eigenvalues(&p.a, &p.bt, &s).ok_or(ControlError::Numerical {
+    Refined {
+        s,
+        best,
+        history,
+        steps,
+    }
+}
+
+fn no_eigenvalues() -> ControlError {
+    ControlError::Numerical {
         operation: "closed-loop eigenvalues",
         detail: "the eigenvalue iteration did not converge".into(),
-    })?;
+    }
+}
+
+/// The eigenvector path: `None` unless its refined residual reaches the
+/// rounding floor and every closed-loop pole is clearly stable (anything
+/// else, including a pole the PBH test would have to look at, is left to
+/// the sign function).
+fn attempt_eigen(p: &Problem, sc: &Scaled) -> Option<Solved> {
+    let start = eigvec::eigen_start(sc)?;
+    let r = refine(p, sc, start.s.clone(), |_, res| start.lyapunov(res));
+    if r.best.is_nan() || r.best >= target_residual(p.a.rows()) {
+        return None;
+    }
+    let poles = closed_loop_eigenvalues(&p.a, &p.bt, &r.s)?;
+    let margin = pbh::marginal_tol(sc);
+    if poles.iter().any(|&(re, _)| re.is_nan() || re >= -margin) {
+        return None;
+    }
+    let sol = CareSolution {
+        s: r.s.to_rows(),
+        residual: r.best,
+        sign_iterations: 0,
+        refinement_steps: r.steps,
+        residual_history: r.history,
+    };
+    Some((r.s, sol, poles))
+}
+
+/// Sign function (or, for a stiff problem, the eigenvector path),
+/// refinement and the closed-loop check.
+fn attempt(p: &Problem, sc: &Scaled, stiff_first_step: f64) -> Result<Solved, ControlError> {
+    let outcome = sign::care_sign_unless_stiff(&sc.a, &sc.g, &sc.q, stiff_first_step)?;
+    let (s_sc, sign_iterations, sign_steps) = match outcome {
+        SignOutcome::Solved(solution) => solution,
+        SignOutcome::Stiff => match attempt_eigen(p, sc) {
+            Some(done) => return Ok(done),
+            None => sign::care_sign(&sc.a, &sc.g, &sc.q)?,
+        },
+    };
+    // Refinement needs a stabilizing start, A - G S Hurwitz: the replayed
+    // Lyapunov iteration checks that itself (its F converges to -I only
+    // then) and fails otherwise, which ends the refinement.
+    let r = refine(p, sc, s_sc, |s, res| sign_steps.lyapunov(s, res).ok());
+    let (s, best) = (r.s, r.best);
+    let poles = closed_loop_eigenvalues(&p.a, &p.bt, &s).ok_or_else(no_eigenvalues)?;
     let (re, im) = worst(&poles);
     if re.is_nan() || re >= 0.0 {
         return Err(ControlError::NoStabilizingSolution {
@@ -246,8 +356,8 @@ fn attempt(p: &Problem, sc: &Scaled) -> Result<Solved, ControlError> {
         s: s.to_rows(),
         residual: best,
         sign_iterations,
-        refinement_steps,
-        residual_history: history,
+        refinement_steps: r.steps,
+        residual_history: r.history,
     };
     Ok((s, sol, poles))
 }

@@ -5,8 +5,8 @@
 //! Used: GEMM, partial-pivoting LU (inverse, log-determinant, solve),
 //! Bunch-Kaufman `LBL^T` with a unit-triangular inverse and a triangular
 //! product (symmetric inverse), Householder QR (least squares), Cholesky, the
-//! symmetric eigen-solver, SVD, and the general eigenvalue solver
-//! (eigenvalues only). Matrices are passed to faer as zero-copy views of the
+//! symmetric eigen-solver, SVD, and the general eigen-solver (eigenvalues,
+//! and real right eigenvectors for the CARE's eigenvector path). Matrices are passed to faer as zero-copy views of the
 //! row-major storage where faer accepts strided input. faer's general QZ
 //! (`generalized_eigen`) is NOT used: it was measured wrong by up to 0.8 % at
 //! 200 x 200 and NaN beyond 300 states. faer 0.24 keeps its real Schur form
@@ -292,6 +292,44 @@ pub(crate) fn eigen(m: &Matrix) -> Option<EigenPairs> {
         .chain(vectors.iter().flatten())
         .all(|(r, i)| r.is_finite() && i.is_finite());
     finite.then_some((values, vectors))
+}
+
+/// Real eigendecomposition of a general real square matrix, LAPACK
+/// `geev`-style: eigenvalues `(re, im)` with each complex pair stored
+/// consecutively (positive imaginary part first) and the real matrix `V`
+/// whose columns are the real eigenvectors, and for a pair `k, k + 1` the
+/// real and imaginary parts of the eigenvector of eigenvalue `k`. `None` if
+/// the iteration fails or anything is not finite.
+pub(crate) fn real_eigen(m: &Matrix) -> Option<(Vec<(f64, f64)>, Matrix)> {
+    use faer::linalg::evd::{evd_real, evd_scratch, ComputeEigenvectors, EvdParams};
+    let n = m.rows();
+    let params: Spec<EvdParams, f64> = Default::default();
+    let mut s_re = Diag::<f64>::zeros(n);
+    let mut s_im = Diag::<f64>::zeros(n);
+    let mut u = Mat::<f64>::zeros(n, n);
+    let mut mem = MemBuffer::new(evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::No,
+        ComputeEigenvectors::Yes,
+        Par::Seq,
+        params,
+    ));
+    evd_real(
+        view(m),
+        s_re.as_mut(),
+        s_im.as_mut(),
+        None,
+        Some(u.as_mut()),
+        Par::Seq,
+        MemStack::new(&mut mem),
+        params,
+    )
+    .ok()?;
+    let (re, im) = (s_re.column_vector(), s_im.column_vector());
+    let values: Vec<(f64, f64)> = (0..n).map(|i| (re[i], im[i])).collect();
+    let vectors = from_faer(&u);
+    (values.iter().all(|(r, i)| r.is_finite() && i.is_finite()) && vectors.max_abs().is_finite())
+        .then_some((values, vectors))
 }
 
 /// Eigenvalues and eigenvectors of [`eigen`].

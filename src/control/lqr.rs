@@ -27,7 +27,8 @@ pub struct LqrDesign {
     pub poles: Vec<Eigenvalue>,
     /// Relative CARE residual, see [`care::CareSolution::residual`].
     pub residual: f64,
-    /// Newton steps of the Hamiltonian sign-function iteration.
+    /// Newton steps of the Hamiltonian sign-function iteration (0 when the
+    /// eigenvector path solved the problem).
     pub sign_iterations: usize,
     /// Newton-Kleinman refinement steps kept.
     pub refinement_steps: usize,

@@ -12,14 +12,17 @@
 //! The solver is built for stiff, badly scaled models (inertias and
 //! stiffnesses over many decades): exact power-of-two symplectic balancing,
 //! the Hamiltonian matrix sign function with determinant scaling, then
-//! Newton-Kleinman refinement to a relative residual at the rounding level.
-//! It needs neither a Schur form nor the QZ algorithm. All dense linear
+//! Newton-Kleinman refinement to a relative residual at the rounding level;
+//! on stiff problems of 30 states or more, the Hamiltonian's stable
+//! eigenvectors replace the sign function when their basis is well
+//! conditioned. It needs neither a Schur form nor the QZ algorithm. All dense linear
 //! algebra goes through the internal wrapper `dense.rs`, the only file of
 //! this module that calls the linear-algebra crate.
 
 mod care;
 pub(crate) mod dense;
 pub mod drive_train;
+mod eigvec;
 mod error;
 mod lqr;
 pub(crate) mod matrix;
@@ -29,6 +32,8 @@ mod scaling;
 mod sign;
 mod validate;
 
+#[cfg(test)]
+mod eigvec_tests;
 #[cfg(test)]
 mod tests;
 

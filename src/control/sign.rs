@@ -117,14 +117,42 @@ fn hamiltonian_step(w: &mut Matrix, x: &Matrix, alpha: f64, beta: f64) -> f64 {
     (step2 / norm2).sqrt()
 }
 
+/// `S`, the Newton steps, and the steps' scalings and inverses (for the
+/// refinement's Lyapunov solves, `replay.rs`).
+pub(crate) type SignSolution = (Matrix, usize, SignHistory);
+
+/// Result of [`care_sign_unless_stiff`].
+pub(crate) enum SignOutcome {
+    /// The iteration ran to the end.
+    Solved(SignSolution),
+    /// The first step was larger than the threshold: stopped there.
+    Stiff,
+}
+
 /// Stabilizing solution of `A^T S + S A - S G S + Q = 0` by the Hamiltonian
-/// sign function; returns `(S, Newton steps, the steps' scalings and
-/// inverses)`, the last for the refinement's Lyapunov solves (`replay.rs`).
-pub(crate) fn care_sign(
+/// sign function.
+pub(crate) fn care_sign(a: &Matrix, g: &Matrix, q: &Matrix) -> Result<SignSolution, ControlError> {
+    match care_sign_unless_stiff(a, g, q, f64::INFINITY)? {
+        SignOutcome::Solved(solution) => Ok(solution),
+        SignOutcome::Stiff => unreachable!("no finite step exceeds an infinite threshold"),
+    }
+}
+
+/// [`care_sign`], but stopped after the first step if its relative size
+/// exceeds `stiff_first_step`.
+///
+/// Why the first step tells: with `c = |det W|^(-1/2n)` the first iterate is
+/// about `c W / 2 + (c W)^-1 / 2`; it is much smaller than `W` (relative step
+/// `delta_1 >> 1`) when the eigenvalue moduli spread far on both sides of
+/// their geometric mean, which is what makes the iteration long. Measured:
+/// `delta_1` = 55-105 on the stiff drive-train chains (16-20 steps), at most
+/// 1.06 on every other reference case (4-11 steps).
+pub(crate) fn care_sign_unless_stiff(
     a: &Matrix,
     g: &Matrix,
     q: &Matrix,
-) -> Result<(Matrix, usize, SignHistory), ControlError> {
+    stiff_first_step: f64,
+) -> Result<SignOutcome, ControlError> {
     let n = a.rows();
     // W = J H = [[-Q, -A^T], [-A, G]] (symmetric).
     let mut w = Matrix::zeros(2 * n, 2 * n);
@@ -155,6 +183,9 @@ pub(crate) fn care_sign(
         if !delta.is_finite() {
             return Err(singular("Hamiltonian", iterations));
         }
+        if iterations == 1 && delta > stiff_first_step {
+            return Ok(SignOutcome::Stiff);
+        }
         let scaled = scaling;
         if delta < SCALING_OFF {
             scaling = false;
@@ -175,7 +206,7 @@ pub(crate) fn care_sign(
     if !s.max_abs().is_finite() {
         return Err(singular("Hamiltonian (subspace extraction)", iterations));
     }
-    Ok((s, iterations, history))
+    Ok(SignOutcome::Solved((s, iterations, history)))
 }
 
 /// Solution X of `F^T X + X F + W = 0` for stable `F` (symmetric `W`) by
