@@ -178,11 +178,11 @@ fn worst(ev: &[(f64, f64)]) -> (f64, f64) {
 /// S, the solution record, the closed-loop eigenvalues.
 pub(crate) type Solved = (Matrix, CareSolution, Vec<(f64, f64)>);
 
-/// Smallest problem for which the eigenvector path is tried: measured on
-/// the stiff chains, it takes 0.29x (n = 40) and 0.46x (n = 60) the time of
-/// the sign function but 1.2x at n = 20 and more below (faer's
-/// eigendecomposition has a large fixed cost), so the threshold lies
-/// between.
+/// Smallest problem for which the eigenvector path is tried: measured with
+/// the path forced on the stiff chains (wall time, loaded machine), it takes
+/// 0.29x (n = 40) and 0.46x (n = 60) the time of the sign function but 1.2x
+/// at n = 20 and more below (faer's eigendecomposition has a large fixed
+/// cost), so the threshold lies between.
 const EIGEN_MIN_STATES: usize = 30;
 /// First sign step (relative size) above which a problem counts as stiff
 /// and goes to the eigenvector path (`sign::care_sign_unless_stiff`):
@@ -231,8 +231,8 @@ fn solve_with(p: &Problem, stiff_first_step: f64) -> Result<Solved, ControlError
     })
 }
 
-/// A refined solution: scaled and unscaled S, best relative residual, the
-/// residual history and the number of kept refinement steps.
+/// A refined solution: S (unscaled), its relative residual, the residual
+/// history and the number of kept refinement steps.
 struct Refined {
     s: Matrix,
     best: f64,
