@@ -263,7 +263,10 @@ pub(crate) fn torsion_frequencies(
         Some(w) => fine.count_below((1.01 * w).powi(2)),
         None => count,
     };
-    let (a, b) = (coarse.lowest(wanted), fine.lowest(wanted));
+    // The coarse eigenvalues start the fine ones' brackets (the counts
+    // still decide which eigenvalue each bracket holds).
+    let a = coarse.lowest(wanted);
+    let b = fine.lowest_near(wanted, &a);
     a.iter()
         .zip(b)
         .map(|(c, f)| ((4.0 * f - c) / 3.0).max(0.0).sqrt())

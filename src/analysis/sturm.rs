@@ -5,6 +5,12 @@
 
 use crate::elements::rotating_beam::frequencies::{refine, Trial};
 
+/// Initial relative half-width of the bracket around an estimate in
+/// [`Tridiagonal::lowest_near`]: the torsion meshes of 200 and 400 linear
+/// elements differ by about (3/4) (k h)^2 / 12, 4e-6 on the first mode
+/// and 1e-4 on the third (k h = (j - 1/2) pi / 200, clamped-free).
+pub const HINT_SPREAD: f64 = 1e-4;
+
 /// A symmetric tridiagonal pencil: diagonals and first off-diagonals.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tridiagonal {
@@ -80,11 +86,22 @@ impl Tridiagonal {
     /// there only (the refinement of the blade TMM; superlinear where
     /// bisection gains one bit per count).
     pub fn lowest(&self, count: usize) -> Vec<f64> {
+        self.lowest_near(count, &[])
+    }
+
+    /// [`Tridiagonal::lowest`] started from estimates: `hints[j]`, where
+    /// given (positive), estimates eigenvalue j (e.g. the same eigenvalue on
+    /// a coarser mesh). Its bracket of relative half-width [`HINT_SPREAD`],
+    /// widened four-fold until the counts put eigenvalue j inside, replaces
+    /// the bisection down from the whole spectrum. The counts alone decide
+    /// which eigenvalue is found, so a poor estimate costs evaluations, not
+    /// the result.
+    pub fn lowest_near(&self, count: usize, hints: &[f64]) -> Vec<f64> {
         let count = count.min(self.k_diagonal.len());
         if count == 0 {
             return Vec::new();
         }
-        // An upper bound: doubling from the scale of the diagonal ratio.
+        // Upper bound: above the largest element ratio k/m (Gershgorin-like).
         let scale = self
             .k_diagonal
             .iter()
@@ -96,9 +113,8 @@ impl Tridiagonal {
         while self.count_below(hi) < count && hi.is_finite() {
             hi *= 2.0;
         }
-        // Brackets carry their trials; the bisection needs only counts
-        // (the ln |det| of a bisection point is filled in when it becomes a
-        // refinement end).
+        // Bisection needs only counts; the determinant (for Brent) is
+        // evaluated at the two ends of the final bracket.
         let with_count = |l: f64| {
             (
                 l,
@@ -117,12 +133,32 @@ impl Tridiagonal {
                 p
             }
         };
-        let top = with_count(hi);
-        let mut floor = with_count(0.0);
+        // Every point counted so far: each eigenvalue's bracket starts from
+        // the tightest pair of them, so the bisection points of one
+        // eigenvalue (and the estimates' brackets) serve the next.
+        let mut seen = vec![with_count(0.0), with_count(hi)];
         let mut out = Vec::with_capacity(count);
         for j in 0..count {
-            // Invariant: count(a) <= j < count(b), i.e. lambda_j in [a, b).
-            let (mut a, mut b) = (floor, top);
+            if let Some(&h) = hints.get(j).filter(|h| h.is_finite() && **h > 0.0) {
+                let mut d = HINT_SPREAD;
+                while d < 0.5 {
+                    let (lo, up) = (h * (1.0 - d), h * (1.0 + d));
+                    let (tl, tu) = (self.trial(lo), self.trial(up));
+                    seen.extend([(lo, tl), (up, tu)]);
+                    if tl.count <= j && tu.count > j {
+                        break;
+                    }
+                    d *= 4.0;
+                }
+            }
+            let mut a = seen
+                .iter()
+                .filter(|p| p.1.count <= j)
+                .fold(seen[0], |m, &p| if p.0 > m.0 { p } else { m });
+            let mut b = seen
+                .iter()
+                .filter(|p| p.1.count > j)
+                .fold(seen[1], |m, &p| if p.0 < m.0 { p } else { m });
             let value = loop {
                 let width = b.0 - a.0;
                 if width <= 1e-15 * b.0 {
@@ -137,15 +173,13 @@ impl Tridiagonal {
                     break mid;
                 }
                 let t = with_count(mid);
+                seen.push(t);
                 if t.1.count > j {
                     b = t;
                 } else {
                     a = t;
                 }
             };
-            // Bisection points below lambda_{j+1} serve the next start:
-            // the upper end b (count j + 1) if it holds no more.
-            floor = if b.1.count == j + 1 { b } else { a };
             out.push(value);
         }
         out
@@ -176,6 +210,46 @@ mod tests {
             assert!((l - exact).abs() < 1e-13 * exact, "{j}: {l} vs {exact}");
         }
         assert_eq!(p.count_below(got[3] * (1.0 + 1e-9)), 4);
+    }
+
+    /// Estimates only shorten the search: on the closed-form spring chain
+    /// (as above) the hinted eigenvalues equal the closed form to the same
+    /// 1e-13 whether the estimates are close (3e-5 high, as a coarser mesh
+    /// gives), sit on the next eigenvalue up (the counts must reject that
+    /// bracket and widen it), are too far off to bracket (0.3 x, a bracket
+    /// widened to +-41 % cannot reach: the plain bisection takes over),
+    /// are missing for the upper half, or are not usable (0, NaN).
+    #[test]
+    fn hinted_eigenvalues_match_closed_form_whatever_the_hints() {
+        let n = 50;
+        let mut kd = vec![2.0; n];
+        kd[n - 1] = 1.0;
+        let p = Tridiagonal {
+            k_diagonal: kd,
+            k_off: vec![-1.0; n - 1],
+            m_diagonal: vec![1.0; n],
+            m_off: vec![0.0; n - 1],
+        };
+        let exact = |j: usize| {
+            let theta = (2 * j + 1) as f64 * std::f64::consts::PI / (2.0 * (2 * n + 1) as f64);
+            4.0 * theta.sin().powi(2)
+        };
+        let count = 8;
+        let hint_sets: [Vec<f64>; 5] = [
+            (0..count).map(|j| exact(j) * (1.0 + 3e-5)).collect(),
+            (0..count).map(|j| exact(j + 1)).collect(),
+            (0..count).map(|j| 0.3 * exact(j)).collect(),
+            (0..count / 2).map(exact).collect(),
+            vec![0.0, f64::NAN, exact(2), -1.0],
+        ];
+        for hints in &hint_sets {
+            let got = p.lowest_near(count, hints);
+            assert_eq!(got.len(), count);
+            for (j, l) in got.iter().enumerate() {
+                let e = exact(j);
+                assert!((l - e).abs() < 1e-13 * e, "{hints:?} {j}: {l} vs {e}");
+            }
+        }
     }
 
     /// A non-uniform consistent-mass pencil (40 linear elements of varying
