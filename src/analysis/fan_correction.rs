@@ -40,6 +40,16 @@ const FEM_SPREAD: f64 = 2e-3;
 /// Half-width around an interpolated estimate.
 const INTERPOLATED_SPREAD: f64 = 1e-6;
 
+/// Half-width around the Ritz value times the correction of another node
+/// of the same run (the coupled tree's first-level nodes after the middle
+/// one). On the
+/// UH-60A 141-speed fan the correction of a root varies by at most 1.7e-6
+/// over the speeds (TMM against FEM output), so 2e-5 holds it with a ten-fold
+/// margin and is a hundredth of [`FEM_SPREAD`]: Brent starts closer. The
+/// Wittrick-Williams count still decides the root number, and a bracket
+/// that misses widens itself (two evaluations per four-fold widening).
+const NEIGHBOUR_SPREAD: f64 = 2e-5;
+
 /// Which TMM frequency equation a family's roots belong to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Equation {
@@ -265,16 +275,47 @@ fn fit_run(
                 .collect(),
         )
     };
-    let by_node = |nodes: &[usize], c: Option<&Segment>| -> Option<Vec<Vec<f64>>> {
+    let by_node = |nodes: &[usize], c: &Segment| -> Option<Vec<Vec<f64>>> {
         nodes
             .par_iter()
-            .map(|&s| match c {
-                None => solve(s, &|p| ritz(s, p), FEM_SPREAD),
-                Some(c) => solve(
+            .map(|&s| {
+                solve(
                     s,
                     &|p| ritz(s, p) * (1.0 + c.at(x, p - first, s)),
                     INTERPOLATED_SPREAD,
-                ),
+                )
+            })
+            .collect()
+    };
+    // First level: every node from its Ritz estimate. On the coupled tree,
+    // the middle node alone, then the others (in parallel) from the Ritz
+    // value times its correction: the coupled equation has poles (the
+    // held-hub blade frequencies) that the wide bracket can hold, each
+    // costing count bisections; the held-hub blade equation has none, and
+    // there the narrow bracket saved nothing (measured, docs/campbell.md).
+    let first_level = |nodes: &[usize]| -> Option<Vec<Vec<f64>>> {
+        if equation != Equation::Coupled {
+            return nodes
+                .par_iter()
+                .map(|&s| solve(s, &|p| ritz(s, p), FEM_SPREAD))
+                .collect();
+        }
+        let centre = nodes.len() / 2;
+        let sc = nodes[centre];
+        let known = solve(sc, &|p| ritz(sc, p), FEM_SPREAD)?;
+        nodes
+            .par_iter()
+            .enumerate()
+            .map(|(j, &s)| {
+                if j == centre {
+                    Some(known.clone())
+                } else {
+                    solve(
+                        s,
+                        &|p| ritz(s, p) * (1.0 + known[p - first]),
+                        NEIGHBOUR_SPREAD,
+                    )
+                }
             })
             .collect()
     };
@@ -295,7 +336,7 @@ fn fit_run(
     let run = &x[range.clone()];
     if run.len() < 2 * n {
         let all: Vec<usize> = range.clone().collect();
-        let values = transpose(by_node(&all, None)?);
+        let values = transpose(first_level(&all)?);
         return Some((segment(all, values), 0.0));
     }
     let lobatto_run = |n: usize| -> Vec<usize> {
@@ -305,7 +346,7 @@ fn fit_run(
             .collect()
     };
     let nodes = lobatto_run(n);
-    let values = transpose(by_node(&nodes, None)?);
+    let values = transpose(first_level(&nodes)?);
     let mut c = segment(nodes, values);
     loop {
         let checks: Vec<usize> = lobatto_run(2 * n - 1)
@@ -315,7 +356,7 @@ fn fit_run(
         if checks.is_empty() {
             return Some((c, 0.0));
         }
-        let exact = by_node(&checks, Some(&c))?;
+        let exact = by_node(&checks, &c)?;
         let mut error: f64 = 0.0;
         for (row, &s) in exact.iter().zip(&checks) {
             for (k, v) in row.iter().enumerate() {
