@@ -301,3 +301,80 @@ ratio = 3.0
     );
     assert!((wi[last] - 1.5 * wo[last]).abs() < 1e-9 * wi[last]);
 }
+
+#[test]
+fn a_prescribed_speed_behind_a_scheduled_gear_balances_energy_at_second_order() {
+    // "in" turns at a prescribed 30 rad/s behind a gear whose ratio falls linearly 3 -> 2
+    // over 1 s; "out" comes first, so it is the coordinate and "in"'s coefficient (the
+    // ratio) follows the schedule.
+    // The drive torque's work must equal the energy change. Closed form: the train is
+    // rigid, E(t) = J_in w_in^2 / 2 + J_out (w_in / r(t))^2 / 2.
+    let model = r#"
+[reference]
+node = "out"
+speed = 10.0
+[[node]]
+name = "out"
+inertia = 5.0
+[[node]]
+name = "in"
+inertia = 2.0
+[[gear]]
+name = "cvt"
+between = ["in", "out"]
+ratio = 3.0
+"#;
+    let run_at = |step: f64| {
+        let text = format!(
+            r#"
+            model = "m.toml"
+            [simulation]
+            duration = 1.0
+            step = {step}
+            rho_inf = 1.0
+            [[ratio]]
+            gear = "cvt"
+            profile = "table"
+            table = [[0.0, 3.0], [1.0, 2.0]]
+            [[speed]]
+            node = "in"
+            profile = "constant"
+            value = 30.0
+            [initial]
+            speed = 10.0
+            [output]
+            nodes = ["in", "out"]
+            drive_torques = ["in"]
+            "#
+        );
+        let (m, sc) =
+            load_scenario_text("d/s.toml", &text, &mut |_| Ok(model.to_string())).unwrap();
+        prepare(&m, &sc).unwrap().run(&mut |_| {}).unwrap()
+    };
+    let energy = |w_out: f64| 0.5 * 2.0 * 900.0 + 0.5 * 5.0 * w_out * w_out;
+    // |work - (E(1) - E(0))| / (E(1) - E(0)), the work summed step by step with the
+    // step's reaction (acting at t + alpha_f h) times the mean speed of the step.
+    let balance_error = |r: &SimResult, step: f64| {
+        let (tau, w) = (col(r, "in.drive_torque"), col(r, "in.speed"));
+        let work: f64 = (1..tau.len())
+            .map(|i| tau[i] * 0.5 * (w[i - 1] + w[i]) * step)
+            .sum();
+        let gain = energy(15.0) - energy(10.0);
+        ((work - gain) / gain).abs()
+    };
+    let (a, b) = (run_at(2.0e-3), run_at(1.0e-3));
+    let wo = col(&a, "out.speed");
+    // The prescribed speed is held exactly and "out" follows the schedule (to rounding).
+    assert!(
+        (wo[wo.len() - 1] - 15.0).abs() < 1e-9,
+        "{}",
+        wo[wo.len() - 1]
+    );
+    let (e1, e2) = (balance_error(&a, 2.0e-3), balance_error(&b, 1.0e-3));
+    // rho_inf = 1: the reaction at the step's midpoint times the mean speed is the
+    // step's work to second order (1.8e-7 at 2 ms; a 5x margin). The error quarters when
+    // the step halves (4 +- 0.5). A reaction taken at the step's end is a first-order
+    // error (4.2e-4 at 2 ms, halving with the step).
+    assert!(e1 < 1e-6, "{e1}");
+    assert!((e1 / e2 - 4.0).abs() < 0.5, "{e1} / {e2}");
+}

@@ -363,14 +363,15 @@ impl<'a> Integrator<'a> {
                 a.add(i, j, hij);
             }
         }
+        // Each constraint row holds at the step's end (t + h); its reaction acts with the
+        // other forces at t + alpha_f h (with a scheduled ratio the two differ, and a
+        // reaction at the end would be a first-order error).
         for (k, c) in self.constraints.iter().enumerate() {
-            let coeff = coeff_end[c.dof].map_or(0.0, |x| x.1);
-            a.add(n + k, c.q, coeff);
-            a.add(c.q, n + k, coeff);
+            let row = coeff_end[c.dof].map_or(0.0, |x| x.1);
+            let reaction = mats.coefficients[c.dof].map_or(0.0, |x| x.1);
+            a.add(n + k, c.q, row);
+            a.add(c.q, n + k, reaction);
         }
-        // The row holds at the step's end (t + h); its reaction acts with the other forces
-        // at t + alpha_f h (with a scheduled ratio the two differ, and a reaction at the
-        // end would be a first-order error).
         let first_loop = n + self.constraints.len();
         for (k, w) in self.loops.iter().enumerate() {
             for (q, ac, _) in w.in_coordinates(&coeff_end) {
