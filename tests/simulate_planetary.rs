@@ -599,7 +599,8 @@ fn redundant_or_unsupported_planetary_input_is_refused_before_running() {
         msg.contains("node `ring`") && msg.contains("[initial] speed"),
         "{msg}"
     );
-    // A [controller] (its gains map each machine to one coordinate) is refused.
+    // A [controller] when the prescribed speeds leave the steady spin free (here both the
+    // rotor's and the engine's): the sensors cannot separate vibration from spin.
     let msg = setup_error(
         COMPOUND_SPLIT,
         r#"
@@ -617,7 +618,9 @@ fn redundant_or_unsupported_planetary_input_is_refused_before_running() {
         "#,
     );
     assert!(
-        msg.contains("[controller]") && msg.contains("`stage 1`, dir/m.toml:"),
+        msg.contains("[controller]")
+            && msg.contains("`stage 1`, dir/m.toml:")
+            && msg.contains("free"),
         "{msg}"
     );
 }

@@ -136,7 +136,8 @@ impl Controller {
     ///
     /// # Errors
     /// [`SimulateError::Setup`] naming the `[controller]` when an input's speed is
-    /// prescribed, the model cannot be linearized or a design fails.
+    /// prescribed, the prescribed speeds leave a speed of a planetary model free, the
+    /// model cannot be linearized or a design fails.
     pub fn new(
         model: &Model,
         scenario: &Scenario,
@@ -156,7 +157,22 @@ impl Controller {
                 ));
             }
         }
-        let rigid = RigidSpin::new(model, system, constraints);
+        let rigid = RigidSpin::new(model, scenario, system, constraints);
+        if let (Some(p), false) = (model.planetaries.first(), rigid.is_kinematic()) {
+            // Behind a planetary the steady spin has several free speeds: the sensors'
+            // rigid-spin speeds need them all given.
+            return Err(SimulateError::setup(
+                format!(
+                    "[controller] at {}: the prescribed speeds leave a steady speed of the drive \
+                     train with the planetary gear set (`{}`, {}) free, so the controller cannot \
+                     separate the vibration from the spin",
+                    spec.origin, p.name, p.origin
+                ),
+                "prescribe by [[speed]] enough speeds (engines, the machines' speed-loop \
+                 references) to fix every node's speed, as \
+                 models/scenarios/uh60a_compound_split_closed_loop.toml",
+            ));
+        }
         let (gains, sensors, summary, maps) = if spec.enabled {
             let s = scheduled_gains(model, scenario, spec, system)?;
             (Some(s.controller), s.sensors, s.summary, s.maps)

@@ -73,7 +73,7 @@ impl Sensor {
                     .system
                     .coefficient(d, st.t)
                     .map_or(0.0, |(q, c, _)| c * st.v[q]);
-                own - rigid.ratio(&integ.system, d, st.t) * omega_ref
+                own - rigid.speed(integ, d, st.t, omega_ref)
             }
             Sensor::Load(node) => {
                 let sources: f64 = integ
@@ -115,10 +115,18 @@ pub(crate) struct RigidSpin {
     interior_node: Vec<NodeId>,
     /// A prescribed speed (physical DOF, index into `scenario.speeds`).
     anchor: Option<(usize, usize)>,
+    /// Behind planetaries: (index into `scenario.speeds`, every node's speed per unit of
+    /// it) of each prescribed speed; the rigid spin is their sum (no single ratio).
+    kinematic: Option<Vec<(usize, Vec<f64>)>>,
 }
 
 impl RigidSpin {
-    pub(crate) fn new(model: &Model, system: &System, constraints: &[Constraint]) -> Self {
+    pub(crate) fn new(
+        model: &Model,
+        scenario: &Scenario,
+        system: &System,
+        constraints: &[Constraint],
+    ) -> Self {
         let n_nodes = model.nodes.len();
         let mut seen = vec![false; n_nodes];
         seen[model.reference.node] = true;
@@ -163,7 +171,34 @@ impl RigidSpin {
             n_nodes,
             interior_node,
             anchor: constraints.first().map(|c| (c.dof, c.speed)),
+            kinematic: planetary_spin(model, scenario, constraints),
         }
+    }
+
+    /// Whether the spin follows the prescribed speeds through planetaries.
+    pub(crate) fn is_kinematic(&self) -> bool {
+        self.kinematic.is_some()
+    }
+
+    /// Rigid-spin speed of physical DOF `dof` at `t`, rad/s.
+    pub(crate) fn speed(&self, integ: &Integrator<'_>, dof: usize, t: f64, omega_ref: f64) -> f64 {
+        match &self.kinematic {
+            Some(map) => self.kinematic_sum(integ, map, self.node_of(dof), |p| p.value(t)),
+            None => self.ratio(&integ.system, dof, t) * omega_ref,
+        }
+    }
+
+    /// `sum_i a_i(node) f(profile_i)` over the prescribed speeds of a planetary model.
+    fn kinematic_sum(
+        &self,
+        integ: &Integrator<'_>,
+        map: &[(usize, Vec<f64>)],
+        node: NodeId,
+        f: impl Fn(&super::profile::Profile) -> f64,
+    ) -> f64 {
+        map.iter()
+            .map(|(speed, a)| a[node] * f(&integ.scenario.speeds[*speed].profile))
+            .sum()
     }
 
     /// Rigid-spin speed of physical DOF `dof` per unit reference speed at `t`.
@@ -219,6 +254,9 @@ impl RigidSpin {
         t: f64,
         omega_ref: f64,
     ) -> f64 {
+        if let Some(map) = &self.kinematic {
+            return self.kinematic_sum(integ, map, self.node_of(dof), |p| p.rate(t));
+        }
         let Some((p, speed)) = self.anchor else {
             return 0.0;
         };
@@ -237,6 +275,9 @@ impl RigidSpin {
     /// The reference node's rigid-spin speed, rad/s: from the prescribed speed when
     /// there is one, else the reference node's own speed in the state.
     pub(crate) fn reference_speed(&self, integ: &Integrator<'_>, st: &State) -> f64 {
+        if let Some(map) = &self.kinematic {
+            return self.kinematic_sum(integ, map, self.reference, |p| p.value(st.t));
+        }
         match self.anchor {
             Some((dof, speed)) => {
                 let r = self.ratio(&integ.system, dof, st.t);
@@ -250,6 +291,25 @@ impl RigidSpin {
             None => super::controller::node_speed(integ, st, self.reference),
         }
     }
+}
+
+/// The kinematic map of [`RigidSpin::kinematic`]: `None` without planetaries or when the
+/// prescribed speeds leave a speed free (the spin then follows the reference node).
+fn planetary_spin(
+    model: &Model,
+    scenario: &Scenario,
+    constraints: &[Constraint],
+) -> Option<Vec<(usize, Vec<f64>)>> {
+    if model.planetaries.is_empty() {
+        return None;
+    }
+    let nodes: Vec<usize> = constraints.iter().map(|c| c.dof).collect();
+    let start: Vec<f64> = constraints
+        .iter()
+        .map(|c| scenario.speeds[c.speed].profile.value(0.0))
+        .collect();
+    let map = super::planetary::kinematic_speed_map(model, &nodes, &start)?;
+    Some(constraints.iter().map(|c| c.speed).zip(map).collect())
 }
 
 /// The schedule on the simulate state.
@@ -350,8 +410,9 @@ fn speed_ratios(model: &Model) -> Vec<f64> {
 }
 
 /// The range of rotor speed ratios the scenario's own laws give: the initial speed, a
-/// prescribed speed of the reference node, and the rotor speed a `[[ratio]]` implies with
-/// the gear's far side at its nominal speed. `None` when none of them is given.
+/// prescribed speed of the reference node, the rotor speeds the prescribed speeds impose
+/// through planetaries, and the rotor speed a `[[ratio]]` implies with the gear's far
+/// side at its nominal speed. `None` when none of them is given.
 pub fn scenario_speed_range(model: &Model, scenario: &Scenario) -> Option<(f64, f64)> {
     let nominal = model.reference.speed;
     let mut values = Vec::new();
@@ -366,6 +427,12 @@ pub fn scenario_speed_range(model: &Model, scenario: &Scenario) -> Option<(f64, 
         let (lo, hi) = sp.profile.range();
         values.extend([lo / nominal, hi / nominal]);
     }
+    // Behind planetaries the prescribed speeds (machines, engines) set the rotor's.
+    values.extend(
+        super::planetary::kinematic_rotor_speeds(model, scenario)
+            .iter()
+            .map(|w| w / nominal),
+    );
     for r in &scenario.ratios {
         let (lo, hi) = r.profile.range();
         values.extend([
@@ -630,7 +697,8 @@ fn state_map(
                 (1, Some(g)) => -dm.gears[g].ratio,
                 _ => coeff,
             };
-            if let Some((q, c)) = sys.single_term(dof) {
+            // Behind a planetary a node's angle is a combination of several q.
+            for &(q, c) in &sys.physical_to_q[dof] {
                 if let Some(j) = col_of(q) {
                     b[(i, j)] += coeff * c;
                 }
@@ -640,10 +708,22 @@ fn state_map(
     if !dt_q.is_empty() {
         let mut normal = b.t().mul(&b);
         if !clamped {
-            // Pin the rigid rotation: the gain does not see it.
+            // Pin the rigid rotation (the reference angle, a combination of q behind a
+            // planetary): the gain does not see it.
             let scale = (0..normal.rows()).map(|i| normal[(i, i)]).sum::<f64>() / dt_q.len() as f64;
-            let pin = col_of(sys.single_term(dm.reference.node)?.0)?;
-            normal[(pin, pin)] += if scale > 0.0 { scale } else { 1.0 };
+            let scale = if scale > 0.0 { scale } else { 1.0 };
+            let mut pin = vec![0.0; dt_q.len()];
+            for &(q, c) in &sys.physical_to_q[dm.reference.node] {
+                pin[col_of(q)?] += c;
+            }
+            if pin.iter().all(|&x| x == 0.0) {
+                return None;
+            }
+            for (i, &pi) in pin.iter().enumerate() {
+                for (j, &pj) in pin.iter().enumerate() {
+                    normal[(i, j)] += scale * pi * pj;
+                }
+            }
         }
         let l = dense::solve(&normal, &b.t())?;
         for (j, &q) in dt_q.iter().enumerate() {
@@ -691,7 +771,7 @@ fn load_forces(
     for (j, load) in loads.iter().enumerate() {
         match *load {
             Sensor::Load(node) => {
-                if let Some((q, c)) = sys.single_term(node) {
+                for &(q, c) in &sys.physical_to_q[node] {
                     f[(q, j)] += c;
                 }
             }
@@ -709,7 +789,7 @@ fn load_forces(
                 };
                 let inertia = rb.reduced.coupling[k] / rb.reduced.load[k];
                 let r = &model.rotors[rotor];
-                if let Some((q, c)) = sys.single_term(r.hub) {
+                for &(q, c) in &sys.physical_to_q[r.hub] {
                     f[(q, j)] += c * r.blades as f64;
                 }
                 for (p, &d) in lb.dofs.iter().enumerate() {

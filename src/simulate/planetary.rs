@@ -19,21 +19,8 @@ use super::SimulateError;
 /// The Willis rows of the model's planetaries.
 ///
 /// # Errors
-/// [`SimulateError::Setup`] for a planetary with a compliant mesh (not simulated) or a
-/// `[controller]` on a model with planetaries.
-pub fn willis_rows(model: &Model, scenario: &Scenario) -> Result<Vec<WillisRow>, SimulateError> {
-    if let (Some(p), Some(_)) = (model.planetaries.first(), &scenario.controller) {
-        return Err(SimulateError::setup(
-            format!(
-                "the scenario has a [controller] and the model a planetary gear set (`{}`, {}); \
-                 the controller's design maps each machine to one coordinate and does not take \
-                 the Willis constraints of planetaries",
-                p.name, p.origin
-            ),
-            "remove [controller] and prescribe the machine speeds by [[speed]], or design the \
-             loop with `control-design` and simulate it on a model without planetaries",
-        ));
-    }
+/// [`SimulateError::Setup`] for a planetary with a compliant mesh (not simulated).
+pub fn willis_rows(model: &Model) -> Result<Vec<WillisRow>, SimulateError> {
     if let Some(p) = model.planetaries.iter().find(|p| !p.is_ideal()) {
         return Err(SimulateError::setup(
             format!(
@@ -233,4 +220,85 @@ pub fn steady_node_speeds(
     result
         .map(|r| r.iter().map(|x| x * omega).collect())
         .map_err(refuse)
+}
+
+/// The rigid kinematics of a model with planetaries driven by the speeds of `nodes`
+/// (`start`: their speeds at one time, consistent): column i holds every node's speed
+/// per unit speed of `nodes[i]`, so that the node speeds are `sum_i a_i w_i` (the
+/// relations are linear and homogeneous). A speed the others already determine (two
+/// engines on one input) gets a zero column. Gear ratios are the model's. `None` when
+/// the speeds leave a speed free, contradict each other, or all start at zero.
+pub fn kinematic_speed_map(model: &Model, nodes: &[usize], start: &[f64]) -> Option<Vec<Vec<f64>>> {
+    // The first node turning at the start is the kinematics' reference: the speeds are
+    // w_pivot S(w_others / w_pivot) with S affine, so a_pivot = S(0), a_i = S(e_i) - S(0).
+    let pivot = start.iter().position(|&w| w != 0.0)?;
+    let mut kinematic = model.clone();
+    kinematic.reference.node = nodes[pivot];
+    let solve = |given: &[(usize, f64)]| speed_ratios(&kinematic, given).ok();
+    // A minimal set of the others that, with the pivot, determines every speed.
+    let mut chosen: Vec<usize> = (0..nodes.len()).filter(|&i| i != pivot).collect();
+    let ratios = |set: &[usize]| -> Vec<(usize, f64)> {
+        set.iter()
+            .map(|&i| (nodes[i], start[i] / start[pivot]))
+            .collect()
+    };
+    solve(&ratios(&chosen))?;
+    let mut k = 0;
+    while k < chosen.len() {
+        let mut fewer = chosen.clone();
+        fewer.remove(k);
+        if solve(&ratios(&fewer)).is_some() {
+            chosen = fewer;
+        } else {
+            k += 1;
+        }
+    }
+    let at = |unit: Option<usize>| {
+        let given: Vec<(usize, f64)> = chosen
+            .iter()
+            .map(|&i| (nodes[i], if Some(i) == unit { 1.0 } else { 0.0 }))
+            .collect();
+        solve(&given)
+    };
+    let base = at(None)?;
+    let mut columns = vec![vec![0.0; model.nodes.len()]; nodes.len()];
+    columns[pivot] = base.clone();
+    for &i in &chosen {
+        let with = at(Some(i))?;
+        columns[i] = with.iter().zip(&base).map(|(a, b)| a - b).collect();
+    }
+    Some(columns)
+}
+
+/// Rotor (reference-node) speeds, rad/s, that the prescribed speeds of a model with
+/// planetaries impose by rigid kinematics ([`kinematic_speed_map`]), at `SAMPLES + 1`
+/// times over the run (the controller's schedule must cover them). Empty without
+/// planetaries or when the prescribed speeds leave the reference free.
+pub fn kinematic_rotor_speeds(model: &Model, scenario: &Scenario) -> Vec<f64> {
+    /// Enough for smooth profiles of a run; each sample is a sum over the speeds.
+    const SAMPLES: usize = 400;
+    if model.planetaries.is_empty() {
+        return Vec::new();
+    }
+    let nodes: Vec<usize> = scenario.speeds.iter().map(|s| s.node).collect();
+    let start: Vec<f64> = scenario
+        .speeds
+        .iter()
+        .map(|s| s.profile.value(0.0))
+        .collect();
+    let Some(map) = kinematic_speed_map(model, &nodes, &start) else {
+        return Vec::new();
+    };
+    let duration = scenario.settings.duration;
+    (0..=SAMPLES)
+        .map(|i| {
+            let t = duration * i as f64 / SAMPLES as f64;
+            scenario
+                .speeds
+                .iter()
+                .zip(&map)
+                .map(|(s, a)| a[model.reference.node] * s.profile.value(t))
+                .sum()
+        })
+        .collect()
 }

@@ -73,7 +73,7 @@ pub fn prepare<'a>(
     model: &'a Model,
     scenario: &'a Scenario,
 ) -> Result<Prepared<'a>, SimulateError> {
-    let loops = willis_rows(model, scenario)?;
+    let loops = willis_rows(model)?;
     let set = &scenario.settings;
     // Shaft discretisation resolves the Nyquist frequency of the output step.
     let h_int = set.step;
