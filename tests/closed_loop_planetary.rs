@@ -305,3 +305,86 @@ fn the_state_map_through_the_planetary_gives_the_linear_models_energies() {
         "springs {springs_lin} against {springs}"
     );
 }
+
+/// RMS over `from..to` s of `y` less its centred moving average over `window` samples
+/// (the oscillation about the slow trend of the speed change).
+fn oscillation_rms(t: &[f64], y: &[f64], window: usize, from: f64, to: f64) -> f64 {
+    let half = window / 2;
+    let picked: Vec<f64> = (half..y.len() - half)
+        .filter(|&i| t[i] >= from && t[i] < to)
+        .map(|i| y[i] - y[i - half..i + half].iter().sum::<f64>() / (2 * half) as f64)
+        .collect();
+    (picked.iter().map(|x| x * x).sum::<f64>() / picked.len() as f64).sqrt()
+}
+
+#[test]
+fn the_compound_split_study_damps_the_drive_train_mode_at_every_scheduled_speed() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models/scenarios/uh60a_compound_split_closed_loop.toml");
+    let (model, sc) = simulate::load_scenario(&path).unwrap();
+    let c = sc.controller.clone().unwrap();
+    let zeta_of = |p: rotordrive::control::Eigenvalue| -p.re / p.re.hypot(p.im);
+    for &sigma in &c.speeds {
+        let lin = linearize(
+            &design_model(&model, &sc, sigma),
+            &LinearParams {
+                speed: sigma,
+                inputs: vec!["em1".into(), "em2".into()],
+                blade_elements: rotordrive::assembly::constrained::BLADE_ELEMENTS,
+                ..LinearParams::default()
+            },
+        )
+        .unwrap();
+        let spec = DesignSpec {
+            target_mode: c.target_mode,
+            target_weight: c.target_weight,
+            other_weight: c.other_weight,
+            speed_weight: c.speed_weight,
+            input_weight: c.input_weight,
+            equal_inputs: c.equal_torques,
+            tracked: vec![],
+            max_frequency_ratio: c.max_frequency_ratio,
+        };
+        let d = design(&lin, &spec).unwrap();
+        // No drive-train damper in the model: open loop 0 to rounding; closed 0.062.
+        assert!(
+            zeta_of(d.open_target).abs() < 1e-6,
+            "{sigma}: {:?}",
+            d.open_target
+        );
+        assert!(
+            zeta_of(d.closed_target) > 0.05,
+            "{sigma}: {:?}",
+            d.closed_target
+        );
+    }
+    // In time: the mast-torque oscillation about its trend (moving average over 0.9 s,
+    // one period of the 1.11 Hz mode) at 80 % (10-16 s) and back at 100 % (22-25.5 s).
+    // Measured: 342 against 3132 N m and 416 against 3402; asserted below a quarter.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let open_text = text.replace(
+        "equal_torques = true\n",
+        "equal_torques = true\nenabled = false\n",
+    );
+    assert_ne!(text, open_text);
+    let run_text = |body: &str| {
+        let (m, s) = load_scenario_text(&path.to_string_lossy(), body, &mut |p| {
+            std::fs::read_to_string(p)
+        })
+        .unwrap();
+        simulate::prepare(&m, &s).unwrap().run(&mut |_| {}).unwrap()
+    };
+    let (closed, open) = (run_text(&text), run_text(&open_text));
+    let t = closed.column("time").unwrap();
+    let window = (0.9 / (t[1] - t[0])).round() as usize;
+    for (from, to) in [(10.0, 16.0), (22.0, 25.5)] {
+        let rms =
+            |r: &SimResult| oscillation_rms(t, r.column("mast.torque").unwrap(), window, from, to);
+        let (c_rms, o_rms) = (rms(&closed), rms(&open));
+        assert!(o_rms > 1000.0, "the open loop rings: {o_rms}");
+        assert!(
+            c_rms < 0.25 * o_rms,
+            "{from}-{to} s: {c_rms} against {o_rms}"
+        );
+    }
+}
