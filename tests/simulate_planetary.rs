@@ -623,6 +623,36 @@ fn redundant_or_unsupported_planetary_input_is_refused_before_running() {
             && msg.contains("free"),
         "{msg}"
     );
+    // A [controller] with a [[ratio]] schedule: its spin uses fixed gear ratios.
+    let msg = setup_error(
+        RIGID_SPLIT,
+        r#"
+        model = "m.toml"
+        [simulation]
+        duration = 0.1
+        step = 1.0e-3
+        [initial]
+        speed = 27.0
+        [[speed]]
+        node = "input"
+        value = 420.0
+        [[speed]]
+        node = "em2"
+        value = 100.0
+        [[ratio]]
+        gear = "gearbox 1"
+        profile = "table"
+        table = [[0.0, 12.0], [1.0, 10.0]]
+        [controller]
+        name = "variator"
+        inputs = ["em1"]
+        speeds = [0.5, 6.0]
+        "#,
+    );
+    assert!(
+        msg.contains("[[ratio]] schedule (gear `gearbox 1`)") && msg.contains("planetary"),
+        "{msg}"
+    );
 }
 
 #[test]

@@ -136,8 +136,9 @@ impl Controller {
     ///
     /// # Errors
     /// [`SimulateError::Setup`] naming the `[controller]` when an input's speed is
-    /// prescribed, the prescribed speeds leave a speed of a planetary model free, the
-    /// model cannot be linearized or a design fails.
+    /// prescribed, the prescribed speeds leave a speed of a planetary model free or a
+    /// `[[ratio]]` schedules one of its gears, the model cannot be linearized or a design
+    /// fails.
     pub fn new(
         model: &Model,
         scenario: &Scenario,
@@ -156,6 +157,18 @@ impl Controller {
                     "put the machine on a node that is free to move",
                 ));
             }
+        }
+        if let (Some(p), Some(r)) = (model.planetaries.first(), scenario.ratios.first()) {
+            // The kinematic spin below is built with the model's gear ratios.
+            return Err(SimulateError::setup(
+                format!(
+                    "[controller] at {}: a [[ratio]] schedule (gear `{}`) on a model with a \
+                     planetary gear set (`{}`, {}): the controller's spin uses fixed gear ratios",
+                    spec.origin, model.gears[r.gear].name, p.name, p.origin
+                ),
+                "set the rotor speed through prescribed machine speeds ([[speed]]), or run the \
+                 [[ratio]] schedule without [controller]",
+            ));
         }
         let rigid = RigidSpin::new(model, scenario, system, constraints);
         if let (Some(p), false) = (model.planetaries.first(), rigid.is_kinematic()) {
