@@ -599,7 +599,8 @@ fn redundant_or_unsupported_planetary_input_is_refused_before_running() {
         msg.contains("node `ring`") && msg.contains("[initial] speed"),
         "{msg}"
     );
-    // A [controller] (its gains map each machine to one coordinate) is refused.
+    // A [controller] when the prescribed speeds leave the steady spin free (here both the
+    // rotor's and the engine's): the sensors cannot separate vibration from spin.
     let msg = setup_error(
         COMPOUND_SPLIT,
         r#"
@@ -617,7 +618,39 @@ fn redundant_or_unsupported_planetary_input_is_refused_before_running() {
         "#,
     );
     assert!(
-        msg.contains("[controller]") && msg.contains("`stage 1`, dir/m.toml:"),
+        msg.contains("[controller]")
+            && msg.contains("`stage 1`, dir/m.toml:")
+            && msg.contains("free"),
+        "{msg}"
+    );
+    // A [controller] with a [[ratio]] schedule: its spin uses fixed gear ratios.
+    let msg = setup_error(
+        RIGID_SPLIT,
+        r#"
+        model = "m.toml"
+        [simulation]
+        duration = 0.1
+        step = 1.0e-3
+        [initial]
+        speed = 27.0
+        [[speed]]
+        node = "input"
+        value = 420.0
+        [[speed]]
+        node = "em2"
+        value = 100.0
+        [[ratio]]
+        gear = "gearbox 1"
+        profile = "table"
+        table = [[0.0, 12.0], [1.0, 10.0]]
+        [controller]
+        name = "variator"
+        inputs = ["em1"]
+        speeds = [0.5, 6.0]
+        "#,
+    );
+    assert!(
+        msg.contains("[[ratio]] schedule (gear `gearbox 1`)") && msg.contains("planetary"),
         "{msg}"
     );
 }
