@@ -190,19 +190,24 @@ impl Tridiagonal {
 mod tests {
     use super::*;
 
+    /// Fixed-free chain of n unit springs and unit masses, lumped.
+    fn spring_chain(n: usize) -> Tridiagonal {
+        let mut kd = vec![2.0; n];
+        kd[n - 1] = 1.0;
+        Tridiagonal {
+            k_diagonal: kd,
+            k_off: vec![-1.0; n - 1],
+            m_diagonal: vec![1.0; n],
+            m_off: vec![0.0; n - 1],
+        }
+    }
+
     /// Fixed-free chain of n unit springs and unit masses (lumped):
     /// lambda_j = 4 sin^2((2j - 1) pi / (2 (2n + 1))), a closed form.
     #[test]
     fn spring_chain_matches_closed_form() {
         let n = 50;
-        let mut kd = vec![2.0; n];
-        kd[n - 1] = 1.0;
-        let p = Tridiagonal {
-            k_diagonal: kd,
-            k_off: vec![-1.0; n - 1],
-            m_diagonal: vec![1.0; n],
-            m_off: vec![0.0; n - 1],
-        };
+        let p = spring_chain(n);
         let got = p.lowest(10);
         for (j, l) in got.iter().enumerate() {
             let theta = (2 * j + 1) as f64 * std::f64::consts::PI / (2.0 * (2 * n + 1) as f64);
@@ -222,14 +227,7 @@ mod tests {
     #[test]
     fn hinted_eigenvalues_match_closed_form_whatever_the_hints() {
         let n = 50;
-        let mut kd = vec![2.0; n];
-        kd[n - 1] = 1.0;
-        let p = Tridiagonal {
-            k_diagonal: kd,
-            k_off: vec![-1.0; n - 1],
-            m_diagonal: vec![1.0; n],
-            m_off: vec![0.0; n - 1],
-        };
+        let p = spring_chain(n);
         let exact = |j: usize| {
             let theta = (2 * j + 1) as f64 * std::f64::consts::PI / (2.0 * (2 * n + 1) as f64);
             4.0 * theta.sin().powi(2)
