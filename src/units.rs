@@ -70,6 +70,8 @@ pub enum Quantity {
     FirstMassMoment,
     /// Velocity, m/s (speed of sound).
     Velocity,
+    /// Energy, J (a battery's usable capacity).
+    Energy,
 }
 
 impl Quantity {
@@ -104,6 +106,7 @@ impl Quantity {
             Quantity::Area => "m^2",
             Quantity::FirstMassMoment => "kg m",
             Quantity::Velocity => "m/s",
+            Quantity::Energy => "J",
         }
     }
 
@@ -294,6 +297,14 @@ impl Quantity {
                 ("ft/s", 0.3048),
                 ("kt", 1852.0 / 3600.0),
             ],
+            Quantity::Energy => &[
+                ("j", 1.0),
+                ("kj", 1.0e3),
+                ("mj", 1.0e6),
+                ("wh", 3600.0),
+                ("kwh", 3.6e6),
+                ("mwh", 3.6e9),
+            ],
         }
     }
 
@@ -362,6 +373,7 @@ pub fn describe(quantity: Quantity) -> &'static str {
         Quantity::Area => "area",
         Quantity::FirstMassMoment => "first mass moment",
         Quantity::Velocity => "velocity",
+        Quantity::Energy => "energy",
     }
 }
 
@@ -479,6 +491,15 @@ mod tests {
             let v = parse_quantity(s, Quantity::MeshStiffness).unwrap();
             assert!((v - 1.5e9).abs() < 1e-3, "{s} -> {v}");
         }
+    }
+
+    #[test]
+    fn energies() {
+        // 1 Wh = 3600 J (a watt for an hour, by definition); 5 kWh = 1.8e7 J.
+        assert_eq!(parse_quantity("5 kWh", Quantity::Energy).unwrap(), 1.8e7);
+        assert_eq!(parse_quantity("250 Wh", Quantity::Energy).unwrap(), 9.0e5);
+        assert_eq!(parse_quantity("18 MJ", Quantity::Energy).unwrap(), 1.8e7);
+        assert!(parse_quantity("5 kW", Quantity::Energy).is_err());
     }
 
     #[test]

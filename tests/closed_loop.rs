@@ -667,3 +667,145 @@ fn a_command_notch_leaves_the_rotor_order_to_the_open_loop() {
         "zeta {z_notched} vs {z_plain}"
     );
 }
+
+/// The pulse scenario with the gearbox speed in the output and a battery on the DC link.
+fn with_battery(battery: &str) -> String {
+    let pulse = PULSE.replace("nodes = [\"rotor\"]", "nodes = [\"rotor\", \"gearbox\"]");
+    format!("{pulse}{CONTROLLER}battery = {battery}\n")
+}
+
+fn run(body: &str) -> simulate::SimResult {
+    let (model, sc) = scenario(body).unwrap();
+    simulate::prepare(&model, &sc)
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap()
+}
+
+/// Largest |w(t_k+1) / w(t_k) - 1| of the machine node over one output step: a command
+/// limited at the sample's speed draws at most this much more power at the next sample.
+fn speed_drift(r: &simulate::SimResult) -> f64 {
+    let w = r.column("gearbox.speed").unwrap();
+    w.windows(2)
+        .map(|p| (p[1] / p[0] - 1.0).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn an_unlimited_battery_integrates_the_machines_electric_power() {
+    // 1 kWh = 3.6e6 J (definition); half charged.
+    let capacity = 3.6e6;
+    let r = run(&with_battery(
+        r#"{ capacity = "1 kWh", state_of_charge = 0.5 }"#,
+    ));
+    let plain = run(&format!(
+        "{}{CONTROLLER}",
+        PULSE.replace("nodes = [\"rotor\"]", "nodes = [\"rotor\", \"gearbox\"]")
+    ));
+    // The battery never limits here: every other column is the ideal link's, bit for bit.
+    for (name, col) in plain.names.iter().zip(&plain.columns) {
+        assert_eq!(r.column(name).unwrap(), col.as_slice(), "{name}");
+    }
+    // Energy drawn up to each sample from the output columns (right rectangles over the
+    // 1 ms samples, the torque being held from the previous sample) against the state of
+    // charge, which the code integrates over the 0.25 ms substeps at each substep's
+    // starting speed. The two differ by at most the machine's relative speed change over
+    // one output step per unit of energy moved (`speed_drift`); twice that is the bound.
+    let t = r.column("time").unwrap();
+    let p = r.column("damper.gearbox.electric_power").unwrap();
+    let soc = r.column("damper.battery_soc").unwrap();
+    let h = t[1] - t[0];
+    let throughput: f64 = p[1..].iter().map(|x| x.abs() * h).sum();
+    let tolerance = 2.0 * speed_drift(&r) * throughput;
+    let (mut drawn, mut largest) = (0.0f64, 0.0f64);
+    for k in 1..p.len() {
+        drawn += p[k] * h;
+        largest = largest.max(drawn.abs());
+        let by_charge = (soc[0] - soc[k]) * capacity;
+        assert!(
+            (by_charge - drawn).abs() <= tolerance,
+            "t = {}: charge {by_charge} J against the drawn {drawn} J (bound {tolerance} J)",
+            t[k]
+        );
+    }
+    // The check must see energy move both ways, well above its bound.
+    assert!(
+        largest > 20.0 * tolerance,
+        "{largest} J against {tolerance} J"
+    );
+    assert!(soc.iter().all(|&s| (0.0..=1.0).contains(&s)));
+}
+
+#[test]
+fn a_battery_power_limit_caps_the_net_electric_power() {
+    let free = run(&with_battery(r#"{ capacity = "1 kWh" }"#));
+    let peak = free
+        .column("damper.gearbox.electric_power")
+        .unwrap()
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let limit = 0.3 * peak;
+    let r = run(&with_battery(&format!(
+        "{{ capacity = \"1 kWh\", max_power = \"{limit} W\" }}"
+    )));
+    let p = r.column("damper.gearbox.electric_power").unwrap();
+    let allowed = limit * (1.0 + speed_drift(&r)) * (1.0 + 1e-12);
+    for (k, x) in p.iter().enumerate() {
+        assert!(x.abs() <= allowed, "sample {k}: {x} W above {allowed} W");
+    }
+    assert!(
+        p.iter().any(|x| x.abs() > 0.99 * limit),
+        "the limit must act"
+    );
+    assert!(
+        r.warnings.iter().any(|w| w.contains("battery limited")),
+        "{:?}",
+        r.warnings
+    );
+}
+
+#[test]
+fn an_empty_battery_lets_the_machine_only_generate() {
+    let r = run(&with_battery(
+        r#"{ capacity = "10 kJ", state_of_charge = 0.0 }"#,
+    ));
+    let t = r.column("time").unwrap();
+    let p = r.column("damper.gearbox.electric_power").unwrap();
+    let h = t[1] - t[0];
+    // Empty at the start: the machines can only take out what they have put in, so the
+    // energy drawn up to any time (right rectangles of the output columns, as in the
+    // test above) stays at or below zero, within that test's 1 % quadrature bound.
+    let throughput: f64 = p[1..].iter().map(|x| x.abs() * h).sum();
+    let mut drawn = 0.0;
+    let mut most = f64::MIN;
+    for x in &p[1..] {
+        drawn += x * h;
+        most = most.max(drawn);
+    }
+    assert!(
+        most <= 1e-2 * throughput,
+        "drew {most} J more than it stored (throughput {throughput} J)"
+    );
+    assert!(
+        p.iter().any(|&x| x < 0.0),
+        "the machine must still damp by generating"
+    );
+    let soc = r.column("damper.battery_soc").unwrap();
+    assert!(soc.iter().all(|&s| (0.0..=1.0).contains(&s)));
+    assert!(soc[soc.len() - 1] > 0.0);
+}
+
+#[test]
+fn bad_batteries_are_refused_with_their_line() {
+    for (battery, needle) in [
+        ("{ max_power = \"10 kW\" }", "capacity"),
+        ("{ capacity = \"5 kW\" }", "energy"),
+        ("{ capacity = \"5 kWh\", state_of_charge = 1.5 }", "above 1"),
+        ("{ capacity = \"5 kWh\", volts = 600 }", "volts"),
+        ("5.0", "must be a table"),
+    ] {
+        let msg = error_of(&format!("{PULSE}{CONTROLLER}battery = {battery}\n"));
+        assert!(msg.contains(needle), "{battery}: {msg}");
+        assert!(msg.contains("s.toml:"), "{battery}: no line in {msg}");
+    }
+}

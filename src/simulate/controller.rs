@@ -25,6 +25,7 @@ use crate::model::{Model, NodeId, Origin};
 
 use super::command_notch::{CommandNotch, DEFAULT_NOTCH_QUALITY};
 use super::controller_gains::{scheduled_gains, RigidSpin, Sensor};
+use super::dc_link::{electric_power, BatterySpec, DcLink};
 use super::integrate::{Constraint, Integrator, State};
 use super::scenario::Scenario;
 use super::system::System;
@@ -71,6 +72,8 @@ pub struct ControllerSpec {
     pub notch_quality: f64,
     /// False: the machines stay at zero torque (open loop), columns still written.
     pub enabled: bool,
+    /// A battery on the machines' DC link (`None`: an ideal link).
+    pub battery: Option<BatterySpec>,
     /// Where `[controller]` was written.
     pub origin: Origin,
 }
@@ -103,6 +106,7 @@ impl ControllerSpec {
             notch_orders: Vec::new(),
             notch_quality: DEFAULT_NOTCH_QUALITY,
             enabled: true,
+            battery: None,
             origin: Origin::default(),
         }
     }
@@ -129,6 +133,7 @@ pub struct Controller {
     samples: usize,
     summary: Vec<String>,
     maps: Vec<Vec<Vec<f64>>>,
+    dc_link: Option<DcLink>,
 }
 
 impl Controller {
@@ -214,6 +219,7 @@ impl Controller {
             rigid,
             summary,
             maps,
+            dc_link: spec.battery.as_ref().map(DcLink::new),
         })
     }
 
@@ -293,6 +299,21 @@ impl Controller {
             integ.control_torques[node] += mean;
             self.torque[i] = end;
         }
+        if let Some(link) = &mut self.dc_link {
+            let eta = self.spec.efficiency;
+            let demand: f64 = self
+                .spec
+                .inputs
+                .iter()
+                .map(|&node| {
+                    electric_power(
+                        integ.control_torques[node] * node_speed(integ, st, node),
+                        eta,
+                    )
+                })
+                .sum();
+            link.draw(demand, h);
+        }
     }
 
     /// Read the sensors and compute the clipped command (zero before `start`).
@@ -333,9 +354,21 @@ impl Controller {
                 by_torque |= !power_bound;
             }
         }
+        let mut by_battery = false;
+        if let Some(link) = &mut self.dc_link {
+            let eta = self.spec.efficiency;
+            let demand: f64 = self
+                .spec
+                .inputs
+                .iter()
+                .zip(&self.command)
+                .map(|(&node, &u)| electric_power(u * node_speed(integ, st, node), eta))
+                .sum();
+            by_battery = link.limit(&mut self.command, demand, self.period);
+        }
         self.clipped_torque += usize::from(by_torque);
         self.clipped_power += usize::from(by_power);
-        self.clipped_now = by_torque || by_power;
+        self.clipped_now = by_torque || by_power || by_battery;
     }
 
     /// Output column names.
@@ -349,6 +382,10 @@ impl Controller {
             names.push(format!("{c}.{n}.electric_power"));
         }
         names.push(format!("{c}.clipped"));
+        if self.dc_link.is_some() {
+            names.push(format!("{c}.battery_soc"));
+            names.push(format!("{c}.battery_power"));
+        }
         names
     }
 
@@ -362,14 +399,13 @@ impl Controller {
             let power = torque * node_speed(integ, st, node);
             push(torque);
             push(power);
-            // Motoring draws P / eta from the bus, generating returns P eta.
-            push(if power > 0.0 {
-                power / eta
-            } else {
-                power * eta
-            });
+            push(electric_power(power, eta));
         }
         push(if self.clipped_now { 1.0 } else { 0.0 });
+        if let Some(link) = &self.dc_link {
+            push(link.state_of_charge());
+            push(link.power() + 0.0);
+        }
     }
 
     /// How often the limits clipped the command, for the run's notes (`None`: never).
@@ -381,6 +417,13 @@ impl Controller {
                 self.spec.name, self.clipped_torque, self.samples, self.clipped_power
             )
         })
+    }
+
+    /// What the battery limited, for the run's notes (`None`: nothing, or no battery).
+    pub fn battery_note(&self) -> Option<String> {
+        self.dc_link
+            .as_ref()
+            .and_then(|link| link.note(&self.spec.name, self.samples))
     }
 }
 

@@ -45,6 +45,7 @@ pub mod blades;
 pub mod command_notch;
 pub mod controller;
 pub mod controller_gains;
+pub mod dc_link;
 pub mod dense;
 mod engine_trim;
 pub mod engines;

@@ -7,12 +7,13 @@ use std::ops::Range;
 
 use toml::de::{DeTable, DeValue};
 
-use crate::input::fields::{number_of, Fields};
+use crate::input::fields::{number_of, type_name, Fields};
 use crate::units::Quantity;
 
 use super::Reader;
 use crate::simulate::controller::ControllerSpec;
 use crate::simulate::controller_gains::scenario_speed_range;
+use crate::simulate::dc_link::BatterySpec;
 use crate::simulate::scenario::Scenario;
 
 /// Keys of `[controller]`.
@@ -36,7 +37,11 @@ const KEYS: &[&str] = &[
     "notch_orders",
     "notch_quality",
     "enabled",
+    "battery",
 ];
+
+/// Keys of `[controller] battery`.
+const BATTERY_KEYS: &[&str] = &["capacity", "max_power", "state_of_charge", "source", "note"];
 
 impl Reader<'_, '_> {
     /// Read `[controller]` (after the rest of the scenario, whose speeds it must cover).
@@ -189,6 +194,12 @@ impl Reader<'_, '_> {
                 None => ok = false,
             }
         }
+        if let Some(v) = f.raw("battery") {
+            match self.controller_battery(v.get_ref(), v.span(), &element) {
+                Some(b) => spec.battery = Some(b),
+                None => ok = false,
+            }
+        }
         f.finish(&mut self.sink, KEYS);
         if let Some((lo, hi)) = scenario_speed_range(self.model, scenario) {
             let (first, last) = (spec.speeds[0], spec.speeds[spec.speeds.len() - 1]);
@@ -229,6 +240,63 @@ impl Reader<'_, '_> {
             }
         }
         ok.then_some(spec)
+    }
+
+    /// `battery = { capacity, max_power, state_of_charge }` on the machines' DC link.
+    fn controller_battery(
+        &mut self,
+        v: &DeValue<'_>,
+        span: Range<usize>,
+        element: &str,
+    ) -> Option<BatterySpec> {
+        let element = format!("{element} battery");
+        let DeValue::Table(t) = v else {
+            self.error(
+                span,
+                &element,
+                format!("`battery` must be a table, not {}", type_name(v)),
+                "write battery = { capacity = \"5 kWh\", max_power = \"150 kW\", state_of_charge = 0.5 }"
+                    .into(),
+            );
+            return None;
+        };
+        let mut b = Fields::new(t, span, element.clone());
+        let capacity = b.positive(&mut self.sink, "capacity", Quantity::Energy);
+        if capacity.is_none() && !b.has("capacity") {
+            b.missing(
+                &mut self.sink,
+                "capacity",
+                "add capacity = \"<usable energy>\", e.g. \"5 kWh\"",
+            );
+        }
+        let max_power = b
+            .positive(&mut self.sink, "max_power", Quantity::Power)
+            .map(|x| x.0);
+        let state_of_charge =
+            match b.non_negative(&mut self.sink, "state_of_charge", Quantity::Dimensionless) {
+                Some((x, _)) if x <= 1.0 => Some(x),
+                Some((x, sp)) => {
+                    self.error(
+                    sp,
+                    &element,
+                    format!("`state_of_charge` = {x} is above 1"),
+                    "give the initial charge as a fraction of the capacity, 0 to 1 (or \"50 %\")"
+                        .into(),
+                );
+                    None
+                }
+                None if b.has("state_of_charge") => None,
+                None => Some(0.5),
+            };
+        for k in ["source", "note"] {
+            b.string(&mut self.sink, k);
+        }
+        b.finish(&mut self.sink, BATTERY_KEYS);
+        Some(BatterySpec {
+            capacity: capacity?.0,
+            max_power,
+            state_of_charge: state_of_charge?,
+        })
     }
 
     /// `notch_orders = [..]`: positive, finite rotor orders.

@@ -651,8 +651,9 @@ impl<'a> Prepared<'a> {
                 progress(i as f64 / samples.max(1) as f64);
             }
         }
-        if let Some(note) = self.controller.as_ref().and_then(Controller::clipping_note) {
-            self.warnings.push(note);
+        if let Some(c) = &self.controller {
+            self.warnings.extend(c.clipping_note());
+            self.warnings.extend(c.battery_note());
         }
         Ok(SimResult {
             names,
