@@ -300,18 +300,14 @@ impl Controller {
             self.torque[i] = end;
         }
         if let Some(link) = &mut self.dc_link {
-            let eta = self.spec.efficiency;
-            let demand: f64 = self
+            let integ = &*integ;
+            let applied = self
                 .spec
                 .inputs
                 .iter()
-                .map(|&node| {
-                    electric_power(
-                        integ.control_torques[node] * node_speed(integ, st, node),
-                        eta,
-                    )
-                })
-                .sum();
+                .map(|&node| integ.control_torques[node]);
+            let demand =
+                net_electric_power(integ, st, &self.spec.inputs, applied, self.spec.efficiency);
             link.draw(demand, h);
         }
     }
@@ -356,14 +352,14 @@ impl Controller {
         }
         let mut by_battery = false;
         if let Some(link) = &mut self.dc_link {
-            let eta = self.spec.efficiency;
-            let demand: f64 = self
-                .spec
-                .inputs
-                .iter()
-                .zip(&self.command)
-                .map(|(&node, &u)| electric_power(u * node_speed(integ, st, node), eta))
-                .sum();
+            let commanded = self.command.iter().copied();
+            let demand = net_electric_power(
+                integ,
+                st,
+                &self.spec.inputs,
+                commanded,
+                self.spec.efficiency,
+            );
             by_battery = link.limit(&mut self.command, demand, self.period);
         }
         self.clipped_torque += usize::from(by_torque);
@@ -425,6 +421,22 @@ impl Controller {
             .as_ref()
             .and_then(|link| link.note(&self.spec.name, self.samples))
     }
+}
+
+/// Net electric power (W) the machines on `inputs` draw from the DC link with `torques`
+/// at the state's speeds.
+fn net_electric_power(
+    integ: &Integrator<'_>,
+    st: &State,
+    inputs: &[NodeId],
+    torques: impl Iterator<Item = f64>,
+    eta: f64,
+) -> f64 {
+    inputs
+        .iter()
+        .zip(torques)
+        .map(|(&node, torque)| electric_power(torque * node_speed(integ, st, node), eta))
+        .sum()
 }
 
 /// A node's own speed in the state, rad/s.
