@@ -171,7 +171,9 @@ impl RigidSpin {
             n_nodes,
             interior_node,
             anchor: constraints.first().map(|c| (c.dof, c.speed)),
-            kinematic: planetary_spin(model, scenario, constraints),
+            // One constraint per [[speed]], in their order (`run::constraints`).
+            kinematic: super::planetary::prescribed_speed_map(model, scenario)
+                .map(|map| map.into_iter().enumerate().collect()),
         }
     }
 
@@ -291,25 +293,6 @@ impl RigidSpin {
             None => super::controller::node_speed(integ, st, self.reference),
         }
     }
-}
-
-/// The kinematic map of [`RigidSpin::kinematic`]: `None` without planetaries or when the
-/// prescribed speeds leave a speed free (the spin then follows the reference node).
-fn planetary_spin(
-    model: &Model,
-    scenario: &Scenario,
-    constraints: &[Constraint],
-) -> Option<Vec<(usize, Vec<f64>)>> {
-    if model.planetaries.is_empty() {
-        return None;
-    }
-    let nodes: Vec<usize> = constraints.iter().map(|c| c.dof).collect();
-    let start: Vec<f64> = constraints
-        .iter()
-        .map(|c| scenario.speeds[c.speed].profile.value(0.0))
-        .collect();
-    let map = super::planetary::kinematic_speed_map(model, &nodes, &start)?;
-    Some(constraints.iter().map(|c| c.speed).zip(map).collect())
 }
 
 /// The schedule on the simulate state.

@@ -270,15 +270,11 @@ pub fn kinematic_speed_map(model: &Model, nodes: &[usize], start: &[f64]) -> Opt
     Some(columns)
 }
 
-/// Rotor (reference-node) speeds, rad/s, that the prescribed speeds of a model with
-/// planetaries impose by rigid kinematics ([`kinematic_speed_map`]), at `SAMPLES + 1`
-/// times over the run (the controller's schedule must cover them). Empty without
-/// planetaries or when the prescribed speeds leave the reference free.
-pub fn kinematic_rotor_speeds(model: &Model, scenario: &Scenario) -> Vec<f64> {
-    /// Enough for smooth profiles of a run; each sample is a sum over the speeds.
-    const SAMPLES: usize = 400;
+/// [`kinematic_speed_map`] of the scenario's `[[speed]]`s, column i for `speeds[i]`,
+/// from their values at t = 0. `None` without planetaries or where that map is `None`.
+pub fn prescribed_speed_map(model: &Model, scenario: &Scenario) -> Option<Vec<Vec<f64>>> {
     if model.planetaries.is_empty() {
-        return Vec::new();
+        return None;
     }
     let nodes: Vec<usize> = scenario.speeds.iter().map(|s| s.node).collect();
     let start: Vec<f64> = scenario
@@ -286,7 +282,17 @@ pub fn kinematic_rotor_speeds(model: &Model, scenario: &Scenario) -> Vec<f64> {
         .iter()
         .map(|s| s.profile.value(0.0))
         .collect();
-    let Some(map) = kinematic_speed_map(model, &nodes, &start) else {
+    kinematic_speed_map(model, &nodes, &start)
+}
+
+/// Rotor (reference-node) speeds, rad/s, that the prescribed speeds of a model with
+/// planetaries impose by rigid kinematics ([`kinematic_speed_map`]), at `SAMPLES + 1`
+/// times over the run (the controller's schedule must cover them). Empty without
+/// planetaries or when the prescribed speeds leave the reference free.
+pub fn kinematic_rotor_speeds(model: &Model, scenario: &Scenario) -> Vec<f64> {
+    /// Enough for smooth profiles of a run; each sample is a sum over the speeds.
+    const SAMPLES: usize = 400;
+    let Some(map) = prescribed_speed_map(model, scenario) else {
         return Vec::new();
     };
     let duration = scenario.settings.duration;
