@@ -60,11 +60,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             let _ = err.flush();
         }
     };
-    // The CSV is formatted on a second thread as the rows come (the same text as
-    // `to_csv`); it is written below, atomically, only if the run succeeds.
+    // The CSV is formatted as the rows come, on a second thread when there is a
+    // second core (the same text as `to_csv`); it is written below, atomically, only if the run succeeds.
     let mut csv = None;
+    let rows = prepared.output_rows();
     let result = prepared.run_with_rows(&mut progress, &mut |row| {
-        csv.get_or_insert_with(|| CsvStream::new(row.len()))
+        csv.get_or_insert_with(|| CsvStream::new(row.len(), rows))
             .push(row)
     });
     if show {
@@ -80,7 +81,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let names: Vec<&str> = result.names.iter().map(String::as_str).collect();
     // Should the formatter thread have failed, the table is written from the result.
     let text = csv
-        .unwrap_or_else(|| CsvStream::new(names.len()))
+        .unwrap_or_else(|| CsvStream::new(names.len(), 0))
         .finish(&names)
         .unwrap_or_else(|| {
             let columns: Vec<&[f64]> = result.columns.iter().map(Vec::as_slice).collect();

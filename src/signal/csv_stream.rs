@@ -6,8 +6,12 @@
 //! time. The text is byte for byte what [`super::to_csv`] writes for the same
 //! columns: both lay out a row with [`push_row`]. Rows travel in batches through a
 //! bounded channel, so the producer never waits unless the formatter falls behind
-//! by `BATCHES_IN_FLIGHT` batches. The text exists only in memory until
-//! [`CsvStream::finish`]: the caller writes it (atomically) once the run succeeded.
+//! by `BATCHES_IN_FLIGHT` batches. With one core available (e.g. under `taskset`)
+//! the thread would only add context switches, so the rows are formatted as they
+//! come on the calling thread. The text is reserved once for the expected rows
+//! (growing a megabyte string by doubling copied it and touched its pages twice).
+//! It exists only in memory until [`CsvStream::finish`]: the caller writes it
+//! (atomically) once the run succeeded.
 
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
@@ -19,6 +23,9 @@ use super::number::push_number;
 const ROWS_PER_BATCH: usize = 256;
 /// Batches queued before the producer waits for the formatter.
 const BATCHES_IN_FLIGHT: usize = 64;
+/// Longest text of one number and its separator: shortest round-trip f64 text is at
+/// most 24 characters (`-2.2250738585072014e-308`).
+const BYTES_PER_NUMBER: usize = 25;
 
 /// Append one CSV row (comma-separated shortest round-trip numbers, then a newline).
 pub fn push_row(out: &mut String, values: impl IntoIterator<Item = f64>) {
@@ -51,25 +58,20 @@ pub struct CsvStream {
 }
 
 impl CsvStream {
-    /// A stream of rows of `width` numbers each.
-    pub fn new(width: usize) -> Self {
-        let (sender, receiver) = sync_channel::<Vec<f64>>(BATCHES_IN_FLIGHT);
-        let spawned = std::thread::Builder::new()
-            .name("csv".into())
-            .spawn(move || {
-                let mut out = String::new();
-                for batch in receiver {
-                    // About 20 bytes per number.
-                    out.reserve(batch.len() * 20);
-                    for row in batch.chunks(width.max(1)) {
-                        push_row(&mut out, row.iter().copied());
-                    }
-                }
-                out
-            });
-        let formatter = match spawned {
-            Ok(handle) => Formatter::Thread { sender, handle },
-            Err(_) => Formatter::Here(String::new()),
+    /// A stream of rows of `width` numbers each; `rows` is the expected number of
+    /// rows (a size hint: more or fewer are fine).
+    pub fn new(width: usize, rows: usize) -> Self {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Self::for_cores(width, rows, cores)
+    }
+
+    /// [`Self::new`] for a machine with `cores` available cores.
+    fn for_cores(width: usize, rows: usize, cores: usize) -> Self {
+        let capacity = rows.saturating_mul(width).saturating_mul(BYTES_PER_NUMBER);
+        let formatter = if cores < 2 {
+            Formatter::Here(text_with_capacity(capacity))
+        } else {
+            spawn_formatter(width, capacity)
         };
         CsvStream {
             width,
@@ -103,11 +105,12 @@ impl CsvStream {
         if self.lost {
             return None;
         }
-        let header = names.join(",");
-        let mut text = String::with_capacity(header.len() + 1 + body.len());
-        text.push_str(&header);
-        text.push('\n');
-        text.push_str(&body);
+        // In place: the body's reserve leaves room for the header in all but
+        // pathological cases (and `insert_str` grows the text if not).
+        let mut text = body;
+        let mut header = names.join(",");
+        header.push('\n');
+        text.insert_str(0, &header);
         Some(text)
     }
 
@@ -138,6 +141,34 @@ impl CsvStream {
     }
 }
 
+/// An empty string with room for `capacity` bytes if the allocator grants it (the
+/// reserve is only a hint: a refused one leaves the string to grow as it fills).
+fn text_with_capacity(capacity: usize) -> String {
+    let mut text = String::new();
+    let _ = text.try_reserve_exact(capacity);
+    text
+}
+
+/// The formatter thread with its channel, or formatting here if no thread starts.
+fn spawn_formatter(width: usize, capacity: usize) -> Formatter {
+    let (sender, receiver) = sync_channel::<Vec<f64>>(BATCHES_IN_FLIGHT);
+    let spawned = std::thread::Builder::new()
+        .name("csv".into())
+        .spawn(move || {
+            let mut out = text_with_capacity(capacity);
+            for batch in receiver {
+                for row in batch.chunks(width.max(1)) {
+                    push_row(&mut out, row.iter().copied());
+                }
+            }
+            out
+        });
+    match spawned {
+        Ok(handle) => Formatter::Thread { sender, handle },
+        Err(_) => Formatter::Here(text_with_capacity(capacity)),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -159,18 +190,31 @@ mod tests {
                 }
             })
             .collect();
-        let mut stream = CsvStream::new(3);
-        for i in 0..rows {
-            stream.push(&[a[i], b[i], c[i]]);
-        }
         let names = ["time", "x", "y"];
-        assert_eq!(stream.finish(&names), Some(to_csv(&names, &[&a, &b, &c])));
+        let expected = to_csv(&names, &[&a, &b, &c]);
+        // One core (formatted here), two (on the thread); a size hint too small and
+        // one too large: the text must not depend on any of them.
+        for (cores, hint) in [(1, rows), (2, rows), (1, 3), (2, 10 * rows)] {
+            let mut stream = CsvStream::for_cores(3, hint, cores);
+            assert_eq!(
+                matches!(stream.formatter, Formatter::Thread { .. }),
+                cores > 1
+            );
+            for i in 0..rows {
+                stream.push(&[a[i], b[i], c[i]]);
+            }
+            assert_eq!(
+                stream.finish(&names).as_ref(),
+                Some(&expected),
+                "{cores} cores"
+            );
+        }
     }
 
     #[test]
     fn an_empty_stream_is_the_header_alone() {
         assert_eq!(
-            CsvStream::new(2).finish(&["a", "b"]).as_deref(),
+            CsvStream::new(2, 0).finish(&["a", "b"]).as_deref(),
             Some("a,b\n")
         );
     }

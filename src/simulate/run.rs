@@ -524,6 +524,12 @@ impl<'a> Prepared<'a> {
         self.run_with_rows(progress, &mut |_| {})
     }
 
+    /// Rows the run will produce: t = 0 and every output step to the duration.
+    pub fn output_rows(&self) -> usize {
+        let set = &self.integrator.scenario.settings;
+        (set.duration / set.step + 1e-9).floor() as usize + 1
+    }
+
     /// [`Self::run`], handing each output row (the values of [`SimResult::names`], in
     /// order) to `row` as soon as it is complete: a CSV can be formatted while the
     /// run goes on (`signal::CsvStream`).
@@ -538,7 +544,7 @@ impl<'a> Prepared<'a> {
         let scenario = self.integrator.scenario;
         let model = self.integrator.model;
         let set = &scenario.settings;
-        let samples = (set.duration / set.step + 1e-9).floor() as usize;
+        let samples = self.output_rows() - 1;
         let h = set.step / self.substeps as f64;
         let out = &scenario.output;
         let mut names = vec!["time".to_string()];
