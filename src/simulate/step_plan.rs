@@ -1,28 +1,55 @@
 //! The matrices of one factorization laid out for the step loop: incidence rows with
 //! two fixed slots (no filtering of unused terms), the list of rows that carry a spring,
-//! mass and damping by their nonzero entries, and each blade block's stiffness as flat
-//! arrays. Built once per factorization ([`super::integrate`]); a step then reads only
+//! mass and damping (dense by columns up to order 16, else by their nonzero entries),
+//! and each blade block's stiffness as flat arrays. Built once per factorization ([`super::integrate`]); a step then reads only
 //! contiguous data. Every sum runs over the same terms in the same order as on the
-//! matrices themselves, less terms that are exactly zero, so the step's numbers do not
-//! depend on the layout.
+//! matrices themselves, less or plus terms that are exactly zero, so the step's numbers
+//! do not depend on the layout.
 
 use super::dense::Matrix;
 use super::speed_update::ONE_ROTOR;
 use super::system::{BladeCoords, Matrices, Row};
 
-/// A square matrix by rows of its nonzero entries.
-#[derive(Clone, Debug, Default)]
-pub struct Compressed {
-    /// Row i's entries are `start[i]..start[i + 1]`.
-    start: Vec<usize>,
-    /// (column, value) of each nonzero entry.
-    entries: Vec<(usize, f64)>,
+/// `y += alpha A x` for a square matrix, laid out for its order.
+///
+/// A drive train with one elastic rotor has about ten coordinates: there the
+/// products run dense by columns with the order known at compile time, so that each
+/// column updates all rows at once (vectorized) and the sum of each row still runs
+/// over j in order. The row-by-row product over the nonzero entries spent about 14
+/// instructions per entry on indices and loop set-up (BENCHMARKS.md). Larger systems
+/// keep the nonzero entries.
+#[derive(Clone, Debug)]
+pub enum MatrixProduct {
+    /// Order n <= [`DENSE_UP_TO`], column-major n x n.
+    Columns { n: usize, columns: Vec<f64> },
+    /// Row i's entries are `start[i]..start[i + 1]`, each (column, value).
+    Rows {
+        start: Vec<usize>,
+        entries: Vec<(usize, f64)>,
+    },
 }
 
-impl Compressed {
-    /// The nonzero entries of `a`.
+/// Largest order multiplied dense by columns.
+pub const DENSE_UP_TO: usize = 16;
+
+/// Orders for which [`MatrixProduct::mul_add`] runs a kernel compiled for the order.
+macro_rules! fixed_orders {
+    ($n:expr, $columns:expr, $alpha:expr, $x:expr, $y:expr, $($order:literal)*) => {
+        match $n {
+            $($order => columns_fixed::<$order>($columns, $alpha, $x, $y),)*
+            n => columns_sized(n, $columns, $alpha, $x, $y, &mut vec![0.0; n]),
+        }
+    };
+}
+
+impl MatrixProduct {
+    /// The layout of `a` for its order.
     pub fn of(a: &Matrix) -> Self {
         let n = a.n();
+        if n <= DENSE_UP_TO {
+            let columns = (0..n * n).map(|e| a.get(e % n, e / n)).collect();
+            return MatrixProduct::Columns { n, columns };
+        }
         let mut start = Vec::with_capacity(n + 1);
         let mut entries = Vec::new();
         start.push(0);
@@ -30,15 +57,44 @@ impl Compressed {
             entries.extend((0..n).map(|j| (j, a.get(i, j))).filter(|e| e.1 != 0.0));
             start.push(entries.len());
         }
-        Compressed { start, entries }
+        MatrixProduct::Rows { start, entries }
     }
 
     /// `y += alpha * A x` (as [`Matrix::mul_add`]).
     pub fn mul_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        for (yi, range) in y.iter_mut().zip(self.start.windows(2)) {
-            let row = &self.entries[range[0]..range[1]];
-            *yi += alpha * row.iter().map(|&(j, a)| a * x[j]).sum::<f64>();
+        match self {
+            MatrixProduct::Columns { n, columns } => {
+                fixed_orders!(*n, columns, alpha, x, y, 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+            }
+            MatrixProduct::Rows { start, entries } => {
+                for (yi, range) in y.iter_mut().zip(start.windows(2)) {
+                    let row = &entries[range[0]..range[1]];
+                    *yi += alpha * row.iter().map(|&(j, a)| a * x[j]).sum::<f64>();
+                }
+            }
         }
+    }
+}
+
+/// [`columns_sized`] compiled for n = N.
+#[inline(never)]
+fn columns_fixed<const N: usize>(columns: &[f64], alpha: f64, x: &[f64], y: &mut [f64]) {
+    columns_sized(N, columns, alpha, x, y, &mut [0.0; N]);
+}
+
+/// `y += alpha * A x` by columns into the row sums `acc` (inlined, so that a constant
+/// n specializes it). Each row's sum adds its terms for j = 0, 1, ... as the row
+/// product does.
+#[inline(always)]
+fn columns_sized(n: usize, columns: &[f64], alpha: f64, x: &[f64], y: &mut [f64], acc: &mut [f64]) {
+    let acc = &mut acc[..n];
+    for (col, &xj) in columns[..n * n].chunks_exact(n).zip(&x[..n]) {
+        for (s, &a) in acc.iter_mut().zip(col) {
+            *s += a * xj;
+        }
+    }
+    for (yi, s) in y[..n].iter_mut().zip(&*acc) {
+        *yi += alpha * s;
     }
 }
 
@@ -111,9 +167,9 @@ pub struct StepPlan {
     /// Active rows with a spring: (row, stiffness).
     pub springs: Vec<(usize, f64)>,
     /// Mass T^T M T.
-    pub mass: Compressed,
+    pub mass: MatrixProduct,
     /// Damping B^T C B + G.
-    pub damping: Compressed,
+    pub damping: MatrixProduct,
     /// Blade blocks.
     pub blades: Vec<BladeStiffness>,
 }
@@ -135,8 +191,8 @@ impl StepPlan {
         StepPlan {
             rows: slots,
             springs,
-            mass: Compressed::of(&mats.mass),
-            damping: Compressed::of(&mats.damping),
+            mass: MatrixProduct::of(&mats.mass),
+            damping: MatrixProduct::of(&mats.damping),
             blades: blades.iter().map(BladeStiffness::of).collect(),
         }
     }
@@ -148,25 +204,41 @@ mod tests {
     use super::*;
 
     #[test]
-    fn compressed_product_equals_the_dense_one() {
-        // A 7 x 7 matrix with about half its entries zero: the product over the nonzero
-        // entries adds the same terms in the same order, so it must agree exactly.
-        let n = 7;
+    fn both_layouts_equal_the_dense_product() {
+        // Orders on both sides of DENSE_UP_TO, matrices with about half their entries
+        // zero: every layout adds the same nonzero terms of a row in the same order
+        // (plus exact zeros), so all must agree with Matrix::mul_add exactly.
         let mut rnd = uniform_sequence(3);
-        let mut a = Matrix::zeros(n);
-        for i in 0..n {
-            for j in 0..n {
-                let v = rnd();
-                if v > 0.0 {
-                    a.add(i, j, v);
+        for n in [1, 7, DENSE_UP_TO, DENSE_UP_TO + 5] {
+            let mut a = Matrix::zeros(n);
+            for i in 0..n {
+                for j in 0..n {
+                    let v = rnd();
+                    if v > 0.0 {
+                        a.add(i, j, v);
+                    }
                 }
             }
+            let x: Vec<f64> = (0..n).map(|_| rnd()).collect();
+            let (mut dense, mut laid_out) = (vec![0.5; n], vec![0.5; n]);
+            a.mul_add(-0.7, &x, &mut dense);
+            let product = MatrixProduct::of(&a);
+            assert_eq!(
+                matches!(product, MatrixProduct::Columns { .. }),
+                n <= DENSE_UP_TO,
+                "layout of order {n}"
+            );
+            product.mul_add(-0.7, &x, &mut laid_out);
+            assert_eq!(dense, laid_out, "order {n}");
         }
+        // The column kernel for an order without a compiled kernel.
+        let n = 3;
+        let columns: Vec<f64> = (0..n * n).map(|_| rnd()).collect();
         let x: Vec<f64> = (0..n).map(|_| rnd()).collect();
-        let (mut dense, mut sparse) = (vec![0.5; n], vec![0.5; n]);
-        a.mul_add(-0.7, &x, &mut dense);
-        Compressed::of(&a).mul_add(-0.7, &x, &mut sparse);
-        assert_eq!(dense, sparse);
+        let (mut general, mut fixed) = (vec![0.5; n], vec![0.5; n]);
+        columns_sized(n, &columns, 1.3, &x, &mut general, &mut vec![0.0; n]);
+        columns_fixed::<3>(&columns, 1.3, &x, &mut fixed);
+        assert_eq!(general, fixed);
     }
 
     #[test]
