@@ -59,6 +59,7 @@ pub mod profile;
 pub mod read;
 pub mod run;
 pub mod scenario;
+mod speed_modes;
 mod speed_update;
 mod step_plan;
 pub mod system;

@@ -12,7 +12,8 @@
 //! m-column products instead of the up to seven full defect-correction solves of the
 //! previous scheme, and is exact to rounding for any speed change (the refactorization
 //! threshold [`super::integrate::SPEED_REFACTOR`] keeps `I + D W` within 1 % of the
-//! identity, so the small solve is well conditioned).
+//! identity, so the small solve is well conditioned). With one rotor the small solve
+//! runs in the eigenbasis of C instead ([`super::speed_modes`]) when H_f allows it.
 
 use super::blades::RITZ_MODES;
 use super::dense::ColumnLu;
@@ -20,6 +21,7 @@ use super::dense::ColumnLu;
 use super::dense::Lu;
 #[cfg(test)]
 use super::dense::Matrix;
+use super::speed_modes::SpeedModes;
 use super::system::BladeCoords;
 
 /// `Z = H_f^-1 E` and `C = K_cf E^T Z` for one factorization, and scratch space.
@@ -44,6 +46,8 @@ pub struct SpeedUpdate {
     r: Vec<f64>,
     /// The solution at the stacked coordinates, E^T x0.
     gathered: Vec<f64>,
+    /// The correction in the eigenbasis of C (one rotor, symmetric H_f).
+    modes: Option<SpeedModes>,
 }
 
 impl SpeedUpdate {
@@ -77,7 +81,14 @@ impl SpeedUpdate {
                 }
             }
         }
-        let z = (0..order * m).map(|e| z[(e % m) * order + e / m]).collect();
+        let z: Vec<f64> = (0..order * m).map(|e| z[(e % m) * order + e / m]).collect();
+        let modes = match blocks.as_slice() {
+            [_] => {
+                let w: Vec<f64> = (0..m * m).map(|e| z[coords[e / m] * m + e % m]).collect();
+                SpeedModes::new(&z, order, m, &w, &centrifugal)
+            }
+            _ => None,
+        };
         SpeedUpdate {
             coords,
             blocks,
@@ -88,6 +99,7 @@ impl SpeedUpdate {
             s: vec![0.0; m * m],
             r: vec![0.0; m],
             gathered: vec![0.0; m],
+            modes,
         }
     }
 
@@ -96,6 +108,13 @@ impl SpeedUpdate {
     pub fn apply(&mut self, sigma: &[f64], x: &mut [f64]) {
         let m = self.coords.len();
         if m == 0 || sigma.iter().all(|&s| s == 0.0) {
+            return;
+        }
+        if let Some(modes) = &mut self.modes {
+            for (e, &q) in self.gathered.iter_mut().zip(&self.coords) {
+                *e = x[q];
+            }
+            modes.apply(sigma[0], &self.gathered, &mut x[..self.order]);
             return;
         }
         // With the size known at compile time the loops unroll: for one rotor the general
@@ -246,6 +265,60 @@ mod tests {
             rows: (0..m).collect(),
             q,
         }
+    }
+
+    #[test]
+    fn one_rotor_on_a_symmetric_matrix_uses_the_eigenbasis_and_matches_a_refactorization() {
+        // A symmetric 9 x 9 saddle matrix (diagonally dominant block, a constraint row
+        // and column with zero diagonal), one rotor's five coordinates with a symmetric
+        // positive definite K_cf. The eigenbasis path must be chosen, and it must agree
+        // with the LU of the updated matrix itself (second method) to a few hundred eps
+        // of the solution (both backward stable on a well-conditioned system). On the
+        // nonsymmetric copy the elimination must be kept.
+        let n = 9;
+        let mut rnd = uniform_sequence(5);
+        let mut a = Matrix::zeros(n);
+        for i in 0..n - 1 {
+            for j in 0..=i {
+                let v = rnd() + if i == j { 4.0 } else { 0.0 };
+                a.add(i, j, v);
+                if i != j {
+                    a.add(j, i, v);
+                }
+            }
+        }
+        a.add(n - 1, 0, 1.0);
+        a.add(0, n - 1, 1.0);
+        let mut cf = vec![vec![0.0; ONE_ROTOR]; ONE_ROTOR];
+        for (i, j) in (0..ONE_ROTOR).flat_map(|i| (0..=i).map(move |j| (i, j))) {
+            let v = 0.3 * rnd() + if i == j { 2.0 } else { 0.0 };
+            cf[i][j] = v;
+            cf[j][i] = v;
+        }
+        let blades = vec![block(vec![1, 2, 4, 6, 7], cf)];
+        let lu = Lu::new(&a).unwrap().by_columns();
+        let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+        for sigma in [1e-3, -4e-3, 0.2] {
+            let mut update = SpeedUpdate::new(&lu, n, &blades);
+            assert!(update.modes.is_some(), "eigenbasis not built");
+            let mut x = b.clone();
+            lu.solve(&mut x);
+            update.apply(&[sigma], &mut x);
+            let mut reference = b.clone();
+            Lu::new(&updated(&a, &blades, &[sigma]))
+                .unwrap()
+                .solve(&mut reference);
+            let size = reference.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for (u, v) in x.iter().zip(&reference) {
+                assert!(
+                    (u - v).abs() <= 1e-13 * size,
+                    "sigma {sigma}: {x:?} vs {reference:?}"
+                );
+            }
+        }
+        a.add(3, 5, 0.5);
+        let lu = Lu::new(&a).unwrap().by_columns();
+        assert!(SpeedUpdate::new(&lu, n, &blades).modes.is_none());
     }
 
     #[test]
