@@ -11,8 +11,9 @@
 //! once per factorization (m solves); a step then costs one m x m solve and two
 //! m-column products instead of the up to seven full defect-correction solves of the
 //! previous scheme, and is exact to rounding for any speed change (the refactorization
-//! threshold [`super::integrate::SPEED_REFACTOR`] keeps `I + D W` within 1 % of the
-//! identity, so the small solve is well conditioned). With one rotor the small solve
+//! threshold [`super::integrate::SPEED_REFACTOR`], 10 % of Omega^2, keeps `I + D W`
+//! within about 0.1 % of the identity on the shipped rotors, so the small solve is well
+//! conditioned). With one rotor the small solve
 //! runs in the eigenbasis of C instead ([`super::speed_modes`]) when H_f allows it.
 
 use super::blades::RITZ_MODES;
