@@ -268,54 +268,91 @@ mod tests {
         }
     }
 
-    #[test]
-    fn one_rotor_on_a_symmetric_matrix_uses_the_eigenbasis_and_matches_a_refactorization() {
-        // A symmetric 9 x 9 saddle matrix (diagonally dominant block, a constraint row
-        // and column with zero diagonal), one rotor's five coordinates with a symmetric
-        // positive definite K_cf. The eigenbasis path must be chosen, and it must agree
-        // with the LU of the updated matrix itself (second method) to a few hundred eps
-        // of the solution (both backward stable on a well-conditioned system). On the
-        // nonsymmetric copy the elimination must be kept.
+    /// A symmetric m x m matrix: `scale` times uniform entries plus `diagonal` on the diagonal.
+    fn symmetric(
+        m: usize,
+        scale: f64,
+        diagonal: f64,
+        rnd: &mut dyn FnMut() -> f64,
+    ) -> Vec<Vec<f64>> {
+        let mut s = vec![vec![0.0; m]; m];
+        for (i, j) in (0..m).flat_map(|i| (0..=i).map(move |j| (i, j))) {
+            let v = scale * rnd() + if i == j { diagonal } else { 0.0 };
+            s[i][j] = v;
+            s[j][i] = v;
+        }
+        s
+    }
+
+    /// The 9 x 9 saddle matrix of the tests: a diagonally dominant block (symmetric or
+    /// not) and a constraint row and column with zero diagonal.
+    fn saddle(symmetric_block: bool, rnd: &mut dyn FnMut() -> f64) -> Matrix {
         let n = 9;
-        let mut rnd = uniform_sequence(5);
+        let block = if symmetric_block {
+            symmetric(n - 1, 1.0, 4.0, rnd)
+        } else {
+            (0..n - 1)
+                .map(|i| {
+                    (0..n - 1)
+                        .map(|j| rnd() + if i == j { 4.0 } else { 0.0 })
+                        .collect()
+                })
+                .collect()
+        };
         let mut a = Matrix::zeros(n);
-        for i in 0..n - 1 {
-            for j in 0..=i {
-                let v = rnd() + if i == j { 4.0 } else { 0.0 };
+        for (i, row) in block.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate() {
                 a.add(i, j, v);
-                if i != j {
-                    a.add(j, i, v);
-                }
             }
         }
         a.add(n - 1, 0, 1.0);
         a.add(0, n - 1, 1.0);
-        let mut cf = vec![vec![0.0; ONE_ROTOR]; ONE_ROTOR];
-        for (i, j) in (0..ONE_ROTOR).flat_map(|i| (0..=i).map(move |j| (i, j))) {
-            let v = 0.3 * rnd() + if i == j { 2.0 } else { 0.0 };
-            cf[i][j] = v;
-            cf[j][i] = v;
+        a
+    }
+
+    /// The corrected solve of `a x = b` against the LU of the updated matrix itself
+    /// (second method). Both are backward-stable solves of a well-conditioned 9 x 9
+    /// system: agreement to a few hundred eps of the solution's size.
+    fn assert_matches_refactorization(
+        update: &mut SpeedUpdate,
+        a: &Matrix,
+        blades: &[BladeCoords],
+        sigma: &[f64],
+        b: &[f64],
+    ) {
+        let lu = Lu::new(a).unwrap().by_columns();
+        let mut x = b.to_vec();
+        lu.solve(&mut x);
+        update.apply(sigma, &mut x);
+        let mut reference = b.to_vec();
+        Lu::new(&updated(a, blades, sigma))
+            .unwrap()
+            .solve(&mut reference);
+        let size = reference.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (u, v) in x.iter().zip(&reference) {
+            assert!(
+                (u - v).abs() <= 1e-13 * size,
+                "sigma {sigma:?}: {x:?} vs {reference:?}"
+            );
         }
+    }
+
+    #[test]
+    fn one_rotor_on_a_symmetric_matrix_uses_the_eigenbasis_and_matches_a_refactorization() {
+        // One rotor's five coordinates with a symmetric positive definite K_cf on the
+        // symmetric saddle matrix: the eigenbasis path must be chosen and agree with
+        // the refactorization. On a nonsymmetric copy the elimination must be kept.
+        let mut rnd = uniform_sequence(5);
+        let mut a = saddle(true, &mut rnd);
+        let cf = symmetric(ONE_ROTOR, 0.3, 2.0, &mut rnd);
         let blades = vec![block(vec![1, 2, 4, 6, 7], cf)];
-        let lu = Lu::new(&a).unwrap().by_columns();
+        let n = a.n();
         let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+        let lu = Lu::new(&a).unwrap().by_columns();
         for sigma in [1e-3, -4e-3, 0.2] {
             let mut update = SpeedUpdate::new(&lu, n, &blades);
             assert!(update.modes.is_some(), "eigenbasis not built");
-            let mut x = b.clone();
-            lu.solve(&mut x);
-            update.apply(&[sigma], &mut x);
-            let mut reference = b.clone();
-            Lu::new(&updated(&a, &blades, &[sigma]))
-                .unwrap()
-                .solve(&mut reference);
-            let size = reference.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            for (u, v) in x.iter().zip(&reference) {
-                assert!(
-                    (u - v).abs() <= 1e-13 * size,
-                    "sigma {sigma}: {x:?} vs {reference:?}"
-                );
-            }
+            assert_matches_refactorization(&mut update, &a, &blades, &[sigma], &b);
         }
         a.add(3, 5, 0.5);
         let lu = Lu::new(&a).unwrap().by_columns();
@@ -324,38 +361,16 @@ mod tests {
 
     #[test]
     fn matches_a_refactorized_matrix_for_small_and_large_speed_changes() {
-        // A 9 x 9 nonsymmetric, diagonally dominant matrix with a zero-diagonal
-        // constraint row and column (as the saddle matrix), two blade blocks with
-        // symmetric K_cf: 3 + 2 coordinates (the small solve compiled for one rotor's
-        // size) and 3 + 3 (the general one). Reference: LU of the updated matrix itself.
-        let n = 9;
+        // The nonsymmetric saddle matrix, two blade blocks with symmetric K_cf: 3 + 2
+        // coordinates (the small solve compiled for one rotor's size) and 3 + 3 (the
+        // general one).
         let mut rnd = uniform_sequence(7);
-        let mut a = Matrix::zeros(n);
-        for i in 0..n - 1 {
-            for j in 0..n - 1 {
-                a.add(i, j, rnd() + if i == j { 4.0 } else { 0.0 });
-            }
-        }
-        a.add(n - 1, 0, 1.0);
-        a.add(0, n - 1, 1.0);
-        let sym = |m: usize, rnd: &mut dyn FnMut() -> f64| {
-            let mut s = vec![vec![0.0; m]; m];
-            for (i, j) in (0..m).flat_map(|i| (0..=i).map(move |j| (i, j))) {
-                let v = rnd() + if i == j { 2.0 } else { 0.0 };
-                s[i][j] = v;
-                s[j][i] = v;
-            }
-            s
-        };
-        let one_rotor = vec![
-            block(vec![2, 4, 5], sym(3, &mut rnd)),
-            block(vec![6, 7], sym(2, &mut rnd)),
-        ];
-        let general = vec![
-            block(vec![1, 2, 4], sym(3, &mut rnd)),
-            block(vec![5, 6, 7], sym(3, &mut rnd)),
-        ];
+        let a = saddle(false, &mut rnd);
+        let mut sym = |m: usize| symmetric(m, 1.0, 2.0, &mut rnd);
+        let one_rotor = vec![block(vec![2, 4, 5], sym(3)), block(vec![6, 7], sym(2))];
+        let general = vec![block(vec![1, 2, 4], sym(3)), block(vec![5, 6, 7], sym(3))];
         assert_eq!(ONE_ROTOR, 5);
+        let n = a.n();
         let lu = Lu::new(&a).unwrap().by_columns();
         let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
         let cases = [[1e-3, -2e-3], [0.3, 0.5], [0.0, 1e-9]];
@@ -364,22 +379,7 @@ mod tests {
             .flat_map(|blades| cases.iter().map(move |s| (blades, s)))
         {
             let mut update = SpeedUpdate::new(&lu, n, blades);
-            let mut x = b.clone();
-            lu.solve(&mut x);
-            update.apply(sigma, &mut x);
-            let mut reference = b.clone();
-            Lu::new(&updated(&a, blades, sigma))
-                .unwrap()
-                .solve(&mut reference);
-            // Both are backward-stable solves of a well-conditioned 9 x 9 system:
-            // agreement to a few hundred eps of the solution's size.
-            let size = reference.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            for (u, v) in x.iter().zip(&reference) {
-                assert!(
-                    (u - v).abs() <= 1e-13 * size,
-                    "sigma {sigma:?}: {x:?} vs {reference:?}"
-                );
-            }
+            assert_matches_refactorization(&mut update, &a, blades, sigma, &b);
         }
     }
 }
