@@ -47,8 +47,21 @@ pub struct SpeedUpdate {
     r: Vec<f64>,
     /// The solution at the stacked coordinates, E^T x0.
     gathered: Vec<f64>,
-    /// The correction in the eigenbasis of C (one rotor, symmetric H_f).
-    modes: Option<SpeedModes>,
+    /// The correction in the eigenbasis of C (one rotor, symmetric H_f), built at the
+    /// first step that needs a correction: a factorization per step (a gear-ratio
+    /// schedule) never does, since each is made at its step's speeds.
+    basis: Basis,
+}
+
+/// How the small solve runs.
+#[derive(Clone, Debug)]
+enum Basis {
+    /// One rotor: the eigenbasis is tried when first needed.
+    Untried,
+    /// In the eigenbasis of C.
+    Eigen(SpeedModes),
+    /// By elimination of `I + D W` (several rotors, or no usable eigenbasis).
+    Elimination,
 }
 
 impl SpeedUpdate {
@@ -83,12 +96,10 @@ impl SpeedUpdate {
             }
         }
         let z: Vec<f64> = (0..order * m).map(|e| z[(e % m) * order + e / m]).collect();
-        let modes = match blocks.as_slice() {
-            [_] => {
-                let w: Vec<f64> = (0..m * m).map(|e| z[coords[e / m] * m + e % m]).collect();
-                SpeedModes::new(&z, order, m, &w, &centrifugal)
-            }
-            _ => None,
+        let basis = if blocks.len() == 1 {
+            Basis::Untried
+        } else {
+            Basis::Elimination
         };
         SpeedUpdate {
             coords,
@@ -100,7 +111,7 @@ impl SpeedUpdate {
             s: vec![0.0; m * m],
             r: vec![0.0; m],
             gathered: vec![0.0; m],
-            modes,
+            basis,
         }
     }
 
@@ -111,7 +122,10 @@ impl SpeedUpdate {
         if m == 0 || sigma.iter().all(|&s| s == 0.0) {
             return;
         }
-        if let Some(modes) = &mut self.modes {
+        if let Basis::Untried = self.basis {
+            self.basis = self.eigenbasis();
+        }
+        if let Basis::Eigen(modes) = &mut self.basis {
             for (e, &q) in self.gathered.iter_mut().zip(&self.coords) {
                 *e = x[q];
             }
@@ -125,6 +139,17 @@ impl SpeedUpdate {
         } else {
             self.apply_sized(m, sigma, x);
         }
+    }
+
+    /// The eigenbasis of one rotor's C, or the elimination if it is not usable.
+    fn eigenbasis(&self) -> Basis {
+        let m = self.coords.len();
+        // W[k][j] = Z[coords[k]][j], Z by rows.
+        let w: Vec<f64> = (0..m * m)
+            .map(|e| self.z[self.coords[e / m] * m + e % m])
+            .collect();
+        SpeedModes::new(&self.z, self.order, m, &w, &self.centrifugal)
+            .map_or(Basis::Elimination, Basis::Eigen)
     }
 
     /// [`Self::apply_sized`] compiled for m = M.
@@ -351,12 +376,17 @@ mod tests {
         let lu = Lu::new(&a).unwrap().by_columns();
         for sigma in [1e-3, -4e-3, 0.2] {
             let mut update = SpeedUpdate::new(&lu, n, &blades);
-            assert!(update.modes.is_some(), "eigenbasis not built");
             assert_matches_refactorization(&mut update, &a, &blades, &[sigma], &b);
+            assert!(
+                matches!(update.basis, Basis::Eigen(_)),
+                "eigenbasis not used"
+            );
         }
         a.add(3, 5, 0.5);
         let lu = Lu::new(&a).unwrap().by_columns();
-        assert!(SpeedUpdate::new(&lu, n, &blades).modes.is_none());
+        let mut update = SpeedUpdate::new(&lu, n, &blades);
+        assert_matches_refactorization(&mut update, &a, &blades, &[1e-3], &b);
+        assert!(matches!(update.basis, Basis::Elimination));
     }
 
     #[test]
