@@ -69,6 +69,9 @@ fn the_contract_scenario_writes_the_named_columns() {
     let (code, stdout, err) = rotordrive(&["simulate", &scenario, "--output", &out]);
     assert_eq!(code, 0, "{err}");
     assert!(stdout.is_empty());
+    // Stderr is a pipe here: the run's summary, and no progress bar.
+    assert!(err.contains(" steps ("), "{err}");
+    assert!(!err.contains('\r') && !err.contains("elapsed"), "{err:?}");
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
     assert_eq!(

@@ -1,9 +1,10 @@
 //! `rotordrive simulate SCENARIO [--output FILE.csv] [--plot FILE.svg]`.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rotordrive::signal::{to_csv, CsvStream};
 use rotordrive::simulate;
 
@@ -45,21 +46,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             eprintln!("{line}");
         }
     }
-    let show = !args.quiet && std::io::stderr().is_terminal();
-    let mut last = -1i64;
-    let mut progress = |fraction: f64| {
-        if !show {
-            return;
-        }
-        let pct = (fraction * 100.0).floor() as i64;
-        if pct != last {
-            last = pct;
-            let filled = (pct / 2) as usize;
-            let mut err = std::io::stderr().lock();
-            let _ = write!(err, "\r[{:<50}] {pct:>3} %", "#".repeat(filled));
-            let _ = err.flush();
-        }
-    };
+    let bar = progress_bar(!args.quiet && std::io::stderr().is_terminal());
+    let mut progress = |fraction: f64| bar.set_position((fraction * 1000.0).round() as u64);
     // The CSV is formatted as the rows come, on a second thread when there is a
     // second core (the same text as `to_csv`); it is written below, atomically, only if the run succeeds.
     let mut csv = None;
@@ -68,9 +56,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         csv.get_or_insert_with(|| CsvStream::new(row.len(), rows))
             .push(row)
     });
-    if show {
-        eprintln!();
-    }
+    bar.finish_and_clear();
     let result = result?;
     if !args.quiet {
         eprintln!(
@@ -108,4 +94,19 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// Progress in tenths of a percent with the time left, on stderr; hidden unless `shown`
+/// (a terminal, not `--quiet`). indicatif redraws at most 20 times a second.
+fn progress_bar(shown: bool) -> ProgressBar {
+    if !shown {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::stderr());
+    if let Ok(style) =
+        ProgressStyle::with_template("[{bar:50}] {percent:>3} %  {elapsed} elapsed, {eta} left")
+    {
+        bar.set_style(style.progress_chars("#> "));
+    }
+    bar
 }
