@@ -91,6 +91,10 @@ use super::SimulateError;
 /// Held-hub lag modes in the Ritz basis (the static correction comes on top).
 pub const RITZ_MODES: usize = 4;
 
+/// Coordinates of one rotor's block (the held-hub modes and the static correction): the
+/// size for which the step's small kernels are compiled.
+pub const ONE_ROTOR: usize = RITZ_MODES + 1;
+
 /// One rotor's collective lag in Ritz coordinates (all matrices N times one blade's).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReducedBlade {

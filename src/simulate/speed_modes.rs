@@ -20,6 +20,7 @@
 //! reproduces C to `RECONSTRUCTION` of its size; otherwise the caller keeps the
 //! elimination (a nonsymmetric H_f, or K_cf and W too ill-conditioned).
 
+use super::blades::ONE_ROTOR;
 use crate::linalg::dense::{cholesky_lower, symmetric_eigen};
 use crate::linalg::matrix::Matrix;
 
@@ -83,9 +84,7 @@ impl SpeedModes {
     /// `x -= Z y` for the speed change `sigma` and `gathered` = E^T x0.
     pub(super) fn apply(&mut self, sigma: f64, gathered: &[f64], x: &mut [f64]) {
         match self.lambda.len() {
-            super::speed_update::ONE_ROTOR => {
-                self.apply_fixed::<{ super::speed_update::ONE_ROTOR }>(sigma, gathered, x)
-            }
+            ONE_ROTOR => self.apply_fixed::<ONE_ROTOR>(sigma, gathered, x),
             m => self.apply_sized(m, sigma, gathered, x),
         }
     }

@@ -16,7 +16,7 @@
 //! conditioned). With one rotor the small solve
 //! runs in the eigenbasis of C instead ([`super::speed_modes`]) when H_f allows it.
 
-use super::blades::RITZ_MODES;
+use super::blades::ONE_ROTOR;
 use super::dense::ColumnLu;
 #[cfg(test)]
 use super::dense::Lu;
@@ -196,9 +196,6 @@ impl SpeedUpdate {
         }
     }
 }
-
-/// Coordinates of one rotor's block (the held-hub modes and the static correction).
-pub(super) const ONE_ROTOR: usize = RITZ_MODES + 1;
 
 /// Solve the row-major m x m system `a y = r` in place (Gaussian elimination with
 /// partial pivoting; `a` is overwritten). For `I + D W` near the identity. Inlined, so

@@ -6,8 +6,8 @@
 //! matrices themselves, less or plus terms that are exactly zero, so the step's numbers
 //! do not depend on the layout.
 
+use super::blades::ONE_ROTOR;
 use super::dense::Matrix;
-use super::speed_update::ONE_ROTOR;
 use super::system::{BladeCoords, Matrices, Row};
 
 /// `y += alpha A x` for a square matrix, laid out for its order.
