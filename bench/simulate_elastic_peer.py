@@ -8,13 +8,17 @@ M v' + D v + K(Omega) x = f0 + f1 cos(2 pi f t), x' = v, where the blades' centr
 stiffness follows the hub speed of the state, K(Omega) = K + (Omega^2 - Omega_ref^2) K_cf,
 Omega = c_hub v[hub_q]: the system rotordrive integrates (it evaluates Omega at the state
 at the start of each step). Radau gets the exact Jacobian of this right-hand side.
-Compares the mast torque.
+Compares the mast torque. Then times rotordrive on one core (taskset -c 0): the peer's
+one column and the scenario's 11 columns, alternating, min and median of 30 runs each
+(child CPU time, and wall time).
 
 Usage: /work/main/bench/.venv/bin/python bench/simulate_elastic_peer.py [rotordrive] [export.json]
 """
 import csv
 import json
 import math
+import resource
+import shutil
 import subprocess
 import sys
 import time
@@ -102,7 +106,49 @@ def main():
         # Below 30 Hz (zero-phase 4th-order Butterworth on both): the resolved dynamics.
         results[f"rotordrive_{tag}_max_abs_diff_below_30Hz_Nm"] = float(
             np.max(np.abs(sosfiltfilt(sos, mast) - low)))
+    results.update(one_core(binary, duration))
     print(json.dumps(results, indent=2))
+
+
+def one_core(binary, duration, runs=30):
+    """The whole rotordrive process pinned to one core (taskset -c 0), the peer's one
+    column (mast torque) and the scenario's 11 columns, alternating, `runs` each: min and
+    median of the child's CPU time (user + system, what `perf stat -e task-clock` counts)
+    and of the wall time (Python's spawn included)."""
+    if shutil.which("taskset") is None:
+        return {"one_core": "taskset not found: not measured"}
+    mast = ROOT / "target" / "uh60a_elastic_4rev_mast.toml"
+    lines = []
+    for line in SCENARIO.read_text().splitlines():
+        if line.startswith("nodes = ") or line.startswith("rotors = "):
+            continue
+        if line.startswith("shafts = "):
+            line = 'shafts = ["mast"]'
+        if line.startswith("model = "):
+            line = f'model = "{ROOT / "models" / "uh60a_elastic.toml"}"'
+        lines.append(line)
+    mast.write_text("\n".join(lines) + "\n")
+    cases = {"one_column": mast, "eleven_columns": SCENARIO}
+    cpu = {tag: [] for tag in cases}
+    wall = {tag: [] for tag in cases}
+    out_csv = ROOT / "target" / "uh60a_elastic_4rev_one_core.csv"
+    for _ in range(runs):
+        for tag, scen in cases.items():
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
+            subprocess.run(["taskset", "-c", "0", binary, "simulate", str(scen), "--quiet", "-o",
+                            str(out_csv)], check=True, stderr=subprocess.DEVNULL)
+            wall[tag].append(time.perf_counter() - t0)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu[tag].append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    out = {"one_core_runs": runs}
+    for tag in cases:
+        for kind, t in (("cpu", cpu[tag]), ("wall", wall[tag])):
+            lo, mid = min(t), float(np.median(t))
+            out[f"rotordrive_one_core_{tag}_{kind}_min_median_s"] = [lo, mid]
+            out[f"rotordrive_one_core_{tag}_{kind}_realtime_factor_min_median"] = [
+                duration / lo, duration / mid]
+    return out
 
 
 if __name__ == "__main__":
