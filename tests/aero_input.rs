@@ -239,3 +239,47 @@ fn performance_map_and_bad_input_exit_codes() {
     ]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// `--mu 1e300` and `--blade-loading 1e-300` once printed 300-digit values;
+/// `--density` and `--speed-of-sound` far outside the atmosphere reached the trim
+/// (a stall report, a non-finite power, or an answer at Mach numbers beyond the
+/// tables). All are refused naming the value in exponent form and the range.
+#[test]
+fn extreme_performance_arguments_are_refused_in_exponent_form() {
+    let base = ["performance", "models/uh60a_rotor.toml"];
+    for (extra, expected) in [
+        (
+            ["--mu", "1e300", "--blade-loading", "0.08"],
+            "--mu value 1e300 is outside 0..0.5",
+        ),
+        (
+            ["--mu", "0.1", "--blade-loading", "1e-300"],
+            "--blade-loading value 1e-300 is outside 0.001..0.3",
+        ),
+        (
+            ["--mu", "0.1", "--density", "1e300"],
+            "--density value 1e300 is outside 0.01..2",
+        ),
+        (
+            ["--mu", "0.1", "--density", "1e-300"],
+            "--density value 1e-300 is outside 0.01..2",
+        ),
+        (
+            ["--mu", "0.1", "--speed-of-sound", "1e-300"],
+            "--speed-of-sound value 1e-300 is outside 250..400",
+        ),
+        (
+            ["--mu", "0.1", "--speed", "1e300:1e300:1"],
+            "--speed value 1e300 is outside 0.3..2",
+        ),
+    ] {
+        let mut args = base.to_vec();
+        args.extend(extra);
+        let (code, out, err) = rotordrive(&args);
+        assert_eq!(code, 2, "{extra:?}: {out}");
+        assert!(
+            err.contains(expected) && !err.contains("0000000000"),
+            "{extra:?}: {err}"
+        );
+    }
+}

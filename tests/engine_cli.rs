@@ -147,3 +147,67 @@ fn a_load_step_outside_the_run_is_refused() {
         assert!(!std::path::Path::new(out).exists());
     }
 }
+
+/// The number after `before` in `text`, up to the next space.
+fn number_after(text: &str, before: &str) -> f64 {
+    let rest = &text[text
+        .find(before)
+        .unwrap_or_else(|| panic!("`{before}` in {text}"))
+        + before.len()..];
+    let word = rest.split([' ', ')']).next().unwrap();
+    word.parse()
+        .unwrap_or_else(|_| panic!("`{word}` after `{before}` in {text}"))
+}
+
+/// Fuel flows of 1e300 kg/s once printed 300-digit numbers (and ran an open-loop
+/// transient to the edge of the map with exit code 0). Fuel flows above ten times
+/// the design flow are refused, naming that limit; every value in exponent form.
+#[test]
+fn extreme_fuel_flows_and_loads_are_refused_in_exponent_form() {
+    let (code, out, err) = rotordrive(&["engine", T700, "--design-point", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let design: Value = serde_json::from_str(&out).unwrap();
+    let wf_d = design["fuel_flow_kg_s"].as_f64().unwrap();
+    let no_long_digits = |e: &str| !e.contains("0000000000");
+    // Four significant digits in the message: relative rounding below 5e-4.
+    let close = |got: f64, want: f64| (got - want).abs() <= 5e-4 * want;
+
+    let (code, _, err) = rotordrive(&["engine", T700, "--steady", "--fuel-flow", "1e300"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("fuel flow 1e300 kg/s is more than 10 times the design flow"),
+        "{err}"
+    );
+    assert!(close(number_after(&err, "the design flow "), wf_d), "{err}");
+    assert!(no_long_digits(&err), "{err}");
+
+    let (code, _, err) = rotordrive(&["engine", T700, "--transient", "--fuel-step", "1e300"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("to 1.000e300 kg/s") && err.contains("give a --fuel-step"),
+        "{err}"
+    );
+    assert!(
+        close(number_after(&err, "within 0.."), 10.0 * wf_d),
+        "{err}"
+    );
+    assert!(no_long_digits(&err), "{err}");
+
+    for args in [
+        ["--linearize", "--load", "1e300"],
+        ["--transient", "--load-step", "0.5,1e300"],
+    ] {
+        let mut all = vec!["engine", T700];
+        all.extend(args);
+        let (code, _, err) = rotordrive(&all);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.contains("1e300 must lie in (0, 1.2] of design power"),
+            "{args:?}: {err}"
+        );
+    }
+    // Below the limit the open-loop step still runs (to the edge of the map).
+    let (code, _, err) = rotordrive(&["engine", T700, "--transient", "--fuel-step", "0.5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(no_long_digits(&err), "{err}");
+}

@@ -115,3 +115,39 @@ fn unreachable_speed_and_bad_teeth_are_refused() {
     );
     assert!(err.contains("bad_teeth.toml:"), "{err}");
 }
+
+/// An output speed of 1e300 of nominal once printed every shaft speed with 300
+/// digits. The speeds are named in exponent form, and the output shaft's equals
+/// 1e300 times its speed at nominal (it is geared to the rotor alone).
+#[test]
+fn an_extreme_output_speed_names_the_speeds_in_exponent_form() {
+    let (code, out, err) =
+        rotordrive(&["kinematics", "models/uh60a_arch2.toml", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let nominal = v["shafts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["name"] == "cs_output")
+        .unwrap()["speed_rpm"]
+        .as_f64()
+        .unwrap();
+    let (code, _, err) = rotordrive(&[
+        "kinematics",
+        "models/uh60a_arch2.toml",
+        "--output-speed",
+        "1e300",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("output speed 1e300 of nominal"), "{err}");
+    assert!(!err.contains("0000000000"), "{err}");
+    let key = "`cs_output` turns at ";
+    let at = &err[err.find(key).unwrap() + key.len()..];
+    let rpm: f64 = at.split(' ').next().unwrap().parse().unwrap();
+    // Five significant digits: relative rounding below 5e-5.
+    assert!(
+        (rpm - 1e300 * nominal).abs() <= 5e-5 * 1e300 * nominal,
+        "{err}"
+    );
+}

@@ -10,6 +10,7 @@ use rotordrive::engine::linear::{self, linearize};
 use rotordrive::engine::steady::{self, OperatingPoint};
 use rotordrive::engine::transient::{self, Fueling, LoadStep, TransientParams, TransientResult};
 use rotordrive::engine::{load_engine_file, Engine, EngineError};
+use rotordrive::signal::number::number_text;
 use serde_json::{json, Value};
 
 use super::output::{emit, CliError};
@@ -366,6 +367,13 @@ fn summary_json(result: &TransientResult) -> Value {
 }
 
 fn linear_text(engine: &Engine, args: &EngineArgs) -> Result<String, CliError> {
+    if !(args.load > 0.0 && args.load <= transient::MAX_LOAD_DEMAND) {
+        return Err(CliError::Usage(format!(
+            "error: --load {} must lie in (0, {}] of design power",
+            number_text(args.load),
+            transient::MAX_LOAD_DEMAND
+        )));
+    }
     let op = steady::operating_point_at_power(
         engine,
         args.load * engine.design.power,

@@ -7,6 +7,7 @@ use rotordrive::aero::condition::{SEA_LEVEL_DENSITY, SEA_LEVEL_SPEED_OF_SOUND};
 use rotordrive::aero::{optimum_map, power_sweep, AeroError, ReferenceState, Settings};
 use rotordrive::input::aero::load_aero_file;
 use rotordrive::report::performance as report;
+use rotordrive::signal::number::number_text;
 
 use super::output::{emit, CliError};
 
@@ -93,7 +94,8 @@ fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>, CliError> {
 fn check_values(flag: &str, values: &[f64], lo: f64, hi: f64) -> Result<(), CliError> {
     match values.iter().find(|v| !(lo..=hi).contains(*v)) {
         Some(v) => Err(CliError::Usage(format!(
-            "error: --{flag} value {v} is outside {lo}..{hi}"
+            "error: --{flag} value {} is outside {lo}..{hi}",
+            number_text(*v)
         ))),
         None => Ok(()),
     }
@@ -103,15 +105,12 @@ fn check_values(flag: &str, values: &[f64], lo: f64, hi: f64) -> Result<(), CliE
 pub fn run(args: &PerformanceArgs) -> Result<(), CliError> {
     let speeds = parse_range("speed", &args.speed)?;
     check_values("speed", &speeds, 0.3, 2.0)?;
-    if !(args.density > 0.0
-        && args.density.is_finite()
-        && args.speed_of_sound > 0.0
-        && args.speed_of_sound.is_finite())
-    {
-        return Err(CliError::Usage(
-            "error: --density and --speed-of-sound must be positive".into(),
-        ));
-    }
+    // Earth's atmosphere: ISA density is 0.018 kg/m^3 at 30 km and 1.66 kg/m^3 at sea
+    // level and -60 degC; the speed of sound sqrt(1.4 R T) is 269 m/s at 180 K and
+    // 370 m/s at 340 K. Values far outside are typing errors the trim would only
+    // report as a stall or a non-finite power.
+    check_values("density", &[args.density], 0.01, 2.0)?;
+    check_values("speed-of-sound", &[args.speed_of_sound], 250.0, 400.0)?;
     if !(4..=1000).contains(&args.radial_points) || !(8..=4096).contains(&args.azimuth_points) {
         return Err(CliError::Usage(
             "error: --radial-points must be 4..1000 and --azimuth-points 8..4096".into(),

@@ -39,6 +39,25 @@ pub enum FuelSchedule {
 }
 
 impl FuelSchedule {
+    /// Smallest and largest fuel flow the schedule commands, kg/s.
+    pub fn bounds(&self) -> (f64, f64) {
+        let values: Vec<f64> = match self {
+            FuelSchedule::Constant(w) => vec![*w],
+            FuelSchedule::Step { before, after, .. } => vec![*before, *after],
+            FuelSchedule::Ramp { from, to, .. } => vec![*from, *to],
+            FuelSchedule::Table(points) => points.iter().map(|p| p.1).collect(),
+        };
+        // NaN compares false, so it is caught by the callers' range checks.
+        values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &w| {
+                (
+                    if w < lo || w.is_nan() { w } else { lo },
+                    if w > hi || w.is_nan() { w } else { hi },
+                )
+            })
+    }
+
     /// Fuel flow at time `t`.
     pub fn at(&self, t: f64) -> f64 {
         match self {

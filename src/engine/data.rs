@@ -10,6 +10,7 @@ use super::error::EngineError;
 use super::maps::{CompressorMap, TurbineMap};
 use crate::input::fields::{number_of, parse_document, Fields, Sink};
 use crate::input::SourceFile;
+use crate::report::number::sig;
 use crate::units::Quantity;
 
 /// Ambient (compressor inlet) conditions.
@@ -262,7 +263,7 @@ pub fn parse_engine(label: &str, text: &str, dir: &Path) -> Result<EngineData, E
                                 sink.error(
                                     span,
                                     Some(&format!("[{section}]")),
-                                    format!("`{key}` = {x} is outside {range}"),
+                                    format!("`{key}` = {} is outside {range}", sig(x, 4)),
                                     "give a fraction such as 0.05 or \"5 %\"",
                                 );
                                 return None;
@@ -398,7 +399,7 @@ pub fn parse_engine(label: &str, text: &str, dir: &Path) -> Result<EngineData, E
         sink.error(
             span_of(&doc, "design", "pressure_ratio"),
             Some("[design]"),
-            format!("`pressure_ratio` = {} must exceed 1", des[0]),
+            format!("`pressure_ratio` = {} must exceed 1", sig(des[0], 4)),
             "give the compressor total pressure ratio, e.g. 17.5",
         );
     }

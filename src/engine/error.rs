@@ -1,6 +1,7 @@
 //! Why an engine could not be read, matched or run.
 
 use crate::input::Diagnostic;
+use crate::report::number::sig;
 
 /// Every failure of the engine layer; each names the file, table or quantity and the fix.
 #[derive(Debug, thiserror::Error)]
@@ -43,7 +44,7 @@ pub enum EngineError {
         detail: String,
     },
     /// A requested fuel flow is below the lean flame-out limit.
-    #[error("error: fuel flow {fuel_flow:.5} kg/s is below the flame-out limit {limit:.5} kg/s (fuel-air ratio {far_limit}); give a larger --fuel-flow")]
+    #[error("error: fuel flow {} kg/s is below the flame-out limit {} kg/s (fuel-air ratio {}); give a larger --fuel-flow", sig(*.fuel_flow, 4), sig(*.limit, 4), sig(*.far_limit, 4))]
     FlameOut {
         /// Requested fuel flow, kg/s.
         fuel_flow: f64,

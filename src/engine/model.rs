@@ -35,6 +35,7 @@ use super::error::EngineError;
 use super::gas::{Gas, Inversion, GAS_CONSTANT, T_REF};
 use super::interturbine::{self, Start};
 use super::maps::{OffMap, TurbinePoint};
+use crate::report::number::sig;
 
 /// One trial of the interturbine solve: (residual, HP-turbine exit inversions,
 /// h45, P45, power-turbine map point).
@@ -458,8 +459,9 @@ impl Engine {
             return Err(EngineError::OffMap {
                 component: "compressor",
                 detail: format!(
-                    "pressure ratio {pr:.4} <= 1 at gas-generator speed {:.1} %",
-                    100.0 * ng / self.design.state.gas_generator_speed
+                    "pressure ratio {} <= 1 at gas-generator speed {} %",
+                    sig(pr, 5),
+                    sig(100.0 * ng / self.design.state.gas_generator_speed, 4)
                 ),
             });
         }
@@ -472,7 +474,7 @@ impl Engine {
             || speed < 0.5 * s_lo
             || speed > 1.3 * s_hi
         {
-            return Err(EngineError::OffMap { component: "compressor", detail: format!("map speed {speed:.3}, beta {:.3} (pressure ratio {pr:.3}) is too far beyond the map to extrapolate", point.beta) });
+            return Err(EngineError::OffMap { component: "compressor", detail: format!("map speed {}, beta {} (pressure ratio {}) is too far beyond the map to extrapolate", sig(speed, 4), sig(point.beta, 4), sig(pr, 5)) });
         }
         let eta_c = (point.efficiency * self.comp_eff_scale).clamp(0.05, 1.0);
         let theta = t2 / T_STD;
@@ -530,7 +532,7 @@ impl Engine {
         };
         let (ln_p45, slope) = interturbine::solve(residual, self.ln_exhaust_pressure + 1e-9, ln_p4, start, 1e-13).ok_or_else(|| EngineError::OffMap {
             component: "power turbine",
-            detail: format!("no pressure between the turbines passes the gas flow {w4:.4} kg/s (P4 {:.0} Pa, T4 {t4:.1} K, N_p {:.1} %)", p4, 100.0 * np_frac),
+            detail: format!("no pressure between the turbines passes the gas flow {} kg/s (P4 {} Pa, T4 {} K, N_p {} %)", sig(w4, 4), sig(p4, 6), sig(t4, 5), sig(100.0 * np_frac, 4)),
         })?;
         let (_, hpt_exit, h45, p45, tp) = match last.get() {
             Some((x, point)) if x == ln_p45 => point,

@@ -7,9 +7,18 @@ use super::error::EngineError;
 use super::maps::OffMap;
 use super::model::{Engine, EngineInput, EngineState, Evaluation};
 use crate::linalg::{dense, matrix::Matrix};
+use crate::report::number::sig;
+use crate::signal::number::number_text;
 
 /// Relative imbalance at which Newton stops (well below the 1e-9 the tests ask).
 const TOLERANCE: f64 = 1e-12;
+
+/// Largest fuel flow accepted, as a multiple of the design flow. A turboshaft's
+/// steady line ends at its top speed line not far above the design flow (0.109
+/// of 0.0897 kg/s for the T700 data, docs/engine.md); ten times the design flow
+/// is no operating point of any engine, and the continuation from the design
+/// point in 5 % steps would need more steps than it can count.
+pub const MAX_FUEL_FLOW_RATIO: f64 = 10.0;
 
 /// One steady operating point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -113,7 +122,8 @@ fn newton(
                 }
                 _ if lambda < 1e-3 => {
                     return Err(EngineError::NoSteadyState(format!(
-                        "Newton stalled at fuel flow {wf:.5} kg/s (imbalance {:.2e})",
+                        "Newton stalled at fuel flow {} kg/s (imbalance {:.2e})",
+                        sig(wf, 4),
                         norm(&r)
                     )))
                 }
@@ -125,7 +135,8 @@ fn newton(
         return Ok((z, e));
     }
     Err(EngineError::NoSteadyState(format!(
-        "no convergence at fuel flow {wf:.5} kg/s (imbalance {:.2e})",
+        "no convergence at fuel flow {} kg/s (imbalance {:.2e})",
+        sig(wf, 4),
         norm(&r)
     )))
 }
@@ -160,12 +171,22 @@ fn point(engine: &Engine, z: [f64; 3], e: Evaluation, wf: f64, np: f64) -> Opera
 pub fn operating_point(engine: &Engine, wf: f64, np: f64) -> Result<OperatingPoint, EngineError> {
     if !(wf.is_finite() && wf > 0.0 && np.is_finite() && np > 0.0) {
         return Err(EngineError::InvalidArgument(format!(
-            "fuel flow {wf} kg/s and power-turbine speed {np} rad/s must be positive"
+            "fuel flow {} kg/s and power-turbine speed {} rad/s must be positive",
+            number_text(wf),
+            sig(np, 6)
         )));
     }
     let d = engine.design.state;
     let lean = engine.data.combustor.lean_limit;
     let wf_d = d.fuel_flow;
+    if wf > MAX_FUEL_FLOW_RATIO * wf_d {
+        return Err(EngineError::InvalidArgument(format!(
+            "fuel flow {} kg/s is more than {MAX_FUEL_FLOW_RATIO} times the design flow {} kg/s, \
+             beyond any steady point of the engine; give a fuel flow near the design flow",
+            number_text(wf),
+            sig(wf_d, 4)
+        )));
+    }
     let steps = ((wf - wf_d).abs() / (0.05 * wf_d)).ceil().max(1.0) as usize;
     let np_d = engine.design.power_turbine_speed;
     let mut z = [1.0, 1.0, 1.0];
@@ -174,8 +195,8 @@ pub fn operating_point(engine: &Engine, wf: f64, np: f64) -> Result<OperatingPoi
         let w = wf_d + (wf - wf_d) * k as f64 / steps as f64;
         let n = np_d + (np - np_d) * k as f64 / steps as f64;
         let (zk, e) = newton(engine, z, w, n).map_err(|err| {
-            let reached = last.map_or(String::from("the design point"), |e| format!("{:.5} kg/s", e.stations.fuel_air_ratio * e.stations.air_flow));
-            EngineError::NoSteadyState(format!("fuel flow {wf:.5} kg/s: the match fails at {w:.5} kg/s, last converged at {reached} ({err}); give a fuel flow nearer the design flow {wf_d:.5} kg/s"))
+            let reached = last.map_or(String::from("the design point"), |e| format!("{} kg/s", sig(e.stations.fuel_air_ratio * e.stations.air_flow, 4)));
+            EngineError::NoSteadyState(format!("fuel flow {} kg/s: the match fails at {} kg/s, last converged at {reached} ({err}); give a fuel flow nearer the design flow {} kg/s", number_text(wf), sig(w, 4), sig(wf_d, 4)))
         })?;
         if e.stations.fuel_air_ratio < lean {
             return Err(EngineError::FlameOut {
@@ -193,7 +214,7 @@ pub fn operating_point(engine: &Engine, wf: f64, np: f64) -> Result<OperatingPoi
             };
             return Err(EngineError::OffMap {
                 component: "compressor",
-                detail: format!("steady points for fuel flow {wf:.5} kg/s: from {w:.5} kg/s on the operating line lies {what} (beta {:.3}, map speed {:.3}); give a fuel flow between that and the design flow {wf_d:.5} kg/s", e.stations.compressor_beta, e.stations.compressor_map_speed),
+                detail: format!("steady points for fuel flow {} kg/s: from {} kg/s on the operating line lies {what} (beta {}, map speed {}); give a fuel flow between that and the design flow {} kg/s", number_text(wf), sig(w, 4), sig(e.stations.compressor_beta, 4), sig(e.stations.compressor_map_speed, 4), sig(wf_d, 4)),
             });
         }
         z = zk;
@@ -212,7 +233,8 @@ pub fn operating_point_at_power(
 ) -> Result<OperatingPoint, EngineError> {
     if !(power.is_finite() && power > 0.0) {
         return Err(EngineError::InvalidArgument(format!(
-            "power {power} W must be positive"
+            "power {} W must be positive",
+            sig(power, 4)
         )));
     }
     let wf_d = engine.design.state.fuel_flow;
@@ -233,8 +255,8 @@ pub fn operating_point_at_power(
         pb = operating_point(engine, b, np)?;
     }
     Err(EngineError::NoSteadyState(format!(
-        "no fuel flow gives {:.1} kW at this power-turbine speed",
-        power / 1000.0
+        "no fuel flow gives {} kW at this power-turbine speed",
+        sig(power / 1000.0, 5)
     )))
 }
 

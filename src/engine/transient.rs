@@ -10,7 +10,13 @@ use super::error::EngineError;
 use super::integrate::rk4_step_from;
 use super::maps::OffMap;
 use super::model::{Engine, EngineInput, EngineState, Evaluation};
-use super::steady::{operating_line, operating_point_at_power};
+use super::steady::{operating_line, operating_point_at_power, MAX_FUEL_FLOW_RATIO};
+use crate::report::number::sig;
+use crate::signal::number::number_text;
+
+/// Largest load demand a transient or a linear model accepts, as a fraction of
+/// design power (the steady line of the T700 data ends near 1.2, docs/engine.md).
+pub const MAX_LOAD_DEMAND: f64 = 1.2;
 
 /// Load demand: shaft power at design speed as a fraction of design power.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -227,9 +233,10 @@ pub fn simulate(engine: &Engine, params: &TransientParams) -> Result<TransientRe
         && params.duration / params.dt <= 1e8)
     {
         return Err(EngineError::InvalidArgument(format!(
-            "step {} s must lie in (0, 0.01] and the duration {:e} s must be positive, \
+            "step {} s must lie in (0, 0.01] and the duration {} s must be positive, \
              at most 1e8 steps",
-            params.dt, params.duration
+            number_text(params.dt),
+            number_text(params.duration)
         )));
     }
     let load = params.load;
@@ -237,14 +244,34 @@ pub fn simulate(engine: &Engine, params: &TransientParams) -> Result<TransientRe
     if !(load.at >= 0.0 && load.at < params.duration) {
         return Err(EngineError::InvalidArgument(format!(
             "the step time {} s is not inside the run [0, {}) s; give --step-time below --duration",
-            load.at, params.duration
+            number_text(load.at),
+            number_text(params.duration)
         )));
     }
-    if !(load.before > 0.0 && load.after > 0.0 && load.before <= 1.2 && load.after <= 1.2) {
+    if !(load.before > 0.0
+        && load.after > 0.0
+        && load.before <= MAX_LOAD_DEMAND
+        && load.after <= MAX_LOAD_DEMAND)
+    {
         return Err(EngineError::InvalidArgument(format!(
-            "load demand {} -> {} must lie in (0, 1.2] of design power",
-            load.before, load.after
+            "load demand {} -> {} must lie in (0, {MAX_LOAD_DEMAND}] of design power",
+            number_text(load.before),
+            number_text(load.after)
         )));
+    }
+    if let Fueling::Schedule(schedule) = &params.fueling {
+        let (lowest, highest) = schedule.bounds();
+        let top = MAX_FUEL_FLOW_RATIO * engine.design.state.fuel_flow;
+        if !(lowest >= 0.0 && highest <= top) {
+            return Err(EngineError::InvalidArgument(format!(
+                "the fuel schedule runs from {} to {} kg/s; it must stay within 0..{} kg/s \
+                 ({MAX_FUEL_FLOW_RATIO} times the design flow, beyond any operating point): \
+                 give a --fuel-step in that range",
+                sig(lowest, 4),
+                sig(highest, 4),
+                sig(top, 4)
+            )));
+        }
     }
     let np_d = engine.design.power_turbine_speed;
     let start = operating_point_at_power(engine, load.before * engine.design.power, np_d)?;

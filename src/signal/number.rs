@@ -45,6 +45,14 @@ pub fn push_number(out: &mut String, x: f64) {
     }
 }
 
+/// `x` as [`push_number`] writes it, in a string of its own: for messages that echo a
+/// value as it was given (`8`, `0.5`) without printing 1e300 as 301 digits.
+pub fn number_text(x: f64) -> String {
+    let mut out = String::new();
+    push_number(&mut out, x);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

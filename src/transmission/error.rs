@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::signal::number::number_text;
+
 /// Why a transmission could not be built or evaluated. Every message names
 /// the element and says what to change.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -44,7 +46,7 @@ pub enum TransmissionError {
         detail: String,
     },
     /// A requested output speed the transmission cannot reach.
-    #[error("output speed {ratio} of nominal is outside what the transmission reaches: {detail}")]
+    #[error("output speed {} of nominal is outside what the transmission reaches: {detail}", number_text(*.ratio))]
     Unreachable {
         /// Requested output speed, ratio of nominal.
         ratio: f64,

@@ -16,6 +16,7 @@ use super::machine::Machine;
 use super::network::{ConstraintSource, Network};
 use crate::linalg::dense;
 use crate::linalg::matrix::Matrix;
+use crate::report::number::sig;
 
 /// A variable-ratio transmission: network, input and output, machines,
 /// load and limits.
@@ -277,7 +278,7 @@ impl Transmission {
         if !(rho > 0.0 && rho.is_finite()) {
             return Err(TransmissionError::Unreachable {
                 ratio: rho,
-                detail: "the output speed ratio must be positive".into(),
+                detail: "the output speed ratio must be a positive finite number".into(),
             });
         }
         let w = self.speeds(rho);
@@ -414,10 +415,10 @@ impl Transmission {
             if let Some(l) = s.limit {
                 if s.speed.abs() > l * (1.0 + 1e-12) {
                     violations.push(format!(
-                        "shaft `{}` turns at {:.0} rpm, above its limit {:.0} rpm",
+                        "shaft `{}` turns at {} rpm, above its limit {} rpm",
                         s.name,
-                        s.speed.abs() * 30.0 / std::f64::consts::PI,
-                        l * 30.0 / std::f64::consts::PI
+                        sig(s.speed.abs() * 30.0 / std::f64::consts::PI, 5),
+                        sig(l * 30.0 / std::f64::consts::PI, 5)
                     ));
                 }
             }
@@ -426,26 +427,26 @@ impl Transmission {
             let rpm = 30.0 / std::f64::consts::PI;
             if st.speed.abs() > m.max_speed * (1.0 + 1e-12) {
                 violations.push(format!(
-                    "machine `{}` at {:.0} rpm, above its max_speed {:.0} rpm",
+                    "machine `{}` at {} rpm, above its max_speed {} rpm",
                     m.name,
-                    st.speed.abs() * rpm,
-                    m.max_speed * rpm
+                    sig(st.speed.abs() * rpm, 5),
+                    sig(m.max_speed * rpm, 5)
                 ));
             }
             if st.torque.abs() > m.max_torque * (1.0 + 1e-12) {
                 violations.push(format!(
-                    "machine `{}` needs {:.0} N m, above its max_torque {:.0} N m",
+                    "machine `{}` needs {} N m, above its max_torque {} N m",
                     m.name,
-                    st.torque.abs(),
-                    m.max_torque
+                    sig(st.torque.abs(), 5),
+                    sig(m.max_torque, 5)
                 ));
             }
             if st.mechanical_power.abs() > m.max_power * (1.0 + 1e-12) {
                 violations.push(format!(
-                    "machine `{}` needs {:.1} kW, above its max_power {:.1} kW",
+                    "machine `{}` needs {} kW, above its max_power {} kW",
                     m.name,
-                    st.mechanical_power.abs() / 1e3,
-                    m.max_power / 1e3
+                    sig(st.mechanical_power.abs() / 1e3, 5),
+                    sig(m.max_power / 1e3, 5)
                 ));
             }
         }
