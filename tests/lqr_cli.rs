@@ -297,3 +297,95 @@ fn bad_systems_are_refused_with_file_line_and_fix() {
     assert_eq!(code, 2);
     assert!(err.contains("syntax.toml:4:"), "{err}");
 }
+
+/// x'' + 0.1 x' - 2 x = u (unstable), Q = I: with r = 2.5e99 (or its mirror
+/// 2.5e-101) the solve fails and was reported as "not stabilizable"; the
+/// issue example with r = 1e-300 printed "NaN NaNi". The weights' scaling is named
+/// instead, with the factor that balances them: q b^2 / (r a^2) by largest
+/// entries is 1 / (4 r) (a = 2, b = 1, q = 1), i.e. exactly 1e-100 and 1e100.
+#[test]
+fn weights_far_out_of_scale_are_named_with_the_factor_that_balances_them() {
+    let plant = |r: &str| {
+        format!("a = [[0.0, 1.0], [2.0, -0.1]]\nb = [[0.0], [1.0]]\nq = [[1.0, 0.0], [0.0, 1.0]]\nr = [[{r}]]\n")
+    };
+    for (r, exponent) in [("2.5e99", "-100"), ("2.5e-101", "100")] {
+        assert_refused(
+            &format!("weights_{r}.toml"),
+            &plant(r),
+            4,
+            "r",
+            &format!("the weights are out of scale with the system: q b^2 / (r a^2) (largest entries, r through its Cholesky factor) is about 1e{exponent}"),
+        );
+        let path = write(&format!("weights_{r}.toml"), &plant(r));
+        let (_, _, err) = rotordrive(&["lqr", &path]);
+        assert!(
+            err.contains(&format!("multiply R by 1e{exponent}"))
+                && !err.contains("stabilizable")
+                && !err.contains("NaN"),
+            "{err}"
+        );
+    }
+    // The balanced system (r = 2.5e99 * 1e-100 = 0.25) is solved, as the message
+    // says. Return difference (Kalman): c(s) c(-s) = p(s) p(-s) + (1 - s^2) / r
+    // with p(s) = s^2 + 0.1 s - 2, so the closed loop s^2 + c1 s + c0 has
+    // c0 = sqrt(8), c1 = sqrt(8.01 + 2 c0), and K = [c0 + 2, c1 - 0.1].
+    let path = write("weights_balanced.toml", &plant("0.25"));
+    let (code, out, err) = rotordrive(&["lqr", &path, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let k = matrix(&serde_json::from_str::<Value>(&out).unwrap()["k"]);
+    let c0 = 8f64.sqrt();
+    let c1 = (8.01 + 2.0 * c0).sqrt();
+    // 1e-13: a handful of rounding units on O(1) numbers, as in the example above.
+    assert!((k[0][0] - (c0 + 2.0)).abs() < 1e-13 * (c0 + 2.0), "{k:?}");
+    assert!((k[0][1] - (c1 - 0.1)).abs() < 1e-13 * (c1 - 0.1), "{k:?}");
+    // The issue example (stable) with r = 1e-300: 1 / (4e-300) = 2.5e299.
+    let path = write(
+        "example_tiny_r.toml",
+        &EXAMPLE.replace("[[0.01]]", "[[1e-300]]"),
+    );
+    let (code, _, err) = rotordrive(&["lqr", &path]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("multiply R by 1e299") && !err.contains("NaN"),
+        "{err}"
+    );
+    // control-design: R = --input-weight times I. The suggested factor is read from
+    // the message, and the rescaled weight must then be solved.
+    for weight in ["1e-300", "1e300"] {
+        let args = [
+            "control-design",
+            "models/uh60a.toml",
+            "--input",
+            "main_gearbox",
+        ];
+        let (code, _, err) = rotordrive(&[&args[..], &["--input-weight", weight]].concat());
+        assert_eq!(code, 2, "{weight}: {err}");
+        assert!(
+            err.contains("the weights are out of scale with the system")
+                && !err.contains("stabilizable")
+                && !err.contains("NaN"),
+            "{weight}: {err}"
+        );
+        let key = "multiply R by 1e";
+        let at = &err[err.find(key).unwrap() + key.len()..];
+        let exponent: i32 = at.split(' ').next().unwrap().parse().unwrap();
+        let rescaled = format!(
+            "{:e}",
+            weight.parse::<f64>().unwrap() * 10f64.powi(exponent)
+        );
+        let (code, _, err) = rotordrive(&[&args[..], &["--input-weight", &rescaled]].concat());
+        assert_eq!(code, 0, "{weight} -> {rescaled}: {err}");
+    }
+    // A system whose own entries span 1e600 is not blamed on the weights, and its
+    // message has no NaN in it.
+    let path = write(
+        "wide_a.toml",
+        "a = [[1e-300, 1.0], [0.0, 1e300]]\nb = [[0.0], [1.0]]\nq = [[1.0, 0.0], [0.0, 1.0]]\nr = [[1.0]]\n",
+    );
+    let (code, _, err) = rotordrive(&["lqr", &path]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        !err.contains("NaN") && err.contains("no stabilizing Riccati solution"),
+        "{err}"
+    );
+}

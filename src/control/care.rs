@@ -222,12 +222,59 @@ fn solve_with(p: &Problem, stiff_first_step: f64) -> Result<Solved, ControlError
     let sc = Scaled::new(&p.a, &p.bt, &p.q);
     // The PBH tests cost an SVD per marginal mode, so they run only to
     // explain a failure (an unreachable unstable or imaginary-axis mode
-    // always makes the attempt fail: feedback cannot move it).
-    attempt(p, &sc, stiff_first_step).map_err(|e| match pbh::check(&sc) {
-        Err(diag @ (ControlError::NotStabilizable { .. } | ControlError::NotDetectable { .. })) => {
-            diag
+    // always makes the attempt fail: feedback cannot move it). Weights far
+    // out of scale spoil both the solve and the PBH margins (they are
+    // relative to the weighted B), so they are looked at first.
+    attempt(p, &sc, stiff_first_step).map_err(|e| {
+        if let Some(diag) = weight_scaling(p, stiff_first_step) {
+            return diag;
         }
-        _ => e,
+        match pbh::check(&sc) {
+            Err(
+                diag @ (ControlError::NotStabilizable { .. } | ControlError::NotDetectable { .. }),
+            ) => diag,
+            _ => e,
+        }
+    })
+}
+
+/// Weights further than this factor from balance with the system,
+/// `|Q| |Bt|^2 / |A|^2` (max-norms), are suspected when a solve fails. The
+/// solver handles 1e-20 .. 1e29 on a two-state unstable plant (measured),
+/// so a plain failure nearer to balance is not blamed on the weights.
+const WEIGHT_BALANCE: f64 = 1e10;
+
+/// `ln(|Q| |Bt|^2 / |A|^2)` by max-norms (`Bt = B L^-T` carries R), without
+/// forming the product (it may leave the floating-point range); `None` when a
+/// norm is zero.
+fn weight_balance_ln(p: &Problem) -> Option<f64> {
+    let (a, bt, q) = (p.a.max_abs(), p.bt.max_abs(), p.q.max_abs());
+    (a > 0.0 && bt > 0.0 && q > 0.0).then(|| q.ln() + 2.0 * bt.ln() - 2.0 * a.ln())
+}
+
+/// A failed solve blamed on the weights, if they are far from balance and
+/// the same system with R multiplied by that imbalance (`L` by its square
+/// root, `Bt` by the inverse) is solved.
+fn weight_scaling(p: &Problem, stiff_first_step: f64) -> Option<ControlError> {
+    let ln_balance = weight_balance_ln(p)?;
+    if ln_balance.abs() < WEIGHT_BALANCE.ln() {
+        return None;
+    }
+    let exponent = (ln_balance / std::f64::consts::LN_10).round();
+    let half = 10f64.powf(0.5 * exponent);
+    let rescaled = Problem {
+        a: p.a.clone(),
+        q: p.q.clone(),
+        l: p.l.scale(half),
+        bt: p.bt.scale(1.0 / half),
+    };
+    if !(rescaled.l.max_abs().is_finite() && rescaled.bt.max_abs().is_finite()) {
+        return None;
+    }
+    let sc = Scaled::new(&rescaled.a, &rescaled.bt, &rescaled.q);
+    attempt(&rescaled, &sc, stiff_first_step).ok()?;
+    Some(ControlError::WeightScaling {
+        balance_exponent: exponent as i32,
     })
 }
 

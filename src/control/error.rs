@@ -108,7 +108,7 @@ pub enum ControlError {
     },
     /// The iteration finished but did not give a stabilizing solution (the
     /// problem is numerically on the edge of stabilizability/detectability).
-    #[error("no stabilizing Riccati solution found: {detail}; closed-loop eigenvalue with largest real part is {re:e} {im:+e}i. Check that every lightly damped or unstable mode is both actuated (B) and weighted (Q), or rescale the model")]
+    #[error("no stabilizing Riccati solution found: {detail}{}. Check that every lightly damped or unstable mode is both actuated (B) and weighted (Q), or rescale the model", worst_pole(*.re, *.im))]
     NoStabilizingSolution {
         /// What went wrong.
         detail: String,
@@ -116,6 +116,14 @@ pub enum ControlError {
         re: f64,
         /// Imaginary part of the worst closed-loop eigenvalue (NaN if unknown).
         im: f64,
+    },
+    /// The solve failed, while the same system with the input weight R
+    /// multiplied by `10^balance_exponent` is solved: the weights, not the
+    /// system, are out of scale.
+    #[error("the weights are out of scale with the system: q b^2 / (r a^2) (largest entries, r through its Cholesky factor) is about 1e{balance_exponent}, so the terms of the Riccati equation differ by more than double precision resolves and no stabilizing solution was found, while the same system with the input weight R multiplied by 1e{balance_exponent} is solved; bring the weights within about 1e10 of that balance, e.g. multiply R by 1e{balance_exponent} or divide Q by it")]
+    WeightScaling {
+        /// Decimal exponent of `|Q| |B L^-T|^2 / |A|^2` (max-norms, `R = L L^T`).
+        balance_exponent: i32,
     },
     /// A dense factorisation failed.
     #[error("numerical failure in {operation}: {detail}")]
@@ -145,4 +153,14 @@ pub enum ControlError {
         /// Smallest over largest singular value of the DC gain.
         rcond: f64,
     },
+}
+
+/// The worst closed-loop pole for a message, or nothing when the iteration
+/// ended before there was one (NaN).
+fn worst_pole(re: f64, im: f64) -> String {
+    if re.is_finite() && im.is_finite() {
+        format!("; closed-loop eigenvalue with largest real part is {re:e} {im:+e}i")
+    } else {
+        String::new()
+    }
 }

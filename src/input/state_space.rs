@@ -94,6 +94,9 @@ impl SystemFile {
                 "B",
                 "add an input column to b that drives this mode, or remove the mode from a",
             ),
+            ControlError::WeightScaling { .. } => {
+                ("R", "rescale r (or q) by the factor the message gives")
+            }
             ControlError::NotDetectable { .. } => {
                 ("Q", "put weight in q on the states of this mode")
             }
