@@ -600,3 +600,39 @@ fn a_fem_check_without_positive_eigenvalues_is_refused_not_printed_as_zero() {
         "{err}"
     );
 }
+
+/// The shipped xv15 interconnect shaft (models/tail_rotor_drive_shaft.toml) at
+/// --max-speed 1e6 rpm was refused with "the dynamic stiffness is not finite near
+/// 1.02e5 rad/s; check for extreme ratios", although the shaft is ordinary: the
+/// root refinement bisected to within rounding of the 44th critical speed, where
+/// a pivot of the count came out exactly zero at every trial. The 44 critical
+/// speeds below 1e6 rpm must agree with the FEM, the second method.
+#[test]
+fn the_interconnect_shaft_is_solved_up_to_a_million_rpm() {
+    let text = std::fs::read_to_string("models/tail_rotor_drive_shaft.toml").unwrap();
+    let s = load_drive_shafts_str("models/tail_rotor_drive_shaft.toml", &text)
+        .unwrap()
+        .into_iter()
+        .find(|s| s.name == "xv15 interconnect (seed 000 layout)")
+        .unwrap();
+    let limit = 1e6 * PI / 30.0;
+    let exact = omegas(&critical_speeds(&s, Method::Tmm, Selection::MaxSpeed(limit)).unwrap());
+    assert_eq!(exact.len(), 44, "{exact:?}");
+    // Three spans of 1.5 m, beta L <= 46 per span at 1.02e5 rad/s. Modes 10-44
+    // (omega >= 5.4e3 rad/s) against 300 elements per span: beta h <= 0.155, error
+    // (beta h)^4 / 720 < 1e-6 (as above). The fine mesh spoils the lowest modes by
+    // its conditioning (eps (omega_max / omega)^2: 5e-5 at mode 1, measured), so
+    // modes 1-9 (beta L <= 10 per span) are checked against 64 elements per span.
+    let fem = |elements_per_span| {
+        omegas(
+            &critical_speeds(&s, Method::Fem { elements_per_span }, Selection::Count(44)).unwrap(),
+        )
+    };
+    assert_close(&fem(64)[..9], &exact[..9], 2e-6, "interconnect, modes 1-9");
+    assert_close(
+        &fem(300)[9..],
+        &exact[9..],
+        2e-6,
+        "interconnect, modes 10-44",
+    );
+}

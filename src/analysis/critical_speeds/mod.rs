@@ -152,7 +152,7 @@ pub enum CriticalSpeedError {
         value: f64,
     },
     /// The count could not be evaluated (singular at every nearby trial).
-    #[error("drive shaft `{shaft}` ({origin}): the dynamic stiffness is not finite near {omega:.6e} rad/s; check for extreme stiffness or mass ratios (beyond 1e15)")]
+    #[error("drive shaft `{shaft}` ({origin}): the critical speeds cannot be counted near {omega:.6e} rad/s ({:.6e} rpm): the dynamic stiffness matrix is singular to rounding at every trial speed there, as with stiffness or mass ratios beyond 1e15; check the shaft for extreme values, or ask for critical speeds below that speed (--max-speed, --count)", .omega * 30.0 / PI)]
     NonFinite {
         /// Shaft name.
         shaft: String,
@@ -379,10 +379,18 @@ impl Solver<'_> {
             if mid <= lo || mid >= hi {
                 break;
             }
-            if self.below(mid)? == ca {
-                lo = mid;
-            } else {
-                hi = mid;
+            match self.below(mid) {
+                Ok(c) if c == ca => lo = mid,
+                Ok(_) => hi = mid,
+                // Within rounding of the root K is singular, and a pivot may come
+                // out exactly zero at every trial (seen on the xv15 interconnect
+                // shaft at 4.4e4 and 1.0e5 rad/s). The bracket holds exactly this
+                // one root, so once it is as narrow as the check width, mid is the
+                // root to that accuracy.
+                Err(CriticalSpeedError::NonFinite { .. }) if hi - lo <= CHECK_WIDTH * hi => {
+                    return Ok(mid)
+                }
+                Err(e) => return Err(e),
             }
         }
         Ok(0.5 * (lo + hi))
