@@ -228,3 +228,35 @@ fn an_output_onto_the_input_file_is_refused() {
         assert_eq!(std::fs::read(&file).unwrap(), before, "{args:?}");
     }
 }
+
+/// A header-only CSV was told "at least 1 are needed", although a spectrum needs
+/// a time step, i.e. two samples. The message names the file and the true
+/// minimum; two samples are accepted (bin spacing 1 / (2 dt) = 0.5 Hz at dt = 1 s).
+#[test]
+fn too_few_samples_name_the_file_and_the_two_needed() {
+    for (name, rows, len) in [("header_only.csv", "", 0), ("one_row.csv", "0,1\n", 1)] {
+        let p = temp(name);
+        std::fs::write(&p, format!("time,x\n{rows}")).unwrap();
+        for command in ["spectrum", "filter"] {
+            let mut args = vec![command, p.as_str(), "--column", "x"];
+            let out = temp("too_few_out.csv");
+            if command == "filter" {
+                args.extend(["--lowpass", "0.1", "-o", out.as_str()]);
+            }
+            let (code, stdout, err) = rotordrive(&args);
+            assert_eq!(code, 2, "{command} {name}: {stdout}");
+            assert!(
+                err.contains(&format!(
+                    "{p}: the signal has {len} samples; at least 2 are needed"
+                )),
+                "{command} {name}: {err}"
+            );
+        }
+    }
+    let p = temp("two_rows.csv");
+    std::fs::write(&p, "time,x\n0,1\n1,3\n").unwrap();
+    let (code, out, err) = rotordrive(&["spectrum", &p, "--column", "x", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["resolution_hz"].as_f64(), Some(0.5), "{v}");
+}

@@ -7,7 +7,7 @@ use rotordrive::signal::{
     butter, sosfilt, sosfiltfilt, to_csv, uniform_step, Band, Table, DEFAULT_STEP_TOLERANCE,
 };
 
-use super::output::{emit, read_input, refuse_overwriting_input, CliError};
+use super::output::{emit, in_file, read_input, refuse_overwriting_input, CliError};
 
 /// Arguments of `filter`.
 #[derive(Args, Debug)]
@@ -51,7 +51,8 @@ pub fn run(args: &FilterArgs) -> Result<(), CliError> {
     let table = Table::parse(&label, &read_input(&args.file)?)?;
     let t = table.column(&args.time_column)?;
     let x = table.column(&args.column)?;
-    let dt = uniform_step(t, DEFAULT_STEP_TOLERANCE)?;
+    let signal = in_file(&label);
+    let dt = uniform_step(t, DEFAULT_STEP_TOLERANCE).map_err(&signal)?;
     let band = match (args.lowpass, args.highpass, &args.bandstop, &args.bandpass) {
         (Some(f), _, _, _) => Band::Lowpass(f),
         (_, Some(f), _, _) => Band::Highpass(f),
@@ -63,11 +64,11 @@ pub fn run(args: &FilterArgs) -> Result<(), CliError> {
             ))
         }
     };
-    let sos = butter(args.order, band, 1.0 / dt)?;
+    let sos = butter(args.order, band, 1.0 / dt).map_err(&signal)?;
     let y = if args.zero_phase {
-        sosfiltfilt(&sos, x)?
+        sosfiltfilt(&sos, x).map_err(&signal)?
     } else {
-        sosfilt(&sos, x)?
+        sosfilt(&sos, x).map_err(&signal)?
     };
     let filtered = format!("{}.filtered", args.column);
     let text = to_csv(

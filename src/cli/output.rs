@@ -35,9 +35,14 @@ pub enum CliError {
     /// A plot could not be drawn.
     #[error("error: {0}")]
     Plot(String),
-    /// A signal could not be analysed or filtered.
-    #[error("error: {0}")]
-    Signal(#[from] rotordrive::signal::SignalError),
+    /// The signal of an input file could not be analysed or filtered.
+    #[error("error: {file}: {source}")]
+    Signal {
+        /// The CSV file as given.
+        file: String,
+        /// What is wrong with its signal.
+        source: rotordrive::signal::SignalError,
+    },
     /// A CSV input could not be read.
     #[error("error: {0}")]
     Table(#[from] rotordrive::signal::TableError),
@@ -100,4 +105,12 @@ pub fn emit(path: Option<&Path>, text: &str) -> Result<(), CliError> {
             source,
         }
     })
+}
+
+/// Map a signal error to [`CliError::Signal`] naming `file`.
+pub fn in_file(file: &str) -> impl Fn(rotordrive::signal::SignalError) -> CliError + '_ {
+    move |source| CliError::Signal {
+        file: file.to_string(),
+        source,
+    }
 }

@@ -5,12 +5,12 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use rotordrive::signal::{
     amplitude_spectrum, find_peaks, select_time_range, uniform_step, PeakInterpolation,
-    PeakOptions, Spectrum, Table, Window, DEFAULT_STEP_TOLERANCE,
+    PeakOptions, SignalError, Spectrum, Table, Window, DEFAULT_STEP_TOLERANCE,
 };
 use rotordrive::units::{parse_quantity, Quantity};
 use serde_json::json;
 
-use super::output::{emit, read_input, refuse_overwriting_input, CliError};
+use super::output::{emit, in_file, read_input, refuse_overwriting_input, CliError};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Format {
@@ -81,18 +81,28 @@ pub fn run(args: &SpectrumArgs) -> Result<(), CliError> {
     let table = Table::parse(&label, &read_input(&args.file)?)?;
     let t = table.column(&args.time_column)?;
     let x = table.column(&args.column)?;
+    let signal = in_file(&label);
+    // The time step needs two samples; the time-range selection alone would ask
+    // for one, and a header-only file was told "at least 1 are needed".
+    if t.len() < 2 {
+        return Err(signal(SignalError::TooShort {
+            len: t.len(),
+            min: 2,
+        }));
+    }
     let range = select_time_range(
         t,
         args.from.unwrap_or(f64::NEG_INFINITY),
         args.to.unwrap_or(f64::INFINITY),
-    )?;
+    )
+    .map_err(&signal)?;
     let (t, x) = (&t[range.clone()], &x[range]);
-    let dt = uniform_step(t, DEFAULT_STEP_TOLERANCE)?;
+    let dt = uniform_step(t, DEFAULT_STEP_TOLERANCE).map_err(&signal)?;
     let window = match args.window {
         WindowArg::Hann => Window::Hann,
         WindowArg::None => Window::Rectangular,
     };
-    let spectrum = amplitude_spectrum(x, dt, window)?;
+    let spectrum = amplitude_spectrum(x, dt, window).map_err(&signal)?;
     let rotor_hz = match &args.rotor_speed {
         None => None,
         Some(s) => Some(rotor_hz(s)?),
@@ -107,7 +117,7 @@ pub fn run(args: &SpectrumArgs) -> Result<(), CliError> {
         max_peaks: args.max_peaks,
         rotor_hz,
     };
-    let peaks = find_peaks(&spectrum, &options)?;
+    let peaks = find_peaks(&spectrum, &options).map_err(&signal)?;
     let text = match args.format {
         Format::Json => format!("{:#}\n", to_json(&spectrum, &peaks, rotor_hz)),
         Format::Table => to_table(&args.column, &spectrum, &peaks),
