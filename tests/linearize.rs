@@ -325,3 +325,59 @@ fn cli_refuses_bad_requests_with_exit_2_and_writes_nothing() {
     assert!(!target.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--input engine,engine` was accepted: two equal columns of B that no design
+/// can tell apart. A node named twice among the inputs or the disturbances is
+/// refused with its positions in the list; distinct nodes still give one column
+/// of B each.
+#[test]
+fn a_node_named_twice_is_refused_with_its_positions() {
+    for (command, args, expect) in [
+        (
+            "linearize",
+            vec!["--input", "engine,rotor,engine"],
+            "input node `engine` is given twice (positions 1 and 3 of the list)",
+        ),
+        (
+            "linearize",
+            vec!["--input", "engine", "--disturbance", "rotor,rotor"],
+            "disturbance node `rotor` is given twice (positions 1 and 2 of the list)",
+        ),
+        (
+            "control-design",
+            vec!["--input", "engine,engine"],
+            "input node `engine` is given twice (positions 1 and 2 of the list)",
+        ),
+    ] {
+        let mut all = vec![command, "models/two_inertia.toml"];
+        all.extend(args);
+        let out = cli(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{all:?}: {err}");
+        assert!(out.stdout.is_empty(), "{all:?}");
+        assert!(
+            err.contains(expect) && err.contains("name each node once"),
+            "{all:?}: {err}"
+        );
+    }
+    let out = cli(&[
+        "linearize",
+        "models/two_inertia.toml",
+        "--input",
+        "engine,rotor",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["inputs"].as_array().unwrap().len(), 2, "{v}");
+    // x = [q; q'], B = [0; M^-1 F]: 1 / J with J = 1 (engine) and 4 kg m^2 (rotor).
+    let b: Vec<Vec<f64>> = serde_json::from_value(v["b"].clone()).unwrap();
+    assert_eq!(
+        b,
+        vec![
+            vec![0.0, 0.0],
+            vec![0.0, 0.0],
+            vec![1.0, 0.0],
+            vec![0.0, 0.25]
+        ]
+    );
+}

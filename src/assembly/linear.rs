@@ -87,6 +87,19 @@ pub enum LinearizeError {
         /// Where it was defined.
         origin: String,
     },
+    /// A node named twice among the inputs (or the disturbances): two equal
+    /// columns of B (or E) that no design can tell apart.
+    #[error("{role} node `{name}` is given twice (positions {first} and {second} of the list); name each node once")]
+    DuplicateNode {
+        /// `input` or `disturbance`.
+        role: &'static str,
+        /// Node name.
+        name: String,
+        /// 1-based position of its first mention.
+        first: usize,
+        /// 1-based position of the repetition.
+        second: usize,
+    },
     /// A named shaft does not exist.
     #[error("output shaft `{name}` is not in the model{hint}")]
     UnknownShaft {
@@ -376,6 +389,14 @@ fn forces(
 ) -> Result<Matrix, LinearizeError> {
     let mut f = Matrix::zeros(dofs, names.len());
     for (j, name) in names.iter().enumerate() {
+        if let Some(first) = names[..j].iter().position(|n| n == name) {
+            return Err(LinearizeError::DuplicateNode {
+                role,
+                name: name.clone(),
+                first: first + 1,
+                second: j + 1,
+            });
+        }
         let id = model
             .node_id(name)
             .ok_or_else(|| LinearizeError::UnknownNode {
