@@ -69,12 +69,6 @@ pub struct RawRotor {
     pub tags: Vec<String>,
 }
 
-/// One station as read, with the span to blame.
-struct SpannedSection {
-    section: BladeSection,
-    span: Range<usize>,
-}
-
 /// Read a `[[rotor]]`; `read_file` loads a CSV section table relative to the model file.
 pub fn read_rotor(
     sink: &mut Sink<'_>,
@@ -201,11 +195,17 @@ pub fn read_rotor(
     let sections = sections?;
     let stations = check_stations(sink, &element, sections)?;
     let (root, root_span) = root?;
-    let (tip, _) = tip?;
+    let (tip, tip_span) = tip?;
     if !span_ok {
         return None;
     }
-    let cut = cut_to_span(sink, &element, &stations, root, tip, &span)?;
+    let cut = cut_to_span(
+        sink,
+        &element,
+        &stations,
+        (root, root_span.clone()),
+        (tip, tip_span),
+    )?;
     let hinges_ok = [("lag_hinge", &lag_hinge), ("flap_hinge", &flap_hinge)]
         .into_iter()
         .all(|(key, h)| match h {
@@ -394,7 +394,7 @@ fn check_stations(
     sink: &mut Sink<'_>,
     element: &str,
     sections: Vec<(BladeSection, Range<usize>)>,
-) -> Option<Vec<SpannedSection>> {
+) -> Option<Vec<BladeSection>> {
     let mut ok = true;
     if sections.len() < 2 {
         let span = sections.first().map_or(0..1, |s| s.1.clone());
@@ -499,53 +499,47 @@ fn check_stations(
         );
         ok = false;
     }
-    ok.then(|| {
-        sections
-            .into_iter()
-            .map(|(section, span)| SpannedSection { section, span })
-            .collect()
-    })
+    ok.then(|| sections.into_iter().map(|(section, _)| section).collect())
 }
 
-/// Sections restricted to [root, tip], interpolated at both ends.
+/// Sections restricted to [root, tip], interpolated at both ends. A span the
+/// sections do not cover is reported at the `root` or `tip` key: the sections
+/// may come from a CSV file, whose positions do not belong to this file.
 fn cut_to_span(
     sink: &mut Sink<'_>,
     element: &str,
-    stations: &[SpannedSection],
-    root: f64,
-    tip: f64,
-    at: &Range<usize>,
+    stations: &[BladeSection],
+    (root, root_span): (f64, Range<usize>),
+    (tip, tip_span): (f64, Range<usize>),
 ) -> Option<Vec<BladeSection>> {
     let (first, last) = (&stations[0], &stations[stations.len() - 1]);
     // Allow rounding of printed radii (1 um).
     let slack = 1e-6 * tip.max(1.0);
-    if first.section.radius > root + slack || last.section.radius < tip - slack {
-        let span = if first.section.radius > root + slack {
-            first.span.clone()
-        } else if last.section.radius < tip - slack {
-            last.span.clone()
+    if first.radius > root + slack || last.radius < tip - slack {
+        let span = if first.radius > root + slack {
+            root_span
         } else {
-            at.clone()
+            tip_span
         };
         sink.error(
             span,
             Some(element),
             format!(
                 "the sections cover r = {} to {} m but the blade runs from root = {root} m to tip = {tip} m",
-                first.section.radius, last.section.radius
+                first.radius, last.radius
             ),
             "give sections from the root to the tip (the first at r <= root, the last at r >= tip)",
         );
         return None;
     }
-    let list: Vec<BladeSection> = stations.iter().map(|s| s.section).collect();
-    let mut out = vec![section_at(&list, root)];
+    let mut out = vec![section_at(stations, root)];
     out.extend(
-        list.iter()
+        stations
+            .iter()
             .filter(|s| s.radius > root + slack && s.radius < tip - slack)
             .copied(),
     );
-    out.push(section_at(&list, tip));
+    out.push(section_at(stations, tip));
     out[0].radius = root;
     let n = out.len();
     out[n - 1].radius = tip;
