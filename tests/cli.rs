@@ -355,3 +355,55 @@ fn fem_pairs_that_fail_the_residual_check_are_refused() {
     // rounding times that ratio (~1e-10); 1e-8 relative.
     assert!((f[1] - want).abs() < 1e-8 * want, "{} vs {want}", f[1]);
 }
+
+/// A clamped chain (no rigid motion, so no rigid-orthogonality test): ground -
+/// k - J_a - k - J_b with k = 1e4 N m/rad. With J_a = 1e100, J_b = 1 the FEM
+/// returned mode 1 twice, the second time at 4.0e-19 Hz instead of 15.9 Hz,
+/// with exit code 0: both pairs have residuals at rounding (|lambda| ||M||
+/// swamps them). Distinct eigenvalues have M-orthogonal modes, so the second
+/// is refused; J_a = 1e50 (frequencies right to 1e-11) and the mirrored
+/// chains still answer, against the closed form of the 2x2 pencil:
+/// lambda^2 - lambda (2k/J_a + k/J_b) + k^2/(J_a J_b) = 0.
+#[test]
+fn a_clamped_chain_that_returns_a_mode_twice_is_refused() {
+    let model = |ja: &str, jb: &str| {
+        format!(
+            "[reference]\nnode = \"a\"\nspeed = 100.0\n[[node]]\nname = \"base\"\ninertia = 1.0\nfixed = true\n\
+             [[node]]\nname = \"a\"\ninertia = {ja}\n[[node]]\nname = \"b\"\ninertia = {jb}\n\
+             [[shaft]]\nbetween = [\"base\", \"a\"]\nstiffness = 1.0e4\n\
+             [[shaft]]\nbetween = [\"a\", \"b\"]\nstiffness = 1.0e4\n"
+        )
+    };
+    for ja in ["1e100", "1e200"] {
+        let path = write_model(&format!("clamped_heavy_{ja}.toml"), &model(ja, "1.0"));
+        let (code, out, err) = rotordrive(&["modes", &path, "--method", "fem", "--count", "2"]);
+        assert_eq!(code, 2, "{ja}: {out}");
+        assert!(
+            err.contains("FEM mode 2")
+                && err.contains("its M-cosine to mode 1 is 1.0e0")
+                && err.contains("use --method tmm or rescale"),
+            "{ja}: {err}"
+        );
+    }
+    for (ja, jb) in [("1e50", "1.0"), ("1.0", "1e50"), ("1.0", "1.0")] {
+        let path = write_model(&format!("clamped_{ja}_{jb}.toml"), &model(ja, jb));
+        let (code, out, err) = rotordrive(&[
+            "modes", &path, "--method", "fem", "--count", "2", "--format", "json",
+        ]);
+        assert_eq!(code, 0, "{ja} {jb}: {err}");
+        let f = frequencies(&out);
+        let (k, a, b): (f64, f64, f64) = (1.0e4, ja.parse().unwrap(), jb.parse().unwrap());
+        let sum = 2.0 * k / a + k / b;
+        let product = k * k / (a * b);
+        let high = 0.5 * (sum + (sum * sum - 4.0 * product).sqrt());
+        let hz = |l: f64| l.sqrt() / (2.0 * std::f64::consts::PI);
+        // The small root as product / high (no cancellation). 1e-8: measured
+        // 8e-12 at the ratio 1e50, exact to rounding at 1.
+        for (got, want) in f.iter().zip([hz(product / high), hz(high)]) {
+            assert!(
+                (got - want).abs() < 1e-8 * want,
+                "{ja} {jb}: {f:?} vs {want}"
+            );
+        }
+    }
+}

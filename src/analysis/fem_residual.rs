@@ -28,6 +28,13 @@ pub const RESIDUAL_TOLERANCE: f64 = 1e-8;
 /// 1e12 times the shaft stiffness reach 3e-6, inside their bound).
 pub const RIGID_COSINE_FLOOR: f64 = 1e-6;
 
+/// Smallest M-cosine tolerance between two elastic modes. The failure it
+/// exists for returns an earlier mode again at a wrong eigenvalue (cosine
+/// 1); correct pairs on a clamped chain with an inertia ratio of 1e50 reach
+/// 3.9e-6 (frequencies right to 1e-11: the heavy coordinate's rounding,
+/// weighted by its inertia), so the floor sits between the two with margin.
+pub const ELASTIC_COSINE_FLOOR: f64 = 1e-3;
+
 /// Euclidean norm, scaled by the largest entry so that squares of entries
 /// near 1e300 do not overflow.
 fn norm2<'a>(x: impl IntoIterator<Item = &'a f64> + Clone) -> f64 {
@@ -116,12 +123,46 @@ impl Pencil {
         dot(&a, &mb).abs() / dot(&a, &ma).sqrt() / dot(&b, &mb).sqrt()
     }
 
+    /// The M-cosine tolerance between two computed elastic modes whose
+    /// eigenvalues lie `gap` apart: the Davis-Kahan bound of
+    /// [`RIGID_COSINE_FLOOR`] with that gap, never below
+    /// [`ELASTIC_COSINE_FLOOR`]; `None` where the gap gives no bound (a
+    /// repeated eigenvalue, whose eigenvectors may mix).
+    fn pair_tolerance(&self, gap: f64) -> Option<f64> {
+        let bound = RESIDUAL_TOLERANCE * self.k_norm / (self.m_norm * gap);
+        (bound.is_finite() && gap > 0.0).then(|| bound.max(ELASTIC_COSINE_FLOOR))
+    }
+
+    /// The first earlier elastic mode (0-based index, cosine, tolerance) to
+    /// which elastic mode `index` is not M-orthogonal within the bound of
+    /// their gap. On a clamped model (no rigid motion) with one inertia of
+    /// 1e100 beside one of 1 the solver returned mode 1 twice, the second
+    /// time at a wrong eigenvalue (4e-19 Hz for 15.9 Hz): both pairs have
+    /// residuals at rounding, since |lambda| ||M|| swamps them.
+    fn leaning_on_earlier(
+        &self,
+        pairs: &[(f64, &[f64], bool)],
+        index: usize,
+    ) -> Option<(usize, f64, f64)> {
+        let (lambda, x, _) = pairs[index];
+        pairs[..index]
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| !p.2)
+            .find_map(|(j, &(other, y, _))| {
+                let tolerance = self.pair_tolerance((lambda - other).abs())?;
+                let cosine = self.m_cosine(y, x);
+                (cosine.is_nan() || cosine > tolerance).then_some((j, cosine, tolerance))
+            })
+    }
+
     /// Refuse the first pair (1-based mode number `index + 1`) whose
     /// relative residual exceeds [`RESIDUAL_TOLERANCE`], or, for an elastic
     /// pair, whose vector is not M-orthogonal to the rigid-body motions to
     /// the cosine tolerance ([`RIGID_COSINE_FLOOR`]): a solver that cannot tell the elastic
     /// eigenvalue from zero returns the rigid motion again, an exact
-    /// eigenpair that only the orthogonality exposes. Each pair is
+    /// eigenpair that only the orthogonality exposes. The same holds between
+    /// two elastic modes, with the bound of their gap. Each pair is
     /// (lambda, vector, rigid).
     pub fn check(&self, pairs: &[(f64, &[f64], bool)]) -> Result<(), AnalysisError> {
         let rigid: Vec<&[f64]> = pairs.iter().filter(|p| p.2).map(|p| p.1).collect();
@@ -152,6 +193,14 @@ impl Pencil {
             } else if cosine.is_nan() || cosine > tolerance {
                 format!(
                     "its M-cosine to the rigid-body motion is {cosine:.1e}, at most {tolerance:.1e} accepted"
+                )
+            } else if let Some((j, cosine, tolerance)) = (!is_rigid)
+                .then(|| self.leaning_on_earlier(pairs, index))
+                .flatten()
+            {
+                format!(
+                    "its M-cosine to mode {} is {cosine:.1e}, at most {tolerance:.1e} accepted (distinct eigenvalues have M-orthogonal modes)",
+                    j + 1
                 )
             } else {
                 continue;
