@@ -62,6 +62,19 @@ fn frobenius(triplets: &[(usize, usize, f64)]) -> f64 {
     norm2(&entries)
 }
 
+/// A mode vector prepared for M-cosines.
+struct Weighted {
+    unit: Vec<f64>,
+    m_unit: Vec<f64>,
+    m_norm: f64,
+}
+
+/// |a^T M b| / (||a||_M ||b||_M) (NaN when either has no mass); divided one
+/// norm at a time, since the product of two M norms of 1e150 overflows.
+fn m_cosine(a: &Weighted, b: &Weighted) -> f64 {
+    dot(&a.unit, &b.m_unit).abs() / a.m_norm / b.m_norm
+}
+
 /// The pencil K x = lambda M x in generalized coordinates, with the norms
 /// the residual is measured against.
 pub struct Pencil {
@@ -109,18 +122,18 @@ impl Pencil {
         }
     }
 
-    /// |a^T M b| / (||a||_M ||b||_M), from vectors scaled to unit largest
-    /// entry (NaN when either has no mass).
-    fn m_cosine(&self, a: &[f64], b: &[f64]) -> f64 {
-        let unit = |x: &[f64]| -> Vec<f64> {
-            let big = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            x.iter().map(|v| v / big).collect()
-        };
-        let (a, b) = (unit(a), unit(b));
-        let (ma, mb) = (self.m.apply(&a), self.m.apply(&b));
-        // Divided one norm at a time: the product of two M norms of 1e300
-        // overflows.
-        dot(&a, &mb).abs() / dot(&a, &ma).sqrt() / dot(&b, &mb).sqrt()
+    /// `x` scaled to unit largest entry with its M product and M norm, once
+    /// per mode for all the cosines it takes part in.
+    fn weighted(&self, x: &[f64]) -> Weighted {
+        let big = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let unit: Vec<f64> = x.iter().map(|v| v / big).collect();
+        let m_unit = self.m.apply(&unit);
+        let m_norm = dot(&unit, &m_unit).sqrt();
+        Weighted {
+            unit,
+            m_unit,
+            m_norm,
+        }
     }
 
     /// The M-cosine tolerance between two computed elastic modes whose
@@ -142,16 +155,17 @@ impl Pencil {
     fn leaning_on_earlier(
         &self,
         pairs: &[(f64, &[f64], bool)],
+        weighted: &[Weighted],
         index: usize,
     ) -> Option<(usize, f64, f64)> {
-        let (lambda, x, _) = pairs[index];
+        let lambda = pairs[index].0;
         pairs[..index]
             .iter()
             .enumerate()
             .filter(|(_, p)| !p.2)
-            .find_map(|(j, &(other, y, _))| {
+            .find_map(|(j, &(other, _, _))| {
                 let tolerance = self.pair_tolerance((lambda - other).abs())?;
-                let cosine = self.m_cosine(y, x);
+                let cosine = m_cosine(&weighted[j], &weighted[index]);
                 (cosine.is_nan() || cosine > tolerance).then_some((j, cosine, tolerance))
             })
     }
@@ -165,7 +179,13 @@ impl Pencil {
     /// two elastic modes, with the bound of their gap. Each pair is
     /// (lambda, vector, rigid).
     pub fn check(&self, pairs: &[(f64, &[f64], bool)]) -> Result<(), AnalysisError> {
-        let rigid: Vec<&[f64]> = pairs.iter().filter(|p| p.2).map(|p| p.1).collect();
+        let weighted: Vec<Weighted> = pairs.iter().map(|p| self.weighted(p.1)).collect();
+        let rigid: Vec<&Weighted> = pairs
+            .iter()
+            .zip(&weighted)
+            .filter(|(p, _)| p.2)
+            .map(|(_, w)| w)
+            .collect();
         for (index, &(lambda, x, is_rigid)) in pairs.iter().enumerate() {
             let residual = self.relative_residual(lambda, x);
             // An elastic mode at lambda = 0 has no gap to the rigid motion:
@@ -181,7 +201,7 @@ impl Pencil {
             } else {
                 rigid
                     .iter()
-                    .map(|r| self.m_cosine(r, x))
+                    .map(|r| m_cosine(r, &weighted[index]))
                     .fold(0.0_f64, |m, c| if c.is_nan() { c } else { m.max(c) })
             };
             let detail = if !x.iter().any(|v| *v != 0.0) || x.iter().any(|v| !v.is_finite()) {
@@ -195,7 +215,7 @@ impl Pencil {
                     "its M-cosine to the rigid-body motion is {cosine:.1e}, at most {tolerance:.1e} accepted"
                 )
             } else if let Some((j, cosine, tolerance)) = (!is_rigid)
-                .then(|| self.leaning_on_earlier(pairs, index))
+                .then(|| self.leaning_on_earlier(pairs, &weighted, index))
                 .flatten()
             {
                 format!(
