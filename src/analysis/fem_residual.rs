@@ -28,6 +28,13 @@ pub const RESIDUAL_TOLERANCE: f64 = 1e-8;
 /// 1e12 times the shaft stiffness reach 3e-6, inside their bound).
 pub const RIGID_COSINE_FLOOR: f64 = 1e-6;
 
+/// Smallest M-cosine tolerance between two elastic modes. The failure it
+/// exists for returns an earlier mode again at a wrong eigenvalue (cosine
+/// 1); correct pairs on a clamped chain with an inertia ratio of 1e50 reach
+/// 3.9e-6 (frequencies right to 1e-11: the heavy coordinate's rounding,
+/// weighted by its inertia), so the floor sits between the two with margin.
+pub const ELASTIC_COSINE_FLOOR: f64 = 1e-3;
+
 /// Euclidean norm, scaled by the largest entry so that squares of entries
 /// near 1e300 do not overflow.
 fn norm2<'a>(x: impl IntoIterator<Item = &'a f64> + Clone) -> f64 {
@@ -53,6 +60,19 @@ fn frobenius(triplets: &[(usize, usize, f64)]) -> f64 {
         .map(|run| run.iter().map(|t| t.2).sum())
         .collect();
     norm2(&entries)
+}
+
+/// A mode vector prepared for M-cosines.
+struct Weighted {
+    unit: Vec<f64>,
+    m_unit: Vec<f64>,
+    m_norm: f64,
+}
+
+/// |a^T M b| / (||a||_M ||b||_M) (NaN when either has no mass); divided one
+/// norm at a time, since the product of two M norms of 1e150 overflows.
+fn m_cosine(a: &Weighted, b: &Weighted) -> f64 {
+    dot(&a.unit, &b.m_unit).abs() / a.m_norm / b.m_norm
 }
 
 /// The pencil K x = lambda M x in generalized coordinates, with the norms
@@ -102,18 +122,52 @@ impl Pencil {
         }
     }
 
-    /// |a^T M b| / (||a||_M ||b||_M), from vectors scaled to unit largest
-    /// entry (NaN when either has no mass).
-    fn m_cosine(&self, a: &[f64], b: &[f64]) -> f64 {
-        let unit = |x: &[f64]| -> Vec<f64> {
-            let big = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            x.iter().map(|v| v / big).collect()
-        };
-        let (a, b) = (unit(a), unit(b));
-        let (ma, mb) = (self.m.apply(&a), self.m.apply(&b));
-        // Divided one norm at a time: the product of two M norms of 1e300
-        // overflows.
-        dot(&a, &mb).abs() / dot(&a, &ma).sqrt() / dot(&b, &mb).sqrt()
+    /// `x` scaled to unit largest entry with its M product and M norm, once
+    /// per mode for all the cosines it takes part in.
+    fn weighted(&self, x: &[f64]) -> Weighted {
+        let big = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let unit: Vec<f64> = x.iter().map(|v| v / big).collect();
+        let m_unit = self.m.apply(&unit);
+        let m_norm = dot(&unit, &m_unit).sqrt();
+        Weighted {
+            unit,
+            m_unit,
+            m_norm,
+        }
+    }
+
+    /// The M-cosine tolerance between two computed elastic modes whose
+    /// eigenvalues lie `gap` apart: the Davis-Kahan bound of
+    /// [`RIGID_COSINE_FLOOR`] with that gap, never below
+    /// [`ELASTIC_COSINE_FLOOR`]; `None` where the gap gives no bound (a
+    /// repeated eigenvalue, whose eigenvectors may mix).
+    fn pair_tolerance(&self, gap: f64) -> Option<f64> {
+        let bound = RESIDUAL_TOLERANCE * self.k_norm / (self.m_norm * gap);
+        (bound.is_finite() && gap > 0.0).then(|| bound.max(ELASTIC_COSINE_FLOOR))
+    }
+
+    /// The first earlier elastic mode (0-based index, cosine, tolerance) to
+    /// which elastic mode `index` is not M-orthogonal within the bound of
+    /// their gap. On a clamped model (no rigid motion) with one inertia of
+    /// 1e100 beside one of 1 the solver returned mode 1 twice, the second
+    /// time at a wrong eigenvalue (4e-19 Hz for 15.9 Hz): both pairs have
+    /// residuals at rounding, since |lambda| ||M|| swamps them.
+    fn leaning_on_earlier(
+        &self,
+        pairs: &[(f64, &[f64], bool)],
+        weighted: &[Weighted],
+        index: usize,
+    ) -> Option<(usize, f64, f64)> {
+        let lambda = pairs[index].0;
+        pairs[..index]
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| !p.2)
+            .find_map(|(j, &(other, _, _))| {
+                let tolerance = self.pair_tolerance((lambda - other).abs())?;
+                let cosine = m_cosine(&weighted[j], &weighted[index]);
+                (cosine.is_nan() || cosine > tolerance).then_some((j, cosine, tolerance))
+            })
     }
 
     /// Refuse the first pair (1-based mode number `index + 1`) whose
@@ -121,10 +175,17 @@ impl Pencil {
     /// pair, whose vector is not M-orthogonal to the rigid-body motions to
     /// the cosine tolerance ([`RIGID_COSINE_FLOOR`]): a solver that cannot tell the elastic
     /// eigenvalue from zero returns the rigid motion again, an exact
-    /// eigenpair that only the orthogonality exposes. Each pair is
+    /// eigenpair that only the orthogonality exposes. The same holds between
+    /// two elastic modes, with the bound of their gap. Each pair is
     /// (lambda, vector, rigid).
     pub fn check(&self, pairs: &[(f64, &[f64], bool)]) -> Result<(), AnalysisError> {
-        let rigid: Vec<&[f64]> = pairs.iter().filter(|p| p.2).map(|p| p.1).collect();
+        let weighted: Vec<Weighted> = pairs.iter().map(|p| self.weighted(p.1)).collect();
+        let rigid: Vec<&Weighted> = pairs
+            .iter()
+            .zip(&weighted)
+            .filter(|(p, _)| p.2)
+            .map(|(_, w)| w)
+            .collect();
         for (index, &(lambda, x, is_rigid)) in pairs.iter().enumerate() {
             let residual = self.relative_residual(lambda, x);
             // An elastic mode at lambda = 0 has no gap to the rigid motion:
@@ -140,7 +201,7 @@ impl Pencil {
             } else {
                 rigid
                     .iter()
-                    .map(|r| self.m_cosine(r, x))
+                    .map(|r| m_cosine(r, &weighted[index]))
                     .fold(0.0_f64, |m, c| if c.is_nan() { c } else { m.max(c) })
             };
             let detail = if !x.iter().any(|v| *v != 0.0) || x.iter().any(|v| !v.is_finite()) {
@@ -152,6 +213,14 @@ impl Pencil {
             } else if cosine.is_nan() || cosine > tolerance {
                 format!(
                     "its M-cosine to the rigid-body motion is {cosine:.1e}, at most {tolerance:.1e} accepted"
+                )
+            } else if let Some((j, cosine, tolerance)) = (!is_rigid)
+                .then(|| self.leaning_on_earlier(pairs, &weighted, index))
+                .flatten()
+            {
+                format!(
+                    "its M-cosine to mode {} is {cosine:.1e}, at most {tolerance:.1e} accepted (distinct eigenvalues have M-orthogonal modes)",
+                    j + 1
                 )
             } else {
                 continue;
