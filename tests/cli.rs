@@ -407,3 +407,23 @@ fn a_clamped_chain_that_returns_a_mode_twice_is_refused() {
         }
     }
 }
+
+#[test]
+fn help_into_a_closed_pipe_is_not_a_panic() {
+    // `rotordrive control-design --help | true`: the reader is gone before the help is
+    // written. The write fails with a broken pipe, which must end the command with
+    // exit 0 (as `emit` does for results), not a panic (exit 101).
+    for args in [["control-design", "--help"], ["simulate", "--help"]] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_rotordrive"))
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}

@@ -19,6 +19,8 @@ mod simulate;
 mod spectrum;
 mod sweep;
 
+use std::io::Write;
+
 use clap::{Parser, Subcommand};
 
 /// Rotorcraft drive-train dynamics.
@@ -73,7 +75,8 @@ pub fn run() -> Result<(), output::CliError> {
                 e.kind(),
                 clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion
             ) {
-                print!("{e}");
+                // A closed pipe (`--help | head`) is not an error of ours, as in `emit`.
+                let _ = write!(std::io::stdout().lock(), "{e}");
                 return Ok(());
             }
             return Err(output::CliError::Usage(e.to_string()));
