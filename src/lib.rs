@@ -45,5 +45,6 @@ pub mod model;
 pub mod report;
 pub mod signal;
 pub mod simulate;
+pub mod text;
 pub mod transmission;
 pub mod units;

@@ -10,7 +10,7 @@ use super::error::EngineError;
 use super::maps::{CompressorMap, TurbineMap};
 use crate::input::fields::{number_of, parse_document, Fields, Sink};
 use crate::input::SourceFile;
-use crate::report::number::sig;
+use crate::text::sig;
 use crate::units::Quantity;
 
 /// Ambient (compressor inlet) conditions.

@@ -1,7 +1,7 @@
 //! Why an engine could not be read, matched or run.
 
 use crate::input::Diagnostic;
-use crate::report::number::sig;
+use crate::text::sig;
 
 /// Every failure of the engine layer; each names the file, table or quantity and the fix.
 #[derive(Debug, thiserror::Error)]

@@ -35,7 +35,7 @@ use super::error::EngineError;
 use super::gas::{Gas, Inversion, GAS_CONSTANT, T_REF};
 use super::interturbine::{self, Start};
 use super::maps::{OffMap, TurbinePoint};
-use crate::report::number::sig;
+use crate::text::sig;
 
 /// One trial of the interturbine solve: (residual, HP-turbine exit inversions,
 /// h45, P45, power-turbine map point).

@@ -7,8 +7,8 @@ use super::error::EngineError;
 use super::maps::OffMap;
 use super::model::{Engine, EngineInput, EngineState, Evaluation};
 use crate::linalg::{dense, matrix::Matrix};
-use crate::report::number::sig;
 use crate::signal::number::number_text;
+use crate::text::sig;
 
 /// Relative imbalance at which Newton stops (well below the 1e-9 the tests ask).
 const TOLERANCE: f64 = 1e-12;

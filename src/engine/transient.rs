@@ -11,8 +11,8 @@ use super::integrate::rk4_step_from;
 use super::maps::OffMap;
 use super::model::{Engine, EngineInput, EngineState, Evaluation};
 use super::steady::{operating_line, operating_point_at_power, MAX_FUEL_FLOW_RATIO};
-use crate::report::number::sig;
 use crate::signal::number::number_text;
+use crate::text::sig;
 
 /// Largest load demand a transient or a linear model accepts, as a fraction of
 /// design power (the steady line of the T700 data ends near 1.2, docs/engine.md).

@@ -13,13 +13,14 @@ use std::sync::Arc;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-use super::fields::{closest, number_of, parse_document, read_quantity, type_name, Fields, Sink};
+use super::fields::{number_of, parse_document, read_quantity, type_name, Fields, Sink};
 use super::source::{Diagnostic, SourceFile};
 use super::LoadError;
 use crate::aero::{
     parse_c81, Airfoil, AirfoilSegment, AirfoilTable, Distribution, InflowModel, LinearAirfoil,
     RotorAero, TipLoss,
 };
+use crate::text::closest;
 use crate::units::Quantity;
 
 const AERO_KEYS: &[&str] = &[

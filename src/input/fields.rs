@@ -8,6 +8,7 @@ use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 use super::source::{Diagnostic, SourceFile};
+use crate::text::closest;
 use crate::units::{describe, parse_quantity, Quantity};
 
 /// A named parameter as written: a number, or a string with a unit.
@@ -474,39 +475,6 @@ pub fn check_sign(
     true
 }
 
-/// The known name closest to `word` by edit distance, if reasonably close. A name that
-/// starts with the word or that the word starts with (3 characters at least, any case)
-/// counts as one edit away: `sc1094r8` suggests `sc1094r8_substitute`.
-pub fn closest<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
-    let prefix = |k: &str| {
-        let (w, k) = (word.to_lowercase(), k.to_lowercase());
-        w.len().min(k.len()) >= 3 && (k.starts_with(&w) || w.starts_with(&k))
-    };
-    known
-        .iter()
-        .map(|k| {
-            let d = edit_distance(word, k);
-            (if prefix(k) { d.min(1) } else { d }, *k)
-        })
-        .filter(|(d, k)| *d <= 2.max(k.len() / 3))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, k)| k)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, &cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
 /// The tables of an array-of-tables key (`[[node]]`), reporting misuse.
 pub fn array_of_tables<'t, 'i>(
     sink: &mut Sink<'_>,
@@ -544,25 +512,5 @@ pub fn array_of_tables<'t, 'i>(
             );
             Vec::new()
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn suggestions_pick_the_nearest_key() {
-        assert_eq!(
-            closest("stifness", &["stiffness", "damping"]),
-            Some("stiffness")
-        );
-        assert_eq!(closest("zzz", &["stiffness", "damping"]), None);
-        assert_eq!(
-            closest("sc1094r8", &["sc1094r8_substitute", "sc2110"]),
-            Some("sc1094r8_substitute")
-        );
-        assert_eq!(closest("ab", &["abcdefgh"]), None);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
     }
 }

@@ -5,10 +5,10 @@
 use std::collections::HashMap;
 
 use super::document::RawModel;
-use super::fields::closest;
 use super::raw::RawName;
 use crate::elements::rotor::{Attachment, RotorBeams};
 use crate::model::{Gear, Model, Node, NodeId, Planetary, Reference, Rotor, Shaft};
+use crate::text::closest;
 
 /// One connection of the graph, for the topology checks.
 struct Edge {

@@ -138,7 +138,7 @@ impl Table {
             Some(i) => Ok(&self.columns[i]),
             None => {
                 let known: Vec<&str> = self.names.iter().map(String::as_str).collect();
-                let hint = crate::input::fields::closest(name, &known)
+                let hint = crate::text::closest(name, &known)
                     .map(|s| format!("did you mean `{s}`? "))
                     .unwrap_or_default();
                 Err(TableError::UnknownColumn {

@@ -8,10 +8,11 @@ use std::path::Path;
 use toml::de::{DeTable, DeValue};
 
 use crate::input::fields::{
-    array_of_tables, closest, number_of, parse_document, read_quantity, type_name, Fields, Sink,
+    array_of_tables, number_of, parse_document, read_quantity, type_name, Fields, Sink,
 };
 use crate::input::{Diagnostic, Parameters, SourceFile};
 use crate::model::{Model, NodeId, Origin};
+use crate::text::closest;
 use crate::units::Quantity;
 
 use super::profile::Profile;

@@ -6,7 +6,8 @@ use std::ops::Range;
 
 use toml::de::{DeTable, DeValue};
 
-use crate::input::fields::{closest, Fields};
+use crate::input::fields::Fields;
+use crate::text::closest;
 use crate::units::Quantity;
 
 use super::Reader;

@@ -16,7 +16,7 @@ use super::machine::Machine;
 use super::network::{ConstraintSource, Network};
 use crate::linalg::dense;
 use crate::linalg::matrix::Matrix;
-use crate::report::number::sig;
+use crate::text::sig;
 
 /// A variable-ratio transmission: network, input and output, machines,
 /// load and limits.
