@@ -267,20 +267,7 @@ impl<'t, 'i> Fields<'t, 'i> {
         quantity: Quantity,
     ) -> Option<(f64, Range<usize>)> {
         let (x, span) = self.quantity(sink, key, quantity)?;
-        if x.is_finite() {
-            return Some((x, span));
-        }
-        sink.error(
-            span,
-            Some(&self.element),
-            format!("`{key}` must be a finite number, got {x}"),
-            format!(
-                "give a finite {} in {}",
-                describe(quantity),
-                quantity.si_unit()
-            ),
-        );
-        None
+        check_finite(sink, &self.element, key, quantity, x, span.clone()).then_some((x, span))
     }
 
     /// A quantity that must be finite and > 0.
@@ -445,16 +432,10 @@ pub fn check_sign(
     span: Range<usize>,
     zero_allowed: bool,
 ) -> bool {
-    let unit = quantity.si_unit();
-    if !x.is_finite() {
-        sink.error(
-            span,
-            Some(element),
-            format!("`{key}` must be a finite number, got {x}"),
-            format!("give a finite {} in {unit}", describe(quantity)),
-        );
+    if !check_finite(sink, element, key, quantity, x, span.clone()) {
         return false;
     }
+    let unit = quantity.si_unit();
     if x < 0.0 || (x == 0.0 && !zero_allowed) {
         let bound = if zero_allowed {
             "zero or positive"
@@ -473,6 +454,31 @@ pub fn check_sign(
         return false;
     }
     true
+}
+
+/// Report `x` at `span` unless it is finite; whether it is.
+pub fn check_finite(
+    sink: &mut Sink<'_>,
+    element: &str,
+    key: &str,
+    quantity: Quantity,
+    x: f64,
+    span: Range<usize>,
+) -> bool {
+    if x.is_finite() {
+        return true;
+    }
+    sink.error(
+        span,
+        Some(element),
+        format!("`{key}` must be a finite number, got {x}"),
+        format!(
+            "give a finite {} in {}",
+            describe(quantity),
+            quantity.si_unit()
+        ),
+    );
+    false
 }
 
 /// The tables of an array-of-tables key (`[[node]]`), reporting misuse.
