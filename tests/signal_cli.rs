@@ -14,22 +14,24 @@ fn temp(name: &str) -> String {
     dir.join(name).to_string_lossy().into_owned()
 }
 
-/// 1000 samples at 1 kHz: 3 sin(2 pi 50 t) + 1.5 cos(2 pi 120 t) + 0.5 (bin-centred tones).
-fn write_signal() -> String {
+/// 1000 samples at 1 kHz: 3 sin(2 pi 50 t) + 1.5 cos(2 pi 120 t) + 0.5 (bin-centred tones),
+/// written to `name`. Tests run in parallel: each passes its own name, so none reads a
+/// file another is rewriting.
+fn write_signal(name: &str) -> String {
     let mut s = String::from("time,x\n");
     for i in 0..1000 {
         let t = i as f64 / 1000.0;
         let x = 3.0 * (2.0 * PI * 50.0 * t).sin() + 1.5 * (2.0 * PI * 120.0 * t).cos() + 0.5;
         s.push_str(&format!("{t},{x}\n"));
     }
-    let p = temp("signal.csv");
+    let p = temp(name);
     std::fs::write(&p, s).unwrap();
     p
 }
 
 #[test]
 fn spectrum_json_reads_amplitudes_resolution_and_orders() {
-    let file = write_signal();
+    let file = write_signal("spectrum_signal.csv");
     for window in ["hann", "none"] {
         let (code, out, err) = rotordrive(&[
             "spectrum",
@@ -136,7 +138,7 @@ fn zero_phase_lowpass_scales_each_tone_by_the_squared_magnitude_without_delay() 
 
 #[test]
 fn bad_signal_inputs_exit_with_code_2_and_name_the_fix() {
-    let file = write_signal();
+    let file = write_signal("bad_input_signal.csv");
     let (code, _, err) = rotordrive(&["spectrum", &file, "--column", "xx"]);
     assert_eq!(code, 2);
     assert!(err.contains("did you mean `x`"), "{err}");
@@ -185,7 +187,7 @@ fn a_spectrum_that_overflows_is_refused_and_names_the_fix() {
 /// spoke of an unusable "second-order section 0". It must say what to move.
 #[test]
 fn a_band_edge_within_rounding_of_zero_or_nyquist_names_the_fix() {
-    let file = write_signal();
+    let file = write_signal("band_edge_signal.csv");
     let out = temp("edge_too_close.csv");
     for band in [["--lowpass", "1e-6"], ["--highpass", "499.9999999"]] {
         let (code, _, err) = rotordrive(&[
@@ -205,7 +207,7 @@ fn a_band_edge_within_rounding_of_zero_or_nyquist_names_the_fix() {
 #[test]
 fn an_output_onto_the_input_file_is_refused() {
     let file = temp("own.csv");
-    std::fs::copy(write_signal(), &file).unwrap();
+    std::fs::copy(write_signal("own_signal_source.csv"), &file).unwrap();
     let before = std::fs::read(&file).unwrap();
     let filter = [
         "filter",
