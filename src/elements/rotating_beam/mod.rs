@@ -7,6 +7,7 @@
 //! | file | purpose |
 //! |---|---|
 //! | `blade.rs` | sections, root attachment, tension T(x), mass moments |
+//! | `coupled/` | pitched and twisted blades: lag and flap coupled by the principal axes |
 //! | `transfer.rs` | field transfer over a span (Taylor series; collocation as reference) |
 //! | `branch.rs` | segment dynamic stiffness; tip-to-root elimination: root reaction, hub dynamic stiffness and mass, J0 |
 //! | `frequencies.rs` | count bisection + Brent refinement; blade alone, collective on a free hub |
@@ -147,6 +148,7 @@
 
 pub mod blade;
 pub mod branch;
+pub mod coupled;
 mod dense;
 pub mod fem;
 pub mod frequencies;

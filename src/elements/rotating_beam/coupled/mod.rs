@@ -1,0 +1,196 @@
+//! Pitched and twisted blades: lag and flap bending coupled by the
+//! orientation of the section's principal axes.
+//!
+//! A section's principal bending axes are turned from the rotor plane by the
+//! structural pitch theta(x) = collective pitch + built-in twist (positive
+//! nose up). The displacement along the chord is u = v cos theta + w sin theta
+//! and normal to it s = -v sin theta + w cos theta, with v in the rotor plane
+//! (lag, positive with the hub rotation) and w out of it (flap). The bending
+//! energy per length, EI_lag u''^2 / 2 + EI_flap s''^2 / 2 (Houbolt and Brooks,
+//! NACA Report 1346, 1958, linear terms; a pretwist adds no other linear
+//! bending term), is (v'', w'') E (v'', w'')^T / 2 with the rotor-frame tensor
+//!
+//! ```text
+//! E = [ EI_lag c^2 + EI_flap s^2      (EI_lag - EI_flap) s c ]
+//!     [ (EI_lag - EI_flap) s c        EI_lag s^2 + EI_flap c^2 ],   c = cos theta, s = sin theta
+//! ```
+//!
+//! The centrifugal term -m Omega^2 v acts in the rotor plane only, so the
+//! pitch does not simply rotate the problem: with Omega > 0 and
+//! EI_lag != EI_flap the lag and flap families become one. Without rotation,
+//! or with equal stiffnesses, the frequencies are those of the principal axes.
+//! Torsion stays uncoupled (no mass or tension offset from the elastic axis,
+//! no steady deflection in vacuum).
+
+use thiserror::Error;
+
+use super::blade::{Blade, Root};
+
+/// A blade whose lag and flap bending are coupled by its structural pitch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoupledBlade {
+    lag: Blade,
+    flap: Blade,
+    pitch: Vec<[f64; 2]>,
+}
+
+/// Lag and flap descriptions that do not describe one blade.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum CoupledBladeError {
+    /// Lag and flap beams start at different radii (different hinge offsets).
+    #[error("the lag beam starts at {lag} m and the flap beam at {flap} m: a pitched blade couples them, so both must start at the same radius (give the lag and flap hinges the same offset)")]
+    RootMismatch {
+        /// Lag beam root radius, m.
+        lag: f64,
+        /// Flap beam root radius, m.
+        flap: f64,
+    },
+    /// The beams' station intervals or masses differ.
+    #[error("the lag and flap beams have different station intervals or masses (interval {index})")]
+    SectionMismatch {
+        /// First interval that differs.
+        index: usize,
+    },
+    /// Pitch values not one pair per interval, or not finite.
+    #[error("the structural pitch needs one finite (start, end) pair per station interval: got {given} for {intervals} intervals")]
+    BadPitch {
+        /// Pairs given (or the index of a non-finite one).
+        given: usize,
+        /// Intervals of the blade.
+        intervals: usize,
+    },
+}
+
+impl CoupledBlade {
+    /// A coupled blade from its lag and flap beams (same stations and masses,
+    /// their own bending stiffness and root condition) and the structural
+    /// pitch (rad) at the start and end of every station interval of `lag`.
+    pub fn new(lag: Blade, flap: Blade, pitch: Vec<[f64; 2]>) -> Result<Self, CoupledBladeError> {
+        if lag.root_radius() != flap.root_radius() {
+            return Err(CoupledBladeError::RootMismatch {
+                lag: lag.root_radius(),
+                flap: flap.root_radius(),
+            });
+        }
+        let (a, b) = (lag.intervals(), flap.intervals());
+        if a.len() != b.len() {
+            return Err(CoupledBladeError::SectionMismatch {
+                index: a.len().min(b.len()),
+            });
+        }
+        if let Some(index) = a
+            .iter()
+            .zip(b)
+            .position(|(p, q)| p.x0 != q.x0 || p.x1 != q.x1 || p.mass != q.mass)
+        {
+            return Err(CoupledBladeError::SectionMismatch { index });
+        }
+        if pitch.len() != a.len() || pitch.iter().flatten().any(|t| !t.is_finite()) {
+            return Err(CoupledBladeError::BadPitch {
+                given: pitch.len(),
+                intervals: a.len(),
+            });
+        }
+        Ok(CoupledBlade { lag, flap, pitch })
+    }
+
+    /// The lag beam: stations, masses, EI_lag and the lag root condition.
+    pub fn lag(&self) -> &Blade {
+        &self.lag
+    }
+
+    /// The flap beam: the same stations and masses, EI_flap and the flap root condition.
+    pub fn flap(&self) -> &Blade {
+        &self.flap
+    }
+
+    /// Lag and flap root conditions.
+    pub fn roots(&self) -> (Root, Root) {
+        (self.lag.root(), self.flap.root())
+    }
+
+    /// Structural pitch (rad) at `x` (m from the root) in station interval `i`
+    /// (linear within the interval).
+    pub fn pitch_in(&self, i: usize, x: f64) -> f64 {
+        let iv = &self.lag.intervals()[i];
+        let t = if iv.length() > 0.0 {
+            (x - iv.x0) / iv.length()
+        } else {
+            0.0
+        };
+        let [p0, p1] = self.pitch[i];
+        p0 + t * (p1 - p0)
+    }
+
+    /// Rotor-frame bending stiffness tensor E (N m^2) at `x` in interval `i`,
+    /// ordered (lag v, flap w); see the module docs.
+    pub fn tensor_in(&self, i: usize, x: f64) -> [[f64; 2]; 2] {
+        let ei_lag = self.lag.intervals()[i].stiffness_at(x);
+        let ei_flap = self.flap.intervals()[i].stiffness_at(x);
+        rotor_frame_tensor(ei_lag, ei_flap, self.pitch_in(i, x))
+    }
+
+    /// Whether the pitch couples lag and flap anywhere: some pitch not a
+    /// multiple of pi/2 where EI_lag != EI_flap.
+    pub fn is_coupled(&self) -> bool {
+        (0..self.pitch.len()).any(|i| {
+            let iv = &self.lag.intervals()[i];
+            [iv.x0, iv.x1]
+                .iter()
+                .any(|&x| self.tensor_in(i, x)[0][1] != 0.0)
+        })
+    }
+}
+
+/// E of the module docs for principal stiffnesses `ei_lag`, `ei_flap` and pitch `theta`.
+pub fn rotor_frame_tensor(ei_lag: f64, ei_flap: f64, theta: f64) -> [[f64; 2]; 2] {
+    let (s, c) = theta.sin_cos();
+    let off = (ei_lag - ei_flap) * s * c;
+    [
+        [ei_lag * c * c + ei_flap * s * s, off],
+        [off, ei_lag * s * s + ei_flap * c * c],
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// E is the rotation of diag(EI_lag, EI_flap): trace and determinant are
+    /// invariant, theta = 0 is diagonal, theta = pi/2 swaps the stiffnesses.
+    #[test]
+    fn tensor_is_the_rotated_principal_stiffness() {
+        let (a, b) = (6.0e5, 2.0e5);
+        for theta in [0.0, 0.1, 0.7, -1.2, 2.5] {
+            let e = rotor_frame_tensor(a, b, theta);
+            assert!((e[0][0] + e[1][1] - (a + b)).abs() < 1e-9);
+            assert!((e[0][0] * e[1][1] - e[0][1] * e[1][0] - a * b).abs() < 1e-9 * a * b);
+            // The chord direction (cos, sin) is an eigenvector with EI_lag.
+            let (s, c) = f64::sin_cos(theta);
+            let ev = [e[0][0] * c + e[0][1] * s, e[1][0] * c + e[1][1] * s];
+            assert!((ev[0] - a * c).abs() < 1e-9 && (ev[1] - a * s).abs() < 1e-9);
+        }
+        let e = rotor_frame_tensor(a, b, std::f64::consts::FRAC_PI_2);
+        assert!((e[0][0] - b).abs() < 1e-9 && (e[1][1] - a).abs() < 1e-9);
+    }
+
+    #[test]
+    fn mismatched_beams_are_refused() {
+        let lag = Blade::uniform(0.5, 5.0, 10.0, 6e5, Root::Clamped).unwrap();
+        let flap = Blade::uniform(0.6, 4.9, 10.0, 2e5, Root::Clamped).unwrap();
+        assert!(matches!(
+            CoupledBlade::new(lag.clone(), flap, vec![[0.1, 0.1]]),
+            Err(CoupledBladeError::RootMismatch { .. })
+        ));
+        let flap = Blade::uniform(0.5, 5.0, 10.0, 2e5, Root::Clamped).unwrap();
+        assert!(matches!(
+            CoupledBlade::new(lag.clone(), flap.clone(), vec![]),
+            Err(CoupledBladeError::BadPitch { .. })
+        ));
+        let blade = CoupledBlade::new(lag.clone(), flap.clone(), vec![[0.0, 0.2]]).unwrap();
+        assert!(blade.is_coupled());
+        assert!((blade.pitch_in(0, 2.5) - 0.1).abs() < 1e-15);
+        let flat = CoupledBlade::new(lag, flap, vec![[0.0, 0.0]]).unwrap();
+        assert!(!flat.is_coupled());
+    }
+}
