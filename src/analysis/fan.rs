@@ -142,6 +142,12 @@ pub fn fast_steps(
             "the model has planetary gear sets (its TMM check needs a tree)".into(),
         ));
     }
+    if let Some(r) = model.rotors.iter().find(|r| r.beams.coupled.is_some()) {
+        return Ok(Err(format!(
+            "rotor `{}` has pitched blades whose lag and flap are coupled (the reduced models are per family)",
+            r.name
+        )));
+    }
     let limit = 2.0 * std::f64::consts::PI * f;
     let models: Vec<Model> = speed_ratio
         .iter()

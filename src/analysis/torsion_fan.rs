@@ -1,7 +1,7 @@
 //! Blade torsion across a fan plot: the torsion pencils assembled once.
 //!
 //! The linear-element torsion stiffness is GJ plus the propeller moment
-//! Omega^2 cos(2 pitch) I_prop (`elements::rotor::torsion_matrices`), and
+//! Omega^2 cos(2 pitch(r)) I_prop (`elements::rotor::torsion_matrices`), and
 //! the mass does not depend on the speed, so K(Omega) = K(0) + Omega^2 K2
 //! exactly; K2 = (K(Omega_ref) - K(0)) / Omega_ref^2 from two assemblies.
 //! Each speed of the fan then forms its pencils in O(n) instead of
@@ -99,7 +99,7 @@ mod tests {
             rigidity: vec![8.0e4, 5.0e4, 3.0e4],
             inertia: vec![0.9, 0.6, 0.4],
             propeller: vec![0.8, 0.5, 0.35],
-            pitch: 0.1,
+            pitch: vec![0.1, 0.05, -0.02],
             root_spring: Some(2.0e4),
         };
         let fan = TorsionFan::new(&beam, 27.0);

@@ -6,6 +6,9 @@
 //! the hinge it turns rigidly with the hub, so that part adds
 //! int m r^2 dr to the hub (per blade). Torsion starts where lag bending does.
 
+use thiserror::Error;
+
+use super::rotating_beam::coupled::{rotor_frame_tensor, CoupledBlade, CoupledBladeError};
 use super::rotating_beam::{Blade, BladeError, Root, Station};
 use crate::model::blade::{BladeSection, Hinge};
 
@@ -35,6 +38,7 @@ pub fn section_at(s: &[BladeSection], r: f64) -> BladeSection {
         gj: opt(a.gj, b.gj),
         polar_inertia: opt(a.polar_inertia, b.polar_inertia),
         propeller_inertia: opt(a.propeller_inertia, b.propeller_inertia),
+        twist: mix(a.twist, b.twist),
     }
 }
 
@@ -61,6 +65,11 @@ pub struct RotorBeams {
     pub lag: Blade,
     /// Out-of-plane bending.
     pub flap: Blade,
+    /// Lag and flap as one coupled bending problem, when the structural
+    /// pitch turns the principal axes of sections with EI_lag != EI_flap out
+    /// of the rotor plane (`lag` and `flap` then describe the same blade
+    /// with the pitch left out).
+    pub coupled: Option<CoupledBlade>,
     /// Torsion, when the sections carry GJ and polar inertia.
     pub torsion: Option<TorsionBeam>,
     /// Inertia about the rotor axis of the rigid part inboard of the lag
@@ -68,9 +77,20 @@ pub struct RotorBeams {
     pub inboard_inertia: f64,
 }
 
+/// A blade whose beams cannot be built.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum RotorBeamsError {
+    /// Invalid stations or hinge data.
+    #[error(transparent)]
+    Blade(#[from] BladeError),
+    /// A pitched blade whose lag and flap beams cannot be coupled.
+    #[error(transparent)]
+    Coupled(#[from] CoupledBladeError),
+}
+
 impl RotorBeams {
     /// Beams of a blade with `sections` (root to tip) attached as `at`.
-    pub fn new(sections: &[BladeSection], at: Attachment) -> Result<Self, BladeError> {
+    pub fn new(sections: &[BladeSection], at: Attachment) -> Result<Self, RotorBeamsError> {
         let lag_start = at.lag_hinge.map_or(at.root, |h| h.radius.max(at.root));
         let flap_start = at.flap_hinge.map_or(at.root, |h| h.radius.max(at.root));
         let bending = |start: f64, hinge: Option<Hinge>, ei: fn(&BladeSection) -> f64| {
@@ -85,13 +105,42 @@ impl RotorBeams {
             let root = hinge.map_or(Root::Clamped, |h| Root::Hinged { spring: h.spring });
             Blade::new(&stations, root)
         };
+        let lag = bending(lag_start, at.lag_hinge, |s| s.ei_lag)?;
+        let flap = bending(flap_start, at.flap_hinge, |s| s.ei_flap)?;
+        let coupled = coupled_blade(sections, at, &lag, &flap)?;
         Ok(RotorBeams {
-            lag: bending(lag_start, at.lag_hinge, |s| s.ei_lag)?,
-            flap: bending(flap_start, at.flap_hinge, |s| s.ei_flap)?,
+            lag,
+            flap,
+            coupled,
             torsion: torsion_beam(sections, lag_start, at),
             inboard_inertia: inboard_inertia(sections, lag_start),
         })
     }
+}
+
+/// The coupled bending blade, if the structural pitch (collective plus twist)
+/// couples lag and flap anywhere on the elastic span.
+fn coupled_blade(
+    sections: &[BladeSection],
+    at: Attachment,
+    lag: &Blade,
+    flap: &Blade,
+) -> Result<Option<CoupledBlade>, CoupledBladeError> {
+    let start = lag.root_radius().min(flap.root_radius());
+    let stations = sections_from(sections, start);
+    let couples = stations
+        .iter()
+        .any(|s| rotor_frame_tensor(s.ei_lag, s.ei_flap, at.pitch + s.twist)[0][1] != 0.0);
+    if !couples {
+        return Ok(None);
+    }
+    // One (start, end) pitch per interval of non-zero length, as `Blade::new` keeps them.
+    let pitch = stations
+        .windows(2)
+        .filter(|w| w[1].radius > w[0].radius)
+        .map(|w| [at.pitch + w[0].twist, at.pitch + w[1].twist])
+        .collect();
+    CoupledBlade::new(lag.clone(), flap.clone(), pitch).map(Some)
 }
 
 /// Inertia about the rotor axis of the blade inboard of `end`, kg m^2:
@@ -133,8 +182,9 @@ pub struct TorsionBeam {
     pub propeller: Vec<f64>,
     /// Pitch-link spring at the root, N m/rad (`None`: clamped).
     pub root_spring: Option<f64>,
-    /// Collective pitch, rad.
-    pub pitch: f64,
+    /// Structural pitch at each station, rad: the collective pitch plus the
+    /// built-in twist.
+    pub pitch: Vec<f64>,
 }
 
 /// The torsion beam from `start` outwards, if the sections carry torsion data.
@@ -146,7 +196,7 @@ fn torsion_beam(sections: &[BladeSection], start: f64, at: Attachment) -> Option
         inertia: Vec::new(),
         propeller: Vec::new(),
         root_spring: at.pitch_link_stiffness,
-        pitch: at.pitch,
+        pitch: Vec::new(),
     };
     for s in &list {
         beam.radius.push(s.radius);
@@ -154,6 +204,7 @@ fn torsion_beam(sections: &[BladeSection], start: f64, at: Attachment) -> Option
         let ip = s.polar_inertia?;
         beam.inertia.push(ip);
         beam.propeller.push(s.propeller_inertia.unwrap_or(ip));
+        beam.pitch.push(at.pitch + s.twist);
     }
     Some(beam)
 }
@@ -163,9 +214,12 @@ fn torsion_beam(sections: &[BladeSection], start: f64, at: Attachment) -> Option
 /// node rotations (the root node removed when clamped).
 ///
 /// Energies per length: GJ theta'^2 / 2 + Omega^2 cos(2 pitch) c theta^2 / 2
-/// (the linearised propeller moment of seed 001 eq. 7, c = J_flap - J_lag)
-/// and I_p theta_t^2 / 2. Properties are linear along each element: the
-/// element integrals below are exact for linear GJ, c and I_p.
+/// (the linearised propeller moment of seed 001 eq. 7, c = J_flap - J_lag,
+/// at the local structural pitch) and I_p theta_t^2 / 2. Properties are
+/// linear along each element: the element integrals below are exact for
+/// linear GJ, c and I_p and a constant pitch; a twist makes cos(2 pitch)
+/// vary, which two-point Gauss integrates to O(h^4), below the O(h^2) of
+/// the linear elements that the Richardson step removes.
 pub fn torsion_matrices(
     beam: &TorsionBeam,
     omega_rot: f64,
@@ -190,7 +244,7 @@ pub fn torsion_matrices(
         };
         table[k] + t * (table[k + 1] - table[k])
     };
-    let shift = omega_rot * omega_rot * (2.0 * beam.pitch).cos();
+    let w2 = omega_rot * omega_rot;
     let mut kd = vec![0.0; n + 1];
     let mut ko = vec![0.0; n];
     let mut md = vec![0.0; n + 1];
@@ -214,7 +268,7 @@ pub fn torsion_matrices(
                 let (n0, n1) = (1.0 - s, s);
                 let gj = value(&beam.rigidity, r);
                 let ip = value(&beam.inertia, r);
-                let c = shift * value(&beam.propeller, r);
+                let c = w2 * (2.0 * value(&beam.pitch, r)).cos() * value(&beam.propeller, r);
                 let kin = wgt * gj / (h * h);
                 kd[e] += kin + wgt * c * n0 * n0;
                 kd[e + 1] += kin + wgt * c * n1 * n1;

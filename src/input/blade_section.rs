@@ -13,10 +13,14 @@ pub(super) const SECTION_KEYS: &[(&str, Quantity)] = &[
     ("gj", Quantity::Rigidity),
     ("polar_inertia", Quantity::InertiaPerLength),
     ("propeller_inertia", Quantity::InertiaPerLength),
+    ("twist", Quantity::Angle),
 ];
 
+/// Number of [`SECTION_KEYS`].
+pub(super) const SECTION_KEY_COUNT: usize = 8;
+
 /// A section from values in [`SECTION_KEYS`] order (the four required ones present).
-pub(super) fn section_from(v: &[Option<f64>; 7]) -> Option<BladeSection> {
+pub(super) fn section_from(v: &[Option<f64>; SECTION_KEY_COUNT]) -> Option<BladeSection> {
     Some(BladeSection {
         radius: v[0]?,
         mass: v[1]?,
@@ -25,5 +29,6 @@ pub(super) fn section_from(v: &[Option<f64>; 7]) -> Option<BladeSection> {
         gj: v[4],
         polar_inertia: v[5],
         propeller_inertia: v[6],
+        twist: v[7].unwrap_or(0.0),
     })
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use toml::de::{DeTable, DeValue};
 
-use super::blade_section::{section_from, SECTION_KEYS};
+use super::blade_section::{section_from, SECTION_KEYS, SECTION_KEY_COUNT};
 use super::fields::{read_quantity, type_name, Fields, Sink};
 use super::raw::RawName;
 use super::rotor_table::read_section_table;
@@ -36,7 +36,6 @@ const HINGE_KEYS: &[&str] = &["offset", "spring", "damper", "source", "note"];
 /// refused with a clear message rather than silently ignored.
 const UNMODELLED: &[(&str, &str)] = &[
     ("precone", "precone (torsion-lag coupling)"),
-    ("twist", "built-in twist (flap-lag elastic coupling)"),
     ("mass_offset", "mass-axis offset (flap-torsion coupling)"),
 ];
 
@@ -135,13 +134,22 @@ pub fn read_rotor(
     // The aerodynamic description belongs to the performance model; the
     // structural reader leaves it to that reader.
     f.raw("aero");
+    if f.has("twist") {
+        sink.error(
+            f.span_of("twist"),
+            Some(f.element()),
+            "`twist` belongs to the sections: the built-in twist varies along the span",
+            "give it per station, e.g. sections = [{ r = 0.5, ..., twist = \"0 deg\" }, { r = 5.5, ..., twist = \"-8 deg\" }] (linear between stations, added to `pitch`)",
+        );
+        f.raw("twist");
+    }
     for (key, what) in UNMODELLED {
         if f.has(key) {
             sink.error(
                 f.span_of(key),
                 Some(f.element()),
                 format!("`{key}`: {what} is not modelled by rotordrive's blade model"),
-                "remove the key; blades are straight Euler-Bernoulli beams with uncoupled flap, lag and torsion (see docs/rotor.md)",
+                "remove the key; blades are straight Euler-Bernoulli beams whose torsion is uncoupled from bending (see docs/rotor.md)",
             );
             f.raw(key);
         }
@@ -366,7 +374,7 @@ fn read_inline_sections(
         };
         let label = format!("{element} section {}", i + 1);
         let mut f = Fields::new(t, item.span(), label.clone());
-        let mut values = [None; 7];
+        let mut values = [None; SECTION_KEY_COUNT];
         for (slot, (key, q)) in values.iter_mut().zip(SECTION_KEYS) {
             *slot = f.quantity(sink, key, *q).map(|x| x.0);
         }

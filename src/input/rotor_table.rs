@@ -4,7 +4,7 @@
 
 use std::ops::Range;
 
-use super::blade_section::{section_from, SECTION_KEYS};
+use super::blade_section::{section_from, SECTION_KEYS, SECTION_KEY_COUNT};
 use super::fields::Sink;
 use super::source::SourceFile;
 use crate::model::BladeSection;
@@ -94,7 +94,7 @@ pub fn read_section_table(
             ok = false;
             continue;
         }
-        let mut values = [None; 7];
+        let mut values = [None; SECTION_KEY_COUNT];
         for ((cell_span, cell), (key, unit)) in row.into_iter().zip(&columns) {
             let quantity = SECTION_KEYS[*key].1;
             let text = format!("{} {unit}", cell.trim());

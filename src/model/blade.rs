@@ -19,6 +19,9 @@ pub struct BladeSection {
     /// Flapwise minus lagwise section inertia, kg m: the propeller-moment
     /// coefficient (seed 001 eq. 7); defaults to `polar_inertia` (thin section).
     pub propeller_inertia: Option<f64>,
+    /// Built-in twist at this radius, rad, positive nose up; the section's
+    /// structural pitch is the rotor's collective pitch plus this.
+    pub twist: f64,
 }
 
 /// A hinge of an articulated blade: its radius and restraint.

@@ -75,7 +75,9 @@
 //! last term is the parametric work of a speed-dependent stiffness, zero at constant
 //! speed and fourth order in the amplitude for free vibration about rest. Flap and
 //! torsion do not enter: in this linear model they take no torque about the rotor axis
-//! (the torsional drive train does not load them), so they are not simulated.
+//! (the torsional drive train does not load them), so they are not simulated. A
+//! pitched blade whose lag and flap are coupled (`RotorBeams::coupled`) would load the
+//! hub through flap as well: such rotors are refused here.
 
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::fem::{
@@ -221,6 +223,17 @@ impl LagMesh {
 }
 
 fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, SimulateError> {
+    if rotor.beams.coupled.is_some() {
+        // A pitched blade's collective flap loads the hub through the coupled
+        // stiffness; a lag-only basis would drop that path silently.
+        return Err(SimulateError::setup(
+            format!(
+                "rotor `{}` ({}): its structural pitch couples lag and flap, and the time-domain blade model carries lag only",
+                rotor.name, rotor.origin
+            ),
+            "simulate a copy of the model with pitch = 0 and no section twist (the modal analyses `modes`, `campbell` and `sweep` take the coupling)",
+        ));
+    }
     let blade = &rotor.beams.lag;
     let speed = model.node_speed(rotor.hub).abs();
     let nb = rotor.blades as f64;

@@ -46,7 +46,9 @@ pub enum CoupledBladeError {
         flap: f64,
     },
     /// The beams' station intervals or masses differ.
-    #[error("the lag and flap beams have different station intervals or masses (interval {index})")]
+    #[error(
+        "the lag and flap beams have different station intervals or masses (interval {index})"
+    )]
     SectionMismatch {
         /// First interval that differs.
         index: usize,
