@@ -22,6 +22,15 @@
 //! Torsion stays uncoupled (no mass or tension offset from the elastic axis,
 //! no steady deflection in vacuum).
 
+pub mod branch;
+pub mod frequencies;
+pub(crate) mod small;
+pub mod transfer;
+
+pub use branch::CoupledBranch;
+pub use frequencies::{coupled_blade_frequencies, coupled_modes_below};
+pub use transfer::{CoupledIntegrator, CoupledTransfer};
+
 use thiserror::Error;
 
 use super::blade::{Blade, Root};
@@ -46,7 +55,9 @@ pub enum CoupledBladeError {
         flap: f64,
     },
     /// The beams' station intervals or masses differ.
-    #[error("the lag and flap beams have different station intervals or masses (interval {index})")]
+    #[error(
+        "the lag and flap beams have different station intervals or masses (interval {index})"
+    )]
     SectionMismatch {
         /// First interval that differs.
         index: usize,

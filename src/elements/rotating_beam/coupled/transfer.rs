@@ -1,0 +1,488 @@
+//! Field transfer of a pitched blade: the 8-state coupled lag-flap system
+//! integrated over a span by Gauss-Legendre collocation.
+//!
+//! # State and equations
+//! u = (v, w) (lag, flap), E(x) the rotor-frame stiffness tensor of
+//! [`CoupledBlade::tensor_in`]. With M = E u'' (2-vector moment) and
+//! S = M' - T u' (the shear conjugate to u), the field equations
+//! (E u'')'' - (T u')' = m W u + [m omega^2 (r0 + x) phi, 0],
+//! W = diag(omega^2 + Omega^2, omega^2), read as the first-order system
+//!
+//! ```text
+//! u'    = u'               M' = S + T u'
+//! (u')' = E^-1 M           S' = m W u + (m omega^2 (r0 + x) phi, 0)
+//! ```
+//!
+//! State order y = (v, w, v', w', M_v, M_w, S_v, S_w): the first four are
+//! the displacements U = (u, u'), the last four the loads V = (M, S). At
+//! theta = 0, E is diagonal and the system splits into the scalar lag
+//! states (0, 2, 4, 6) and flap states (1, 3, 5, 7) of `transfer.rs`.
+//! E^-1 = R diag(1/EI_lag, 1/EI_flap) R^T is the rotated tensor of the
+//! compliances. For two solutions (hub held),
+//!
+//! ```text
+//! d/dx (u1.S2 - u1'.M2 + M1.u2' - S1.u2)
+//!   = u1'.S2 + u1.m W u2 - (E^-1 M1).M2 - u1'.(S2 + T u2')
+//!     + (S1 + T u1').u2' + M1.E^-1 M2 - m W u1.u2 - S1.u2' = 0
+//! ```
+//!
+//! term by term, because E^-1 and W are symmetric (T is a scalar): the
+//! transfer is symplectic for that form.
+//!
+//! # Method
+//! theta is linear in x, so E^-1 holds cos and sin of a linear function
+//! and the Taylor recurrence of the scalar transfer does not close. The
+//! coefficients are entire in x except for the poles of 1/EI_lag and
+//! 1/EI_flap (EI linear), so the s-stage Gauss-Legendre collocation
+//! method (order 2s, A-stable and symplectic: it keeps every quadratic
+//! invariant of a linear system) converges at its full order once the step
+//! resolves every scale: h k <= phase with k the largest local wave number
+//! (below), at most `phase` change of theta per step, and a step at most
+//! 0.25 `phase` of the distance to the nearer pole of 1/EI_lag, 1/EI_flap
+//! (5.3 steps at the default phase; the steps shrink towards a pole as in
+//! the Taylor steps of `transfer.rs`). The s-stage method is the (s, s) Pade approximant of exp(z) on
+//! constant coefficients, with a local error of
+//! (s!)^2 / ((2s)! (2s + 1)!) z^(2s+1): for s = 6 and z = 0.75 that is
+//! 4e-15 per step, below the rounding of the step itself, so the
+//! defaults (`DEFAULT_STAGES`, `DEFAULT_PHASE`) give the transfer to
+//! rounding (test `step_halving_changes_nothing`).
+//!
+//! Each step solves (I - h a (x) A) K = [A_i | b_i] for the 8s stage
+//! derivatives of the 8 unit states and of phi, in scaled variables
+//! y = diag(1, 1, k, k, E0 k^2, E0 k^2, E0 k^3, E0 k^3) y^ (E0 the
+//! geometric mean of the principal stiffnesses at the span middle), so
+//! that every entry of the scaled system is O(1) and the LU of the
+//! collocation system loses no digits to units.
+//!
+//! Local wave number: k = max((m max(|omega^2 + Omega^2|, |omega^2|) /
+//! EI_min)^(1/4), sqrt(T / EI_min)), EI_min = min(EI_lag, EI_flap): the
+//! largest root of det(E s^4 - T s^2 - m W) = 0 is at most about that.
+
+use super::super::blade::Interval;
+use super::super::dense::lu_solve;
+use super::super::gauss::GaussRule;
+use super::CoupledBlade;
+
+/// Transfer over a span: y(x_b) = `matrix` y(x_a) + `load` phi.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoupledTransfer {
+    /// 8x8 transfer of (v, w, v', w', M_v, M_w, S_v, S_w).
+    pub matrix: [[f64; 8]; 8],
+    /// State at x_b from a zero state at x_a and unit hub rotation phi = 1.
+    pub load: [f64; 8],
+}
+
+/// Default Gauss stages (order 12).
+pub const DEFAULT_STAGES: usize = 6;
+
+/// Default largest k h (and change of theta and ln EI) per step.
+pub const DEFAULT_PHASE: f64 = 0.75;
+
+/// Largest step as a fraction of `phase` times the distance to the nearer
+/// pole of 1/EI: at the default phase a pole stays 5.3 steps away, where
+/// the Bernstein-ellipse bound of the s = 6 Gauss rule, rho^(-2s) with
+/// rho = 23, is 4e-17 (0.4, a pole 3.3 steps away, left 1e-12 under step
+/// halving on the test taper).
+const POLE_FRACTION: f64 = 0.25;
+
+/// Propagator with the phi column: rows of the 8 states, columns the 8
+/// unit states and phi (the row of phi, constant, is implicit).
+type P9 = [[f64; 9]; 8];
+
+/// Gauss collocation integrator of the coupled field equations.
+#[derive(Clone, Debug)]
+pub struct CoupledIntegrator {
+    rule: GaussRule,
+    phase: f64,
+}
+
+impl Default for CoupledIntegrator {
+    fn default() -> Self {
+        CoupledIntegrator::new(DEFAULT_STAGES, DEFAULT_PHASE)
+    }
+}
+
+/// Frequency-dependent constants of the field equations.
+struct Problem {
+    r0: f64,
+    omega_rot2: f64,
+    /// omega^2 + Omega^2 (lag) and omega^2 (flap), multiplying m u in S'.
+    w2: [f64; 2],
+    /// omega^2 for the hub load on S_v.
+    load2: f64,
+}
+
+impl CoupledIntegrator {
+    /// `stages`-point Gauss collocation (order 2 `stages`) with steps of at
+    /// most `phase` radians of k h and of change of theta and ln EI.
+    pub fn new(stages: usize, phase: f64) -> Self {
+        CoupledIntegrator {
+            rule: GaussRule::new(stages.max(1)),
+            phase: phase.max(1e-6),
+        }
+    }
+
+    /// Transfer of `blade` over [x_a, x_b] (m from the root, x_a <= x_b) at
+    /// omega^2 = `omega2` (negative allowed: the equations hold omega only
+    /// as omega^2) and rotor speed `omega_rot` (rad/s). Spans crossing
+    /// stations are split at them.
+    pub fn transfer_squared(
+        &self,
+        blade: &CoupledBlade,
+        omega_rot: f64,
+        omega2: f64,
+        x_a: f64,
+        x_b: f64,
+    ) -> CoupledTransfer {
+        let omega_rot2 = omega_rot * omega_rot;
+        let problem = Problem {
+            r0: blade.lag().root_radius(),
+            omega_rot2,
+            w2: [omega2 + omega_rot2, omega2],
+            load2: omega2,
+        };
+        let lag = blade.lag();
+        let mut total = identity();
+        let first = lag.interval_index(x_a);
+        let last = lag.interval_index(x_b);
+        for i in first..=last {
+            let iv = &lag.intervals()[i];
+            let (s0, s1) = (x_a.max(iv.x0), x_b.min(iv.x1));
+            if s1 > s0 {
+                total = compose(&self.span(blade, &problem, i, s0, s1), &total);
+            }
+        }
+        CoupledTransfer {
+            matrix: std::array::from_fn(|r| std::array::from_fn(|c| total[r][c])),
+            load: std::array::from_fn(|r| total[r][8]),
+        }
+    }
+
+    /// Transfer at `omega` (rad/s); see [`CoupledIntegrator::transfer_squared`].
+    pub fn transfer(
+        &self,
+        blade: &CoupledBlade,
+        omega_rot: f64,
+        omega: f64,
+        x_a: f64,
+        x_b: f64,
+    ) -> CoupledTransfer {
+        self.transfer_squared(blade, omega_rot, omega * omega, x_a, x_b)
+    }
+
+    /// Propagator over [s0, s1] inside station interval `i`.
+    fn span(&self, blade: &CoupledBlade, p: &Problem, i: usize, s0: f64, s1: f64) -> P9 {
+        let span = s1 - s0;
+        let (lag, flap) = (&blade.lag().intervals()[i], &blade.flap().intervals()[i]);
+        let k = p
+            .wave_number(blade, i, s0)
+            .max(p.wave_number(blade, i, s1))
+            .max(1.0 / span);
+        let slope = |iv: &Interval| (iv.stiffness[1] - iv.stiffness[0]) / iv.length();
+        let (lag_slope, flap_slope) = (slope(lag), slope(flap));
+        let pitch_rate = (blade.pitch_in(i, s1) - blade.pitch_in(i, s0)).abs() / span;
+        let mid = 0.5 * (s0 + s1);
+        let e0 = (lag.stiffness_at(mid) * flap.stiffness_at(mid)).sqrt();
+        let scale = [
+            1.0,
+            1.0,
+            k,
+            k,
+            e0 * k * k,
+            e0 * k * k,
+            e0 * k * k * k,
+            e0 * k * k * k,
+        ];
+        let mut y = identity();
+        let mut x = s0;
+        while x < s1 {
+            // Distance to the nearer pole of 1/EI (EI linear in the interval).
+            let pole = (lag.stiffness_at(x) / lag_slope.abs())
+                .min(flap.stiffness_at(x) / flap_slope.abs());
+            let limit = (self.phase / k)
+                .min(self.phase / pitch_rate)
+                .min(POLE_FRACTION * self.phase * pole);
+            let left = s1 - x;
+            // Two equal steps rather than a long one and a sliver.
+            let h = if limit >= left {
+                left
+            } else if 2.0 * limit >= left {
+                0.5 * left
+            } else {
+                limit
+            };
+            y = compose(&self.step(blade, p, i, &scale, x, h), &y);
+            x = if h == left { s1 } else { x + h };
+        }
+        for (r, row) in y.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().take(8).enumerate() {
+                *v *= scale[r] / scale[c];
+            }
+            row[8] *= scale[r];
+        }
+        y
+    }
+
+    /// One collocation step [x, x + h] in scaled variables:
+    /// E = [I | 0] + h sum_i b_i K_i with (I - h a (x) A) K = [A_i | b_i].
+    fn step(
+        &self,
+        blade: &CoupledBlade,
+        p: &Problem,
+        i: usize,
+        scale: &[f64; 8],
+        x: f64,
+        h: f64,
+    ) -> P9 {
+        let st = self.rule.len();
+        let dim = 8 * st;
+        let stages: Vec<P9> = self
+            .rule
+            .nodes
+            .iter()
+            .map(|c| p.scaled_matrix(blade, i, scale, x + c * h))
+            .collect();
+        let mut g = vec![0.0; dim * dim];
+        let mut rhs = vec![0.0; dim * 9];
+        for (a, stage) in stages.iter().enumerate() {
+            for b in 0..st {
+                let f = h * self.rule.tableau[a][b];
+                for r in 0..8 {
+                    for c in 0..8 {
+                        g[(8 * a + r) * dim + 8 * b + c] = -f * stage[r][c];
+                    }
+                }
+            }
+            for r in 0..8 {
+                g[(8 * a + r) * dim + 8 * a + r] += 1.0;
+                rhs[(8 * a + r) * 9..(8 * a + r) * 9 + 9].copy_from_slice(&stage[r]);
+            }
+        }
+        lu_solve(dim, &mut g, &mut rhs, 9);
+        let mut e = identity();
+        for a in 0..st {
+            let w = h * self.rule.weights[a];
+            for (r, row) in e.iter_mut().enumerate() {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v += w * rhs[(8 * a + r) * 9 + c];
+                }
+            }
+        }
+        e
+    }
+}
+
+impl Problem {
+    /// Largest local wave number at x in interval `i`, 1/m.
+    fn wave_number(&self, blade: &CoupledBlade, i: usize, x: f64) -> f64 {
+        let (lag, flap) = (&blade.lag().intervals()[i], &blade.flap().intervals()[i]);
+        let ei = lag.stiffness_at(x).min(flap.stiffness_at(x));
+        let t = self.omega_rot2 * lag.tension_per_omega2(self.r0, x);
+        let w2 = self.w2[0].abs().max(self.w2[1].abs());
+        (lag.mass_at(x) * w2 / ei)
+            .powf(0.25)
+            .max((t.max(0.0) / ei).sqrt())
+    }
+
+    /// S^-1 [A | b] S at x: the scaled system matrix and load column.
+    fn scaled_matrix(&self, blade: &CoupledBlade, i: usize, s: &[f64; 8], x: f64) -> P9 {
+        let (lag, flap) = (&blade.lag().intervals()[i], &blade.flap().intervals()[i]);
+        let m = lag.mass_at(x);
+        let t = self.omega_rot2 * lag.tension_per_omega2(self.r0, x);
+        let compliance = super::rotor_frame_tensor(
+            1.0 / lag.stiffness_at(x),
+            1.0 / flap.stiffness_at(x),
+            blade.pitch_in(i, x),
+        );
+        let mut a = [[0.0; 9]; 8];
+        for d in 0..2 {
+            a[d][2 + d] = 1.0;
+            for (e, c) in compliance[d].iter().enumerate() {
+                a[2 + d][4 + e] = *c;
+            }
+            a[4 + d][6 + d] = 1.0;
+            a[4 + d][2 + d] = t;
+            a[6 + d][d] = m * self.w2[d];
+        }
+        a[6][8] = m * self.load2 * (self.r0 + x);
+        for (r, row) in a.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().take(8).enumerate() {
+                *v *= s[c] / s[r];
+            }
+            row[8] /= s[r];
+        }
+        a
+    }
+}
+
+fn identity() -> P9 {
+    std::array::from_fn(|r| std::array::from_fn(|c| if r == c { 1.0 } else { 0.0 }))
+}
+
+/// a after b for propagators with the implicit constant phi row.
+fn compose(a: &P9, b: &P9) -> P9 {
+    let mut c = [[0.0; 9]; 8];
+    for (ci, ai) in c.iter_mut().zip(a) {
+        for (k, bk) in b.iter().enumerate() {
+            for (cij, bkj) in ci.iter_mut().zip(bk) {
+                *cij += ai[k] * bkj;
+            }
+        }
+        ci[8] += ai[8];
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::blade::{Bending, Blade, Root, Station};
+    use super::super::super::transfer::{FieldIntegrator, FieldTransfer};
+    use super::*;
+
+    /// A strong taper (EI_lag 6 -> 3 -> 1.5, EI_flap 1 -> 0.5 -> 0.2,
+    /// m 1 -> 0.7 -> 0.3, hub radius 0.1) with the given pitch per interval.
+    pub(crate) fn tapered(pitch: [[f64; 2]; 2]) -> CoupledBlade {
+        let beam = |ei: [f64; 3]| {
+            let st = |radius, mass, stiffness| Station {
+                radius,
+                mass,
+                stiffness,
+            };
+            Blade::new(
+                &[
+                    st(0.1, 1.0, ei[0]),
+                    st(0.6, 0.7, ei[1]),
+                    st(1.1, 0.3, ei[2]),
+                ],
+                Root::Clamped,
+            )
+            .unwrap()
+        };
+        CoupledBlade::new(beam([6.0, 3.0, 1.5]), beam([1.0, 0.5, 0.2]), pitch.to_vec()).unwrap()
+    }
+
+    /// (Omega, omega): static, low, around the fifth flap mode, imaginary.
+    const CASES: [(f64, f64); 4] = [(0.0, 3.0), (12.0, 40.0), (12.0, 220.0), (4.0, 1e-3)];
+
+    /// Largest difference, relative to each row's largest entry of `b`
+    /// (the load compared against the same row scale or its own size).
+    fn rel(a: &CoupledTransfer, b: &CoupledTransfer) -> f64 {
+        let mut worst: f64 = 0.0;
+        for r in 0..8 {
+            let scale = b.matrix[r].iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for c in 0..8 {
+                worst = worst.max((a.matrix[r][c] - b.matrix[r][c]).abs() / scale);
+            }
+            worst = worst.max((a.load[r] - b.load[r]).abs() / b.load[r].abs().max(scale));
+        }
+        worst
+    }
+
+    /// At theta = 0 the coupled transfer is the scalar lag transfer on the
+    /// states (0, 2, 4, 6) and the scalar flap transfer on (1, 3, 5, 7),
+    /// zero across, with the hub load on lag only. The scalar transfers are
+    /// Taylor series summed to rounding (another method); 1e-12 of each
+    /// row's largest entry allows the rounding of both over ~20 steps.
+    #[test]
+    fn untwisted_transfer_is_the_scalar_lag_and_flap_transfers() {
+        let blade = tapered([[0.0, 0.0], [0.0, 0.0]]);
+        let coupled = CoupledIntegrator::default();
+        let scalar = FieldIntegrator::default();
+        for (omega_rot, omega) in CASES {
+            let c = coupled.transfer(&blade, omega_rot, omega, 0.0, 1.0);
+            let mut worst: f64 = 0.0;
+            for (d, beam, bending) in [
+                (0, blade.lag(), Bending::Lag),
+                (1, blade.flap(), Bending::Flap),
+            ] {
+                let s: FieldTransfer = scalar.transfer(beam, bending, omega_rot, omega, 0.0, 1.0);
+                for p in 0..4 {
+                    let scale = s.matrix[p].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    for q in 0..4 {
+                        let got = c.matrix[2 * p + d][2 * q + d];
+                        worst = worst.max((got - s.matrix[p][q]).abs() / scale);
+                        // The other direction's columns: exactly uncoupled.
+                        assert_eq!(c.matrix[2 * p + d][2 * q + 1 - d], 0.0);
+                    }
+                    let load = c.load[2 * p + d];
+                    worst = worst.max((load - s.load[p]).abs() / s.load[p].abs().max(scale));
+                }
+            }
+            assert!(worst < 1e-12, "Omega {omega_rot} omega {omega}: {worst:e}");
+        }
+    }
+
+    /// Phi^T J Phi = J for the form u1.S2 - u1'.M2 + M1.u2' - S1.u2, on a
+    /// twisted (0.3 -> -0.2 -> 0.6 rad) tapered blade; each entry relative
+    /// to the product of the column norms involved (the rounding scale).
+    #[test]
+    fn transfer_is_symplectic() {
+        let blade = tapered([[0.3, -0.2], [-0.2, 0.6]]);
+        let mut j = [[0.0; 8]; 8];
+        for d in 0..2 {
+            j[d][6 + d] = 1.0;
+            j[2 + d][4 + d] = -1.0;
+            j[4 + d][2 + d] = 1.0;
+            j[6 + d][d] = -1.0;
+        }
+        for (omega_rot, omega) in CASES {
+            let phi = CoupledIntegrator::default()
+                .transfer(&blade, omega_rot, omega, 0.0, 1.0)
+                .matrix;
+            let mut worst: f64 = 0.0;
+            for r in 0..8 {
+                for c in 0..8 {
+                    let mut v = 0.0;
+                    let mut size = 0.0;
+                    for p in 0..8 {
+                        for q in 0..8 {
+                            v += phi[p][r] * j[p][q] * phi[q][c];
+                            size += (phi[p][r] * j[p][q] * phi[q][c]).abs();
+                        }
+                    }
+                    worst = worst.max((v - j[r][c]).abs() / size.max(1.0));
+                }
+            }
+            assert!(worst < 1e-12, "Omega {omega_rot} omega {omega}: {worst:e}");
+        }
+    }
+
+    /// At the default stages and phase the transfer is converged to
+    /// rounding: halving every step changes it by < 1e-12 (relative to
+    /// each row's largest entry).
+    #[test]
+    fn step_halving_changes_nothing() {
+        let blade = tapered([[0.3, -0.2], [-0.2, 0.6]]);
+        let full = CoupledIntegrator::default();
+        let half = CoupledIntegrator::new(DEFAULT_STAGES, 0.5 * DEFAULT_PHASE);
+        for (omega_rot, omega) in CASES {
+            let e = rel(
+                &full.transfer(&blade, omega_rot, omega, 0.0, 1.0),
+                &half.transfer(&blade, omega_rot, omega, 0.0, 1.0),
+            );
+            assert!(e < 1e-12, "Omega {omega_rot} omega {omega}: {e:e}");
+        }
+    }
+
+    /// With s = 2 and 3 stages the error against the converged default
+    /// falls by 2^(2s) when the step is halved (rate within 0.5 of 2s).
+    #[test]
+    fn collocation_converges_at_order_2s() {
+        let blade = tapered([[0.3, -0.2], [-0.2, 0.6]]);
+        let reference = CoupledIntegrator::default().transfer(&blade, 8.0, 40.0, 0.0, 1.0);
+        for s in [2usize, 3] {
+            let err = |phase| {
+                rel(
+                    &CoupledIntegrator::new(s, phase).transfer(&blade, 8.0, 40.0, 0.0, 1.0),
+                    &reference,
+                )
+            };
+            let (e1, e2) = (err(0.5), err(0.25));
+            let rate = (e1 / e2).log2();
+            assert!(
+                (rate - 2.0 * s as f64).abs() < 0.5,
+                "s={s}: {e1:e} {e2:e} rate {rate}"
+            );
+        }
+    }
+}
