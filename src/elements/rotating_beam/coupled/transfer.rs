@@ -47,12 +47,38 @@
 //! defaults (`DEFAULT_STAGES`, `DEFAULT_PHASE`) give the transfer to
 //! rounding (test `step_halving_changes_nothing`).
 //!
-//! Each step solves (I - h a (x) A) K = [A_i | b_i] for the 8s stage
-//! derivatives of the 8 unit states and of phi, in scaled variables
+//! Each step works in scaled variables
 //! y = diag(1, 1, k, k, E0 k^2, E0 k^2, E0 k^3, E0 k^3) y^ (E0 the
-//! geometric mean of the principal stiffnesses at the span middle), so
-//! that every entry of the scaled system is O(1) and the LU of the
-//! collocation system loses no digits to units.
+//! geometric mean of the principal stiffnesses at the span middle), in
+//! which the system reads u' = P p, p' = C M, M' = T p + Q S,
+//! S' = W u + b phi with the constants P = Q = k and the scaled E^-1 (C),
+//! T, m W and load (b) all O(1), so that no elimination loses digits to
+//! units.
+//!
+//! # Condensed stage equations
+//! The s stage values Y_i = Y_0 + h sum_j a_ij Y'_j of the Gauss method
+//! would make a dense 8s x 8s system. Stacking each block over the stages
+//! (Ah = h a (x) I2; Cd, Td, Wd block-diagonal over the stages; B the
+//! stacked load), the stage equations are
+//!
+//! ```text
+//! U = U0 + P Ah p             S = S0 + Ah (Wd U + B)
+//! M = M0 + Ah (Td p + Q S)    p = p0 + Ah Cd M
+//! ```
+//!
+//! and substituting the first three into the last leaves 2s equations for
+//! the slopes alone:
+//!
+//! ```text
+//! [I - Ah Cd (Ah Td + P Q Ah Ah Wd Ah)] p = p0 + Ah Cd (M0 + Q Ah (S0 + Ah (Wd U0 + B)))
+//! ```
+//!
+//! (12 x 12 for s = 6, with the 8 unit states and phi as 9 right-hand
+//! sides). U, S and M follow, and the step is Y_0 + h sum_i b_i Y'_i. This
+//! is the same collocation solution, found by block elimination: a
+//! singular reduced matrix would mean a singular full one (a step beyond
+//! the stability region, excluded by k h <= phase). It cut the cost of a
+//! hub contribution from 5.2e6 to 1.8e6 instructions (BENCHMARKS.md).
 //!
 //! Local wave number: k = max((m max(|omega^2 + Omega^2|, |omega^2|) /
 //! EI_min)^(1/4), sqrt(T / EI_min)), EI_min = min(EI_lag, EI_flap): the
@@ -223,8 +249,8 @@ impl CoupledIntegrator {
         y
     }
 
-    /// One collocation step [x, x + h] in scaled variables:
-    /// E = [I | 0] + h sum_i b_i K_i with (I - h a (x) A) K = [A_i | b_i].
+    /// One collocation step [x, x + h] in scaled variables, condensed on
+    /// the slopes (see "Condensed stage equations" in the module docs).
     fn step(
         &self,
         blade: &CoupledBlade,
@@ -235,40 +261,166 @@ impl CoupledIntegrator {
         h: f64,
     ) -> P9 {
         let st = self.rule.len();
-        let dim = 8 * st;
-        let stages: Vec<P9> = self
+        let n = 2 * st;
+        let c: Vec<Stage> = self
             .rule
             .nodes
             .iter()
-            .map(|c| p.scaled_matrix(blade, i, scale, x + c * h))
+            .map(|node| p.stage(blade, i, scale, x + node * h))
             .collect();
-        let mut g = vec![0.0; dim * dim];
-        let mut rhs = vec![0.0; dim * 9];
-        for (a, stage) in stages.iter().enumerate() {
-            for b in 0..st {
-                let f = h * self.rule.tableau[a][b];
-                for r in 0..8 {
-                    for c in 0..8 {
-                        g[(8 * a + r) * dim + 8 * b + c] = -f * stage[r][c];
-                    }
-                }
+        let (pk, qk) = (scale[2] / scale[0], scale[6] / scale[4]);
+        let ah = |v: &Stacked| self.tableau_times(h, v);
+        // Inputs: the 8 unit states and phi, per stage.
+        let unit = |state: usize| {
+            Stacked::from_fn(n, 9, |row, col| f64::from(u8::from(col == state + row % 2)))
+        };
+        let (u0, p0, m0, s0) = (unit(0), unit(2), unit(4), unit(6));
+        let load = Stacked::from_fn(n, 9, |row, col| {
+            if col == 8 && row % 2 == 0 {
+                c[row / 2].load
+            } else {
+                0.0
             }
-            for r in 0..8 {
-                g[(8 * a + r) * dim + 8 * a + r] += 1.0;
-                rhs[(8 * a + r) * 9..(8 * a + r) * 9 + 9].copy_from_slice(&stage[r]);
-            }
-        }
-        lu_solve(dim, &mut g, &mut rhs, 9);
+        });
+        let wd = |v: &Stacked| {
+            v.block_diagonal(|stage, d, e| if d == e { c[stage].inertia[d] } else { 0.0 })
+        };
+        let td = |v: &Stacked| {
+            v.block_diagonal(|stage, d, e| if d == e { c[stage].tension } else { 0.0 })
+        };
+        let cd = |v: &Stacked| v.block_diagonal(|stage, d, e| c[stage].compliance[d][e]);
+        // G = I - Ah Cd (Ah Td + P Q Ah Ah Wd Ah), on the unit columns.
+        let eye = Stacked::from_fn(n, n, |row, col| f64::from(u8::from(row == col)));
+        let inner = ah(&td(&eye)).plus(pk * qk, &ah(&ah(&wd(&ah(&eye)))));
+        let mut g = eye.plus(-1.0, &ah(&cd(&inner)));
+        // R = Y0p + Ah Cd (Y0M + Q Ah (Y0S + Ah (Wd Y0u + B))).
+        let forcing = wd(&u0).plus(1.0, &load);
+        let shear = s0.plus(1.0, &ah(&forcing));
+        let moment = m0.plus(qk, &ah(&shear));
+        let mut slope = p0.plus(1.0, &ah(&cd(&moment)));
+        lu_solve(n, &mut g.data, &mut slope.data, 9);
+        let disp = u0.plus(pk, &ah(&slope));
+        let shear = s0.plus(1.0, &ah(&wd(&disp).plus(1.0, &load)));
+        let moment = m0.plus(1.0, &ah(&td(&slope).plus(qk, &shear)));
+        // Stage derivatives of (u, u', M, S).
+        let k = [
+            slope.times(pk),
+            cd(&moment),
+            td(&slope).plus(qk, &shear),
+            wd(&disp).plus(1.0, &load),
+        ];
         let mut e = identity();
-        for a in 0..st {
-            let w = h * self.rule.weights[a];
-            for (r, row) in e.iter_mut().enumerate() {
-                for (c, v) in row.iter_mut().enumerate() {
-                    *v += w * rhs[(8 * a + r) * 9 + c];
+        for (a, w) in self.rule.weights.iter().enumerate() {
+            for (block, kb) in k.iter().enumerate() {
+                for d in 0..2 {
+                    let row = &mut e[2 * block + d];
+                    for (col, v) in row.iter_mut().enumerate() {
+                        *v += h * w * kb.at(2 * a + d, col);
+                    }
                 }
             }
         }
         e
+    }
+
+    /// h (a (x) I2) v: the tableau acting on the stage index of each (v, w) pair.
+    fn tableau_times(&self, h: f64, v: &Stacked) -> Stacked {
+        let mut out = Stacked::zeros(v.rows, v.cols);
+        for (a, coefficients) in self.rule.tableau.iter().enumerate() {
+            for (b, t) in coefficients.iter().enumerate() {
+                let f = h * t;
+                for d in 0..2 {
+                    for (x, y) in out.row_mut(2 * a + d).iter_mut().zip(v.row(2 * b + d)) {
+                        *x += f * y;
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Scaled coefficients of the field equations at one stage.
+struct Stage {
+    /// E^-1 in scaled variables.
+    compliance: [[f64; 2]; 2],
+    /// T in scaled variables.
+    tension: f64,
+    /// m W (diagonal) in scaled variables.
+    inertia: [f64; 2],
+    /// Hub load on S_v per unit phi, scaled.
+    load: f64,
+}
+
+/// A matrix of 2s stage rows (stage-major, then v and w), row-major.
+struct Stacked {
+    rows: usize,
+    cols: usize,
+    data: Vec<f64>,
+}
+
+impl Stacked {
+    fn from_fn(rows: usize, cols: usize, f: impl Fn(usize, usize) -> f64) -> Self {
+        let data = (0..rows * cols).map(|k| f(k / cols, k % cols)).collect();
+        Stacked { rows, cols, data }
+    }
+
+    fn at(&self, row: usize, col: usize) -> f64 {
+        self.data[row * self.cols + col]
+    }
+
+    /// alpha self.
+    fn times(&self, alpha: f64) -> Stacked {
+        Stacked {
+            rows: self.rows,
+            cols: self.cols,
+            data: self.data.iter().map(|a| alpha * a).collect(),
+        }
+    }
+
+    /// self + alpha other.
+    fn plus(&self, alpha: f64, other: &Stacked) -> Stacked {
+        Stacked {
+            rows: self.rows,
+            cols: self.cols,
+            data: self
+                .data
+                .iter()
+                .zip(&other.data)
+                .map(|(a, b)| a + alpha * b)
+                .collect(),
+        }
+    }
+
+    /// diag_i(B_i) self with the 2x2 blocks B_i[d][e] = `block(i, d, e)`.
+    fn block_diagonal(&self, block: impl Fn(usize, usize, usize) -> f64) -> Stacked {
+        let mut out = Stacked::zeros(self.rows, self.cols);
+        for row in 0..self.rows {
+            let (a, d) = (row / 2, row % 2);
+            for e in 0..2 {
+                let f = block(a, d, e);
+                for (x, y) in out.row_mut(row).iter_mut().zip(self.row(2 * a + e)) {
+                    *x += f * y;
+                }
+            }
+        }
+        out
+    }
+
+    fn zeros(rows: usize, cols: usize) -> Self {
+        Stacked {
+            rows,
+            cols,
+            data: vec![0.0; rows * cols],
+        }
+    }
+
+    fn row(&self, row: usize) -> &[f64] {
+        &self.data[row * self.cols..(row + 1) * self.cols]
+    }
+
+    fn row_mut(&mut self, row: usize) -> &mut [f64] {
+        &mut self.data[row * self.cols..(row + 1) * self.cols]
     }
 }
 
@@ -284,8 +436,9 @@ impl Problem {
             .max((t.max(0.0) / ei).sqrt())
     }
 
-    /// S^-1 [A | b] S at x: the scaled system matrix and load column.
-    fn scaled_matrix(&self, blade: &CoupledBlade, i: usize, s: &[f64; 8], x: f64) -> P9 {
+    /// The scaled coefficients at x (y = diag(s) y^): E^-1 s_M / s_u',
+    /// T s_u' / s_M, m W s_u / s_S and the load / s_S.
+    fn stage(&self, blade: &CoupledBlade, i: usize, s: &[f64; 8], x: f64) -> Stage {
         let (lag, flap) = (&blade.lag().intervals()[i], &blade.flap().intervals()[i]);
         let m = lag.mass_at(x);
         let t = self.omega_rot2 * lag.tension_per_omega2(self.r0, x);
@@ -294,24 +447,12 @@ impl Problem {
             1.0 / flap.stiffness_at(x),
             blade.pitch_in(i, x),
         );
-        let mut a = [[0.0; 9]; 8];
-        for d in 0..2 {
-            a[d][2 + d] = 1.0;
-            for (e, c) in compliance[d].iter().enumerate() {
-                a[2 + d][4 + e] = *c;
-            }
-            a[4 + d][6 + d] = 1.0;
-            a[4 + d][2 + d] = t;
-            a[6 + d][d] = m * self.w2[d];
+        Stage {
+            compliance: compliance.map(|row| row.map(|v| v * s[4] / s[2])),
+            tension: t * s[2] / s[4],
+            inertia: self.w2.map(|w| m * w * s[0] / s[6]),
+            load: m * self.load2 * (self.r0 + x) / s[6],
         }
-        a[6][8] = m * self.load2 * (self.r0 + x);
-        for (r, row) in a.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().take(8).enumerate() {
-                *v *= s[c] / s[r];
-            }
-            row[8] /= s[r];
-        }
-        a
     }
 }
 
