@@ -22,6 +22,15 @@
 //! Torsion stays uncoupled (no mass or tension offset from the elastic axis,
 //! no steady deflection in vacuum).
 
+pub mod branch;
+pub mod frequencies;
+pub(crate) mod small;
+pub mod transfer;
+
+pub use branch::CoupledBranch;
+pub use frequencies::{coupled_blade_frequencies, coupled_modes_below};
+pub use transfer::{CoupledIntegrator, CoupledTransfer};
+
 use thiserror::Error;
 
 use super::blade::{Blade, Root};
