@@ -24,6 +24,12 @@
 
 use thiserror::Error;
 
+pub mod fem;
+pub use fem::{
+    assemble_coupled_blade, assemble_coupled_collective, coupled_element, coupled_fem_frequencies,
+    Component, CoupledElement, CoupledMatrices,
+};
+
 use super::blade::{Blade, Root};
 
 /// A blade whose lag and flap bending are coupled by its structural pitch.
