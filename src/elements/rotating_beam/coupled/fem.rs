@@ -32,12 +32,14 @@
 //! m, EI_lag, EI_flap and theta are linear there, so the mass and tension
 //! integrands are polynomials of degree <= 7 (exact, as for the scalar
 //! element), but E(x) carries cos^2 theta, sin theta cos theta of a linear
-//! theta and is not polynomial. The rule integrates cubic times the Taylor
-//! series of those to degree 11; measured against a 20-point rule on the
-//! 20-element convergence blade of the tests (pitch 0.3 rad, twist -0.3 rad,
-//! EI_lag / EI_flap = 3), the largest entry difference of the assembled
-//! stiffness is 1e-16 of its largest entry (rounding), test
-//! `six_point_quadrature_is_converged`.
+//! theta and is not polynomial (the rule is exact to degree 11, so only the
+//! Taylor terms of the trigonometric factors beyond degree 8 are missed).
+//! Measured against a 20-point rule on the 20-element convergence blade of
+//! the tests (pitch 0.3 rad, twist -0.3 rad, EI_lag / EI_flap = 3), the
+//! largest element stiffness entry differs by 8e-15 of the element's largest
+//! entry (10 points: 1.1e-15, the rounding level), far below the
+//! discretisation error of ~1e-9 at 80 elements (test
+//! `six_point_quadrature_is_converged`).
 //!
 //! # Assembly
 //! Nodes are the scalar element boundaries `fem::element_nodes` of the lag
@@ -403,9 +405,10 @@ pub fn coupled_fem_frequencies(
 /// mu and keep their relative accuracy. K is positive semi-definite for
 /// r0 >= 0 (the tension energy bounds the centrifugal softening:
 /// int m Omega^2 v^2 <= int T v'^2 when v(0) = 0), so any `shift` > 0 makes
-/// K + shift M definite; it only sets the floor of a rigid mode, which comes
-/// out within sqrt(rounding * shift) of 0. Negative lambda (rounding of a
-/// rigid mode) is reported as 0. Empty if a factorisation fails.
+/// K + shift M definite. A rigid mode comes out at the rounding of the
+/// assembled K, lambda ~ 1e-16 of the largest eigenvalue (2e-5 rad/s on a
+/// 16-element blade whose first elastic frequency is 16 rad/s); a negative
+/// lambda from that rounding is reported as 0. Empty if a factorisation fails.
 fn lowest_frequencies(fe: &CoupledMatrices, shift: f64, count: usize) -> Vec<f64> {
     let n = fe.mass.len();
     let m = Dense::from_fn(n, |i, j| fe.mass[i][j]);
@@ -789,10 +792,12 @@ mod tests {
                 f[2][mode]
             );
             if mode == 0 {
-                // Mode 1 is converged to rounding (~3e-10) already at 40
-                // elements (2e-9 relative error at 20 from the rate of the
-                // others): no order can be seen, only that it has converged.
-                assert!(a.abs() < 2e-9 * f[0][0] && b.abs() < 1e-9 * f[0][0]);
+                // Mode 1 (near-rigid lag on the hinge) is converged to the
+                // rounding of the assembled stiffness (changes of ~1e-9
+                // relative that flip sign with the quadrature) already at 20
+                // elements: no order can be seen, only that it has
+                // converged, 1e-8 being a tenth of mode 2's change.
+                assert!(a.abs() < 1e-8 * f[0][0] && b.abs() < 1e-8 * f[0][0]);
                 continue;
             }
             assert!(a > 0.0 && b > 0.0, "FEM converges from above: {a} {b}");
@@ -891,12 +896,27 @@ mod tests {
             assert_eq!(h.len(), 3);
             let shift = frequency_deviation(&c, &h);
             eprintln!("theta {theta}: held {h:.6?} free {c:.6?}, largest shift {shift:.1e}");
+            let (_, q) = modes(&free);
             if theta == 0.0 {
                 assert!(shift < 1e-10, "{shift}");
+                // Each mode is pure lag (with the hub) or pure flap: its
+                // other direction's nodal values vanish.
+                for shape in &q[..8] {
+                    let share = free.lag_kinetic_share(shape);
+                    let other = if share > 0.5 {
+                        Component::Flap
+                    } else {
+                        Component::Lag
+                    };
+                    let peak = shape.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+                    let rest = free.nodal(shape, other);
+                    // 1e-9: rounding of the eigenvectors (conditioning ~1e7).
+                    assert!(rest.iter().all(|v| v.abs() < 1e-9 * peak), "{rest:?}");
+                    assert!(share.min(1.0 - share) < 1e-12, "{share}");
+                }
             } else {
                 assert!(shift > 1e-6, "{shift}");
             }
-            let (_, q) = modes(&free);
             let n = free.mass.len();
             for i in 0..8 {
                 for j in 0..=i {
@@ -910,5 +930,25 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Hinged-free in both directions without spring, at Omega = 0, on a
+    /// free hub: three rigid modes (hub rotation, lag and flap about the
+    /// hinge, whose zero curvature the pitch cannot stiffen), then elastic ones.
+    #[test]
+    fn hinged_free_collective_has_three_rigid_modes() {
+        let hinge = Root::Hinged { spring: 0.0 };
+        let blade = CoupledBlade::new(
+            tapered(0.1, 3.0, hinge),
+            tapered(0.1, 1.0, hinge),
+            linear_pitch(0.3, -0.3),
+        )
+        .unwrap();
+        let fe = assemble_coupled_collective(&blade, 4, 0.5, 0.0, 16);
+        let f = lowest_frequencies(&fe, SHIFT, 4);
+        // A rigid eigenvalue is the rounding of the assembled stiffness,
+        // ~1e-16 of its largest eigenvalue (3e-10 here, 2e-5 rad/s); 1e-4 of
+        // the first elastic frequency (16.4) leaves a factor 80.
+        assert!(f[..3].iter().all(|v| *v < 1e-4 * f[3]), "{f:?}");
     }
 }
