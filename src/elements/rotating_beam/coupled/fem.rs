@@ -38,8 +38,8 @@
 //! the tests (pitch 0.3 rad, twist -0.3 rad, EI_lag / EI_flap = 3), the
 //! largest element stiffness entry differs by 8e-15 of the element's largest
 //! entry (10 points: 1.1e-15, the rounding level), far below the
-//! discretisation error of ~1e-9 at 80 elements (test
-//! `six_point_quadrature_is_converged`).
+//! discretisation error at 80 elements (4e-10 relative on mode 2, 4e-8 on
+//! mode 6; test `six_point_quadrature_is_converged`).
 //!
 //! # Assembly
 //! Nodes are the scalar element boundaries `fem::element_nodes` of the lag
@@ -58,6 +58,15 @@
 //!
 //! A hub rotation moves the blade in the rotor plane only; with the pitch,
 //! the flap-dominated modes feel the hub through E_vw.
+//!
+//! # Frequencies and accuracy
+//! [`coupled_fem_frequencies`] solves the inverted pencil
+//! M x = mu (K + shift M) x, which keeps the lowest modes to relative
+//! rounding (the direct form lost 1e-8 on the first mode at 80 elements).
+//! Measured by the tests: at zero pitch 40 elements meet the Wright et al.
+//! (1982) tables B1-B3 to 1.1e-5, and the coupled and scalar assemblies
+//! agree to 7e-12; on the pitched, twisted, tapered blade the observed
+//! order between 20, 40 and 80 elements is 3.98-3.99.
 
 use std::sync::OnceLock;
 
@@ -378,15 +387,18 @@ pub fn assemble_coupled_collective(
 
 /// The first `count` natural frequencies (rad/s, ascending) of the coupled
 /// blade with the hub held, from about `elements` elements, by the
-/// symmetric-definite eigen solver (see [`lowest_frequencies`]). Empty if
-/// the mass matrix is not positive definite, which needs several
-/// consecutive elements without mass.
+/// symmetric-definite eigen solver (see [`lowest_frequencies`]). Empty for
+/// a non-finite `omega_rot`, or if the mass matrix is not positive definite,
+/// which needs several consecutive elements without mass.
 pub fn coupled_fem_frequencies(
     blade: &CoupledBlade,
     omega_rot: f64,
     elements: usize,
     count: usize,
 ) -> Vec<f64> {
+    if !omega_rot.is_finite() {
+        return Vec::new();
+    }
     let scale = blade
         .lag()
         .frequency_scale()
@@ -597,6 +609,7 @@ mod tests {
         let s_flap = assemble_blade(&flap, Bending::Flap, omega, elements);
         check_against_scalar(&coupled, &s_lag, &s_flap);
         let got = coupled_fem_frequencies(&blade, omega, elements, 8);
+        assert!(coupled_fem_frequencies(&blade, f64::NAN, elements, 8).is_empty());
         let expect = union(
             &scalar_frequencies(&s_lag, 8),
             &scalar_frequencies(&s_flap, 8),
