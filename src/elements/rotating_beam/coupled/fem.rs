@@ -61,8 +61,10 @@
 //!
 //! # Frequencies and accuracy
 //! [`coupled_fem_frequencies`] solves the inverted pencil
-//! M x = mu (K + shift M) x, which keeps the lowest modes to relative
-//! rounding (the direct form lost 1e-8 on the first mode at 80 elements).
+//! M x = mu (K + shift M) x, which keeps the lowest modes accurate: 1e-11
+//! relative on the first two modes of the pitched test blade at 40 elements
+//! against 50-digit inverse iteration on the same matrices, where the
+//! direct form K x = lambda M x lost 1e-8 on the first mode at 80 elements.
 //! Measured by the tests: at zero pitch 40 elements meet the Wright et al.
 //! (1982) tables B1-B3 to 1.1e-5, and the coupled and scalar assemblies
 //! agree to 7e-12; on the pitched, twisted, tapered blade the observed
@@ -414,7 +416,8 @@ pub fn coupled_fem_frequencies(
 /// rounding times the largest lambda (~1e10 times the first at 80
 /// elements); mode 1 of the pitched test blade was off by 1e-8 relative,
 /// which hides the h^4 convergence. Here the lowest modes have the largest
-/// mu and keep their relative accuracy. K is positive semi-definite for
+/// mu; their relative error is rounding times the condition of M (1e-11
+/// measured, see the module docs). K is positive semi-definite for
 /// r0 >= 0 (the tension energy bounds the centrifugal softening:
 /// int m Omega^2 v^2 <= int T v'^2 when v(0) = 0), so any `shift` > 0 makes
 /// K + shift M definite. A rigid mode comes out at the rounding of the
@@ -963,5 +966,27 @@ mod tests {
         // ~1e-16 of its largest eigenvalue (3e-10 here, 2e-5 rad/s); 1e-4 of
         // the first elastic frequency (16.4) leaves a factor 80.
         assert!(f[..3].iter().all(|v| *v < 1e-4 * f[3]), "{f:?}");
+    }
+
+    /// The inverted-pencil solver on the coupled matrices of the pitched
+    /// case (40 elements) against two other methods: Sturm bisection (an
+    /// LDL^T inertia count) on all 8 modes, and, for modes 1-2, inverse
+    /// iteration with Rayleigh quotients in 50-digit decimal arithmetic on
+    /// the same (exactly printed) matrices: 3.426074377441917 and
+    /// 8.711729089925052 rad/s.
+    #[test]
+    fn frequencies_match_sturm_bisection_and_extended_precision() {
+        let blade = pitched_case();
+        let fe = assemble_coupled_blade(&blade, 6.0, 40);
+        let got = coupled_fem_frequencies(&blade, 6.0, 40, 8);
+        let sturm = sturm::frequencies(&fe.stiffness, &fe.mass, 8, 3.0);
+        let d_sturm = frequency_deviation(&got, &sturm);
+        let d_exact = frequency_deviation(&got[..2], &[3.426074377441917, 8.711729089925052]);
+        eprintln!("pitched case, 40 elements: vs Sturm {d_sturm:.1e}, vs 50 digits {d_exact:.1e}");
+        // Measured: 1.0e-11 from the 50-digit values (the Cholesky
+        // reduction loses cond(M) ~1e5 times rounding); Sturm's own error on
+        // mode 1 is 7e-11. Tolerances 5x and 4x those.
+        assert!(d_exact < 5e-11, "{got:?}");
+        assert!(d_sturm < 3e-10, "{got:?} vs {sturm:?}");
     }
 }
