@@ -248,7 +248,8 @@ impl CoupledMatrices {
     /// The lag share of the blade's modal mass, q_v^T M_vv q_v / q_b^T M_bb q_b,
     /// over the blade degrees of freedom b (all but the hub) with v their lag
     /// part. In [0, 1] (lag and flap do not share mass terms); 0 for a `q`
-    /// without blade motion.
+    /// without blade motion. `q` has one entry per degree of freedom of
+    /// this assembly.
     pub fn lag_kinetic_share(&self, q: &[f64]) -> f64 {
         let lag: Vec<usize> = self
             .dofs
@@ -389,9 +390,9 @@ pub fn assemble_coupled_collective(
 
 /// The first `count` natural frequencies (rad/s, ascending) of the coupled
 /// blade with the hub held, from about `elements` elements, by the
-/// symmetric-definite eigen solver (see [`lowest_frequencies`]). Empty for
-/// a non-finite `omega_rot`, or if the mass matrix is not positive definite,
-/// which needs several consecutive elements without mass.
+/// symmetric-definite eigen solver on the inverted pencil of the module
+/// docs. Empty for a non-finite `omega_rot`, or if the mass matrix is not
+/// positive definite (a station interval without mass).
 pub fn coupled_fem_frequencies(
     blade: &CoupledBlade,
     omega_rot: f64,
