@@ -140,3 +140,207 @@ fn misplaced_twist_and_unmodelled_couplings_are_refused() {
         assert!(err.contains("rotor.toml:16:"), "{key}: {err}");
     }
 }
+
+/// The tapered four-bladed rotor of `rotor_modes.rs` on a hub with a drive
+/// train, pitched by `pitch` (rad) with a linear twist to `tip_twist`, and the
+/// stiffnesses `ei` = [[EI_lag root, tip], [EI_flap root, tip]].
+fn drive_train_rotor(pitch: f64, tip_twist: f64, ei: [[f64; 2]; 2], hinged: bool) -> String {
+    let hinges = if hinged {
+        "lag_hinge = { offset = 0.5, spring = 4.0e4 }\n        flap_hinge = { offset = 0.5, spring = 2.0e4 }"
+    } else {
+        ""
+    };
+    format!(
+        r#"
+        [reference]
+        node = "hub"
+        speed = 40.0
+        [[node]]
+        name = "hub"
+        inertia = 50.0
+        [[node]]
+        name = "engine"
+        inertia = 800.0
+        tags = ["engine"]
+        [[shaft]]
+        between = ["hub", "engine"]
+        stiffness = 3.0e6
+        [[rotor]]
+        name = "main rotor"
+        hub = "hub"
+        blades = 4
+        root = 0.5
+        tip = 5.5
+        pitch = {pitch}
+        {hinges}
+        sections = [
+          {{ r = 0.5, mass = 12.0, ei_lag = {l0}, ei_flap = {f0}, twist = 0.0 }},
+          {{ r = 5.5, mass = 8.0,  ei_lag = {l1}, ei_flap = {f1}, twist = {tip_twist} }},
+        ]
+        "#,
+        l0 = ei[0][0],
+        l1 = ei[0][1],
+        f0 = ei[1][0],
+        f1 = ei[1][1],
+    )
+}
+
+/// The stiffnesses of the pitched test rotor: lag 6e5 -> 2.4e5, flap 2e5 -> 1e5 N m^2.
+const TAPERED: [[f64; 2]; 2] = [[6.0e5, 2.4e5], [2.0e5, 1.0e5]];
+
+/// Up to 10/rev at 40 rad/s.
+fn ten_per_rev() -> Selection {
+    Selection::MaxFrequency(10.0 * 40.0 / (2.0 * std::f64::consts::PI))
+}
+
+/// The two independent solvers on a pitched, twisted, tapered rotor on a free
+/// hub with a drive train, clamped and hinged: the TMM (collocation transfer of
+/// the coupled 8-state field, Wittrick-Williams count at the hub) against the
+/// coupled FEM (80 cubic elements, h^4: within 1e-8 of converged for the
+/// lowest modes, 1e-6 up to 10/rev). Same modes, same classification, the
+/// cyclic family in copies of N - 1 = 3, every coupled mode collective.
+#[test]
+fn tmm_and_fem_agree_on_a_pitched_twisted_rotor_with_a_drive_train() {
+    for hinged in [false, true] {
+        let m = model(&drive_train_rotor(0.25, -0.3, TAPERED, hinged));
+        assert!(m.rotors[0].beams.coupled.is_some());
+        let t = solve(&m, Method::Tmm, ten_per_rev());
+        let f = solve(&m, Method::Fem, ten_per_rev());
+        assert_eq!(t.modes.len(), f.modes.len(), "hinged {hinged}");
+        for (a, b) in t.modes.iter().zip(&f.modes) {
+            if a.rigid {
+                continue;
+            }
+            assert!(
+                rel(b.frequency_hz, a.frequency_hz) < 1e-6,
+                "hinged {hinged}, {} {}: {} vs {}",
+                a.kind.label,
+                b.kind.label,
+                a.frequency_hz,
+                b.frequency_hz
+            );
+            assert_eq!(a.kind.blade_motion, b.kind.blade_motion, "{}", a.kind.label);
+            assert_eq!(a.kind.symmetry, b.kind.symmetry, "{}", a.kind.label);
+            assert_eq!(a.kind.label, b.kind.label);
+        }
+        let cyclic: Vec<f64> = t
+            .modes
+            .iter()
+            .filter(|m| m.kind.symmetry == Some(RotorSymmetry::Cyclic))
+            .filter(|m| m.kind.blade_motion != Some(BladeMotion::Torsion))
+            .map(|m| m.frequency_hz)
+            .collect();
+        assert!(cyclic.len() >= 6 && cyclic.len() % 3 == 0, "{cyclic:?}");
+        let flaps = t
+            .modes
+            .iter()
+            .filter(|m| m.kind.blade_motion == Some(BladeMotion::Flap))
+            .count();
+        assert!(flaps > 0, "no flap-dominated mode");
+        for m in t.modes.iter().filter(|m| !m.rigid && m.modal_inertia > 0.0) {
+            assert_eq!(
+                m.kind.symmetry,
+                Some(RotorSymmetry::Collective),
+                "{}",
+                m.kind.label
+            );
+        }
+    }
+}
+
+/// Pitch 90 degrees turns the chord normal to the rotor plane: the in-plane
+/// stiffness is EI_flap and the out-of-plane EI_lag. The coupled solvers on
+/// that blade must give the uncoupled solvers' spectrum of the blade with the
+/// two stiffnesses swapped, collective coupling with the drive train included
+/// (an independent code path; the tolerances are stated in the test).
+#[test]
+fn a_quarter_turn_of_pitch_swaps_lag_and_flap_stiffness() {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    for method in [Method::Tmm, Method::Fem] {
+        let turned = model(&drive_train_rotor(half_pi, 0.0, TAPERED, false));
+        assert!(turned.rotors[0].beams.coupled.is_some());
+        let swapped = model(&drive_train_rotor(
+            0.0,
+            0.0,
+            [TAPERED[1], TAPERED[0]],
+            false,
+        ));
+        let (a, b) = (
+            solve(&turned, method, ten_per_rev()),
+            solve(&swapped, method, ten_per_rev()),
+        );
+        assert_eq!(a.modes.len(), b.modes.len(), "{method:?}");
+        // TMM: 1e-9 (root refinement). FEM: the scalar held-hub FEM solves
+        // K x = lambda M x directly, whose lowest eigenvalue carries rounding
+        // of order eps lambda_max / lambda_1 (1e-8 at 80 elements; measured
+        // 9e-9 on L1), while the coupled one solves the inverted pencil.
+        let tolerance = match method {
+            Method::Tmm => 1e-9,
+            Method::Fem => 5e-8,
+        };
+        // Equal frequencies of different families (a collective mode and its
+        // cyclic copies) may come in either order: compare family by family.
+        for motion in [BladeMotion::Lag, BladeMotion::Flap] {
+            for symmetry in [RotorSymmetry::Collective, RotorSymmetry::Cyclic] {
+                let pick = |r: &ModalResult| -> Vec<f64> {
+                    r.modes
+                        .iter()
+                        .filter(|m| {
+                            m.kind.blade_motion == Some(motion) && m.kind.symmetry == Some(symmetry)
+                        })
+                        .map(|m| m.frequency_hz)
+                        .collect()
+                };
+                let (x, y) = (pick(&a), pick(&b));
+                assert_eq!(x.len(), y.len(), "{method:?} {motion:?} {symmetry:?}");
+                assert!(!x.is_empty(), "{method:?} {motion:?} {symmetry:?}");
+                for (p, q) in x.iter().zip(&y) {
+                    assert!(
+                        rel(*p, *q) < tolerance,
+                        "{method:?} {motion:?} {symmetry:?}: {p} vs {q}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The coupling enters at second order in the pitch (the energy is even in
+/// theta): a pitch of 1e-5 rad moves no frequency by more than ~1e-10 relative
+/// from the unpitched rotor, while 0.25 rad moves some by more than 1e-3.
+#[test]
+fn the_coupling_vanishes_continuously_with_the_pitch() {
+    let ei = TAPERED;
+    let flat = solve(
+        &model(&drive_train_rotor(0.0, 0.0, ei, false)),
+        Method::Tmm,
+        ten_per_rev(),
+    );
+    let tiny = solve(
+        &model(&drive_train_rotor(1e-5, 0.0, ei, false)),
+        Method::Tmm,
+        ten_per_rev(),
+    );
+    let big = solve(
+        &model(&drive_train_rotor(0.25, 0.0, ei, false)),
+        Method::Tmm,
+        ten_per_rev(),
+    );
+    assert_eq!(flat.modes.len(), tiny.modes.len());
+    let mut moved: f64 = 0.0;
+    for ((a, b), c) in flat.modes.iter().zip(&tiny.modes).zip(&big.modes) {
+        if a.rigid {
+            continue;
+        }
+        assert!(
+            rel(a.frequency_hz, b.frequency_hz) < 1e-8,
+            "{}: {} vs {}",
+            a.kind.label,
+            a.frequency_hz,
+            b.frequency_hz
+        );
+        assert_eq!(a.kind.label, b.kind.label);
+        moved = moved.max(rel(a.frequency_hz, c.frequency_hz));
+    }
+    assert!(moved > 1e-3, "{moved}");
+}

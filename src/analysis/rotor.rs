@@ -7,8 +7,11 @@
 //!
 //! - lag: the N - 1 non-collective (cyclic) copies of every held-hub lag mode;
 //! - flap and torsion: all N copies (one collective, N - 1 cyclic), since the
-//!   torsional drive train does not take out-of-plane or pitch loads here
-//!   (no flap-lag-torsion coupling is modelled).
+//!   torsional drive train does not take out-of-plane or pitch loads here;
+//! - a pitched blade whose lag and flap are coupled ([`super::rotor_coupled`]):
+//!   one bending family in place of lag and flap, N - 1 cyclic copies, each
+//!   mode called lag or flap by its blades' kinetic energy; all its collective
+//!   modes couple with the drive train. Torsion stays uncoupled.
 //!
 //! Each family is computed by the same method as the coupled modes: the
 //! TMM uses the blade transfer matrices (exact to rounding), the FEM the
@@ -24,10 +27,13 @@
 use super::modes::{
     AnalysisError, BladeMotion, Method, ModalResult, Mode, ModeKind, RotorSymmetry, Selection,
 };
+use super::rotor_coupled::{
+    coupled_family, held_count, hub_stiffness, CollectiveMotion, MotionSplit,
+};
 use super::sturm::Tridiagonal;
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::{
-    assemble_blade, blade_frequencies, clamped_modes_below, hub_dynamic_stiffness, Bending, Blade,
+    assemble_blade, blade_frequencies, clamped_modes_below, Bending, Blade,
 };
 use crate::elements::rotor::{torsion_matrices, TorsionBeam};
 use crate::linalg::symmetric::{symmetric_definite_eigenvalues, Dense};
@@ -79,11 +85,14 @@ fn held_hub_family(
     limit: Option<f64>,
     count: usize,
 ) -> Result<Vec<f64>, AnalysisError> {
-    match motion {
-        BladeMotion::Lag => {
+    match (motion, &rotor.beams.coupled) {
+        (BladeMotion::Lag, Some(coupled)) => coupled_family(method, coupled, speed, limit, count),
+        // Coupled flap is part of the family above.
+        (BladeMotion::Flap, Some(_)) => Ok(Vec::new()),
+        (BladeMotion::Lag, None) => {
             bending_family(method, &rotor.beams.lag, Bending::Lag, speed, limit, count)
         }
-        BladeMotion::Flap => bending_family(
+        (BladeMotion::Flap, None) => bending_family(
             method,
             &rotor.beams.flap,
             Bending::Flap,
@@ -91,7 +100,7 @@ fn held_hub_family(
             limit,
             count,
         ),
-        BladeMotion::Torsion => Ok(match &rotor.beams.torsion {
+        (BladeMotion::Torsion, _) => Ok(match &rotor.beams.torsion {
             Some(beam) => torsion_family(beam, speed, limit, count),
             None => Vec::new(),
         }),
@@ -122,17 +131,25 @@ pub(crate) fn complete_with(
     for (index, rotor) in model.rotors.iter().enumerate() {
         let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
         let n = rotor.blades;
+        // A pitched blade's lag family holds its flap modes too (see rotor_coupled).
+        let split = rotor
+            .beams
+            .coupled
+            .as_ref()
+            .map(|c| MotionSplit::new(c, speed));
+        let flap_copies = if split.is_some() { 0 } else { n };
         let families = [
             (BladeMotion::Lag, n - 1, 0),
-            (BladeMotion::Flap, n, 1),
+            (BladeMotion::Flap, flap_copies, 1),
             (BladeMotion::Torsion, n, 1),
         ];
-        for (motion, copies, collective_copies) in families {
+        for (family, copies, collective_copies) in families {
             if copies == 0 {
                 continue;
             }
-            let omegas = solve_family(index, motion, speed, limit, count)?;
-            for (k, omega) in omegas.iter().enumerate() {
+            let omegas = solve_family(index, family, speed, limit, count)?;
+            let mut index_of = [0usize; 2];
+            for omega in omegas.iter() {
                 if !omega.is_finite() {
                     return Err(AnalysisError::NonFinite {
                         what: "a blade natural frequency",
@@ -142,15 +159,22 @@ pub(crate) fn complete_with(
                     result.warnings.push(format!(
                         "rotor `{}`: the {} hinge has no spring and the rotor does not turn: its rigid blade motion is a mechanism and is not listed",
                         rotor.name,
-                        motion.name()
+                        family.name()
                     ));
+                    // Counted, as the mode is: the next one keeps its number.
+                    index_of[0] += 1;
                     continue;
                 }
-                let letter = match motion {
-                    BladeMotion::Lag => "L",
-                    BladeMotion::Flap => "F",
-                    BladeMotion::Torsion => "T",
+                let motion = match (&split, family) {
+                    (Some(s), BladeMotion::Lag) => s.held(*omega),
+                    _ => family,
                 };
+                let k = match motion {
+                    BladeMotion::Flap => &mut index_of[1],
+                    _ => &mut index_of[0],
+                };
+                *k += 1;
+                let (letter, k) = (letter(motion), *k);
                 for copy in 0..copies {
                     let symmetry = if copy < collective_copies {
                         RotorSymmetry::Collective
@@ -164,7 +188,7 @@ pub(crate) fn complete_with(
                             rotor: Some(index),
                             blade_motion: Some(motion),
                             symmetry: Some(symmetry),
-                            label: format!("{letter}{}", k + 1),
+                            label: format!("{letter}{k}"),
                         },
                     ));
                 }
@@ -299,6 +323,38 @@ fn blade_mode(model: &Model, omega: f64, kind: ModeKind) -> Mode {
 /// Label the modes the solver coupled with the drive train.
 fn classify_coupled(model: &Model, modes: &mut [Mode]) {
     let mut lag_index = vec![0usize; model.rotors.len()];
+    let mut flap_index = vec![0usize; model.rotors.len()];
+    let splits: Vec<Option<MotionSplit>> = model
+        .rotors
+        .iter()
+        .map(|r| {
+            let speed = (model.speed_ratio[r.hub] * model.reference.speed).abs();
+            r.beams.coupled.as_ref().map(|c| MotionSplit::new(c, speed))
+        })
+        .collect();
+    // What the blades of rotor r do in a collective mode at omega.
+    let motion_of = |r: usize, omega: f64, held: bool| -> CollectiveMotion {
+        match &splits[r] {
+            Some(s) if held => CollectiveMotion {
+                motion: s.held(omega),
+                drive_train_at_rest: false,
+            },
+            Some(s) => s.collective(omega),
+            None => CollectiveMotion {
+                motion: BladeMotion::Lag,
+                drive_train_at_rest: false,
+            },
+        }
+    };
+    // The next number of a collective lag or flap mode of rotor r.
+    let mut number = |r: usize, motion: BladeMotion| -> usize {
+        let k = match motion {
+            BladeMotion::Flap => &mut flap_index[r],
+            _ => &mut lag_index[r],
+        };
+        *k += 1;
+        *k
+    };
     let mut drive_train_index = 0;
     let mut seen: Vec<String> = Vec::new();
     for mode in modes.iter_mut() {
@@ -309,19 +365,11 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
         if let Some(r) = held_hub_pole(model, mode) {
             // The TMM has no blade DOFs: at a held-hub blade frequency (a J0
             // pole) the tree is at rest and its inverse-iteration vector is
-            // meaningless; the mode is the rotor's collective lag.
-            lag_index[r] += 1;
-            mode.shape.iter_mut().for_each(|x| *x = 0.0);
-            mode.shape_own_speed.iter_mut().for_each(|x| *x = 0.0);
-            mode.shaft_torque.iter_mut().for_each(|t| *t = [0.0, 0.0]);
-            mode.gear_torque.iter_mut().flatten().for_each(|t| *t = 0.0);
-            mode.modal_inertia = 0.0;
-            mode.kind = ModeKind {
-                rotor: Some(r),
-                blade_motion: Some(BladeMotion::Lag),
-                symmetry: Some(RotorSymmetry::Collective),
-                label: format!("L{}", lag_index[r]),
-            };
+            // meaningless; the mode is the rotor's collective lag (or flap, pitched).
+            let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+            let motion = motion_of(r, omega, true).motion;
+            let k = number(r, motion);
+            drive_train_at_rest(mode, r, motion, k);
             continue;
         }
         let total = mode.modal_inertia.abs().max(f64::MIN_POSITIVE);
@@ -336,16 +384,34 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
             Some((r, share)) if share >= BLADE_SHARE => {
                 let hub = model.rotors[r].hub;
                 let held = model.nodes[hub].fixed;
-                let label = if held || blades_deform(model, mode, r) {
-                    lag_index[r] += 1;
-                    let prefix = if held { "" } else { "RD_" };
-                    format!("{prefix}L{}", lag_index[r])
+                let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+                let blades = motion_of(r, omega, held);
+                if blades.drive_train_at_rest {
+                    // A held-hub blade mode that does not load the hub (a
+                    // decoupled flap): the solver's drive-train shape is
+                    // rounding, as at a TMM pole.
+                    let k = number(r, blades.motion);
+                    drive_train_at_rest(mode, r, blades.motion, k);
+                    continue;
+                }
+                let (motion, label) = if held || blades_deform(model, mode, r) {
+                    let motion = blades.motion;
+                    let k = number(r, motion);
+                    // RD_ marks collective lag on a free hub (seed 001); a
+                    // pitched rotor's collective flap keeps its blade label.
+                    let prefix = if held || motion == BladeMotion::Flap {
+                        ""
+                    } else {
+                        "RD_"
+                    };
+                    (motion, format!("{prefix}{}{k}", letter(motion)))
                 } else {
-                    unique(&mut seen, format!("RD_{}", node_code(model, node)))
+                    let label = unique(&mut seen, format!("RD_{}", node_code(model, node)));
+                    (BladeMotion::Lag, label)
                 };
                 ModeKind {
                     rotor: Some(r),
-                    blade_motion: Some(BladeMotion::Lag),
+                    blade_motion: Some(motion),
                     symmetry: Some(RotorSymmetry::Collective),
                     label,
                 }
@@ -365,6 +431,22 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
     }
 }
 
+/// Make `mode` the collective blade mode number `k` of rotor `r` with the
+/// drive train at rest: its shape, torques and modal inertia are zero.
+fn drive_train_at_rest(mode: &mut Mode, r: usize, motion: BladeMotion, k: usize) {
+    mode.shape.iter_mut().for_each(|x| *x = 0.0);
+    mode.shape_own_speed.iter_mut().for_each(|x| *x = 0.0);
+    mode.shaft_torque.iter_mut().for_each(|t| *t = [0.0, 0.0]);
+    mode.gear_torque.iter_mut().flatten().for_each(|t| *t = 0.0);
+    mode.modal_inertia = 0.0;
+    mode.kind = ModeKind {
+        rotor: Some(r),
+        blade_motion: Some(motion),
+        symmetry: Some(RotorSymmetry::Collective),
+        label: format!("{}{k}", letter(motion)),
+    };
+}
+
 /// The held-hub rotor whose blade lag frequency this mode is, if the solver
 /// carried no blade motion for it (TMM: the hub is clamped, so the blade
 /// branch enters only through its poles).
@@ -373,7 +455,7 @@ fn held_hub_pole(model: &Model, mode: &Mode) -> Option<usize> {
     model.rotors.iter().enumerate().position(|(r, rotor)| {
         model.nodes[rotor.hub].fixed && mode.rotor_inertia[r] == 0.0 && {
             let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
-            let count = |w: f64| clamped_modes_below(&rotor.beams.lag, Bending::Lag, speed, w);
+            let count = |w: f64| held_count(rotor, speed, w);
             count(omega * (1.0 + 1e-7)) > count(omega * (1.0 - 1e-7))
         }
     })
@@ -390,9 +472,18 @@ fn blades_deform(model: &Model, mode: &Mode, r: usize) -> bool {
     let w2 = omega * omega;
     let inboard = rotor.beams.inboard_inertia;
     let rigid = rotor.beams.lag.axis_inertia() + inboard;
-    let effective = (hub_dynamic_stiffness(&rotor.beams.lag, speed, omega) - w2 * inboard) / -w2;
+    let effective = (hub_stiffness(rotor, speed, omega) - w2 * inboard) / -w2;
     let departure = (effective / rigid - 1.0).abs();
     departure > DEFORMATION || departure.is_nan()
+}
+
+/// The label letter of a blade motion.
+fn letter(motion: BladeMotion) -> &'static str {
+    match motion {
+        BladeMotion::Lag => "L",
+        BladeMotion::Flap => "F",
+        BladeMotion::Torsion => "T",
+    }
 }
 
 /// The node with the largest share of the modal inertia (reduced: J s^2 phi^2).

@@ -34,13 +34,13 @@
 //! frequency, one start vector per multiplicity, M(w)-orthonormalised
 //! (M = -dD/dw^2, exact for continuous shafts).
 
+use super::hub_branch::{hub_frequency_scale, HubBranch};
 use super::modes::{
     check_frequency_limit, lumped_torques, normalise, start_vectors, AnalysisError, Method,
     ModalResult, Mode, ModeKind, Selection, SolverInfo,
 };
 use crate::assembly::reduced::{ReducedTree, NO_PARENT};
 use crate::elements::rotating_beam::frequencies::Trial;
-use crate::elements::rotating_beam::{Bending, BladeBranch};
 use crate::elements::shaft::{clamped_modes_below, dynamic_mass, dynamic_stiffness};
 use crate::model::{Model, ShaftKind};
 
@@ -67,8 +67,8 @@ struct Sweep {
 /// The TMM solver over a reduced tree.
 pub struct Tmm<'a> {
     tree: &'a ReducedTree,
-    /// One lag-blade branch per rotor hub (`tree.hubs`), in the same order.
-    branches: Vec<BladeBranch<'a>>,
+    /// One blade branch per rotor hub (`tree.hubs`), in the same order.
+    branches: Vec<HubBranch<'a>>,
     evaluations: usize,
     /// Accumulate ln|det D| in sweeps (only the refinement needs it).
     with_determinant: bool,
@@ -77,11 +77,7 @@ pub struct Tmm<'a> {
 impl<'a> Tmm<'a> {
     /// Solver over `tree`.
     pub fn new(tree: &'a ReducedTree) -> Self {
-        let branches = tree
-            .hubs
-            .iter()
-            .map(|h| BladeBranch::new(&h.blade, Bending::Lag, h.speed, h.blade.frequency_scale()))
-            .collect();
+        let branches = tree.hubs.iter().map(HubBranch::new).collect();
         Tmm {
             tree,
             branches,
@@ -297,7 +293,7 @@ impl<'a> Tmm<'a> {
             best = best.max((t.link[i].stiffness / j).sqrt());
         }
         for h in &t.hubs {
-            best = best.max(h.blade.frequency_scale());
+            best = best.max(hub_frequency_scale(h));
         }
         if best.is_finite() && best > 0.0 {
             best

@@ -21,6 +21,7 @@
 //! the planet spin is a physical DOF of its own (after the blade DOFs).
 
 use crate::elements::rotating_beam::assemble_collective;
+use crate::elements::rotating_beam::coupled::fem::assemble_coupled_collective;
 use crate::elements::shaft::linear_element;
 use crate::model::planetary::PlanetSpin;
 use crate::model::{Model, ShaftKind};
@@ -169,7 +170,7 @@ impl ConstrainedSystem {
         for (index, rotor) in model.rotors.iter().enumerate() {
             let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
             let nb = rotor.blades as f64;
-            let c = assemble_collective(&rotor.beams.lag, rotor.blades, 0.0, speed, blade_elements);
+            let c = collective_matrices(rotor, speed, blade_elements);
             let hub_q = c.hub.unwrap_or(c.mass.len() - 1);
             let dofs: Vec<usize> = (0..hub_q).map(|k| next + k).collect();
             next += hub_q;
@@ -502,4 +503,38 @@ fn null_space_map(model: &Model, n_physical: usize) -> Vec<Option<(usize, f64)>>
         nq += 1;
     }
     map
+}
+
+/// One rotor's collective blade matrices, the hub rotation last.
+struct Collective {
+    mass: Vec<Vec<f64>>,
+    stiffness: Vec<Vec<f64>>,
+    nodes: Vec<f64>,
+    hub: Option<usize>,
+}
+
+/// The collective blade matrices of `rotor` on a hub of zero own inertia:
+/// lag alone, or lag and flap coupled when the pitch couples them (the blade
+/// DOFs differ only in number).
+fn collective_matrices(rotor: &crate::model::Rotor, speed: f64, elements: usize) -> Collective {
+    match &rotor.beams.coupled {
+        None => {
+            let c = assemble_collective(&rotor.beams.lag, rotor.blades, 0.0, speed, elements);
+            Collective {
+                mass: c.mass,
+                stiffness: c.stiffness,
+                nodes: c.nodes,
+                hub: c.hub,
+            }
+        }
+        Some(blade) => {
+            let c = assemble_coupled_collective(blade, rotor.blades, 0.0, speed, elements);
+            Collective {
+                mass: c.mass,
+                stiffness: c.stiffness,
+                nodes: c.nodes,
+                hub: c.hub,
+            }
+        }
+    }
 }

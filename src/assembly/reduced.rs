@@ -8,6 +8,7 @@
 //! footnotes to Table 2 and Fig. 3); a compliant mesh of stiffness k referred
 //! to its first wheel becomes a spring s_first^2 k.
 
+use crate::elements::rotating_beam::coupled::CoupledBlade;
 use crate::elements::rotating_beam::Blade;
 use crate::model::{Model, ShaftKind};
 
@@ -25,6 +26,9 @@ pub struct HubLink {
     pub speed: f64,
     /// The lag bending blade.
     pub blade: Blade,
+    /// The coupled lag-flap blade, when the pitch couples them (it then
+    /// replaces `blade` in the hub's dynamic stiffness).
+    pub coupled: Option<CoupledBlade>,
 }
 
 /// Which model element a link of the tree stands for.
@@ -211,6 +215,7 @@ impl ReducedTree {
                     factor: r.blades as f64 * s * s,
                     speed: (s * model.reference.speed).abs(),
                     blade: r.beams.lag.clone(),
+                    coupled: r.beams.coupled.clone(),
                 }
             })
             .collect();

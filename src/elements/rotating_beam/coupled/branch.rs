@@ -373,8 +373,20 @@ impl<'a> CoupledBranch<'a> {
     pub fn hub_dynamic_mass(&mut self, omega: f64) -> f64 {
         let s = omega * omega;
         let reference = (1e-2 * frequency_scale(self.blade)).powi(2);
-        let h = 1e-3 * (s + reference);
+        let mut h = 1e-3 * (s + reference);
         self.ensure((s + h).sqrt());
+        // A weakly coupled (flap-dominated) mode lies close to a held-hub
+        // pole of D: the differences must not straddle it. Shrink the step
+        // until both ends see the same pole count (at the floor, rounding of
+        // D, relative 1e-14, stays below 1e-4 of the result).
+        loop {
+            let below = self.hub_contribution_squared(s - h).poles;
+            let above = self.hub_contribution_squared(s + h).poles;
+            if below == above || h < 1e-10 * (s + reference) {
+                break;
+            }
+            h *= 1e-2;
+        }
         let mut d = |x: f64| self.hub_contribution_squared(x).stiffness;
         let wide = d(s + h) - d(s - h);
         let narrow = d(s + 0.5 * h) - d(s - 0.5 * h);

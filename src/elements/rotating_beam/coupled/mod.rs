@@ -23,21 +23,20 @@
 //! no steady deflection in vacuum).
 
 pub mod branch;
+pub mod fem;
 pub mod frequencies;
 pub(crate) mod small;
 pub mod transfer;
 
 pub use branch::CoupledBranch;
-pub use frequencies::{coupled_blade_frequencies, coupled_modes_below};
-pub use transfer::{CoupledIntegrator, CoupledTransfer};
-
-use thiserror::Error;
-
-pub mod fem;
 pub use fem::{
     assemble_coupled_blade, assemble_coupled_collective, coupled_element, coupled_fem_frequencies,
     Component, CoupledElement, CoupledMatrices,
 };
+pub use frequencies::{coupled_blade_frequencies, coupled_modes_below};
+pub use transfer::{CoupledIntegrator, CoupledTransfer};
+
+use thiserror::Error;
 
 use super::blade::{Blade, Root};
 

@@ -1,0 +1,215 @@
+//! Rotors whose blades' lag and flap are coupled by the structural pitch
+//! (`RotorBeams::coupled`): the held-hub bending family and which motion
+//! dominates each mode.
+//!
+//! With the pitch, lag and flap are one held-hub family (its N - 1 cyclic
+//! copies are modes of the whole system, as for lag alone), and every
+//! collective bending mode loads the hub, flap-dominated ones included.
+//! A mode is called lag or flap by its blades' kinetic energy: lag when the
+//! in-plane motion carries at least [`LAG_SHARE`] of it. The shape comes from
+//! the coupled FEM on [`SHAPE_ELEMENTS`] elements at the mode's frequency
+//! (inverse iteration with the hub held; the response to the hub's rotation
+//! for a collective mode on a free hub), whichever method gave the frequency:
+//! a share needs no more accuracy than that.
+
+use super::modes::{AnalysisError, BladeMotion, Method};
+use crate::assembly::constrained::BLADE_ELEMENTS;
+use crate::elements::rotating_beam::branch::hub_dynamic_stiffness;
+use crate::elements::rotating_beam::coupled::fem::{
+    assemble_coupled_blade, assemble_coupled_collective, coupled_fem_frequencies, CoupledMatrices,
+};
+use crate::elements::rotating_beam::coupled::{
+    coupled_blade_frequencies, coupled_modes_below, CoupledBlade, CoupledBranch,
+};
+use crate::elements::rotating_beam::{clamped_modes_below, Bending};
+use crate::linalg::dense::solve;
+use crate::linalg::matrix::Matrix;
+use crate::model::Rotor;
+
+/// Share of the blades' kinetic energy in lag from which a mode is a lag mode.
+pub const LAG_SHARE: f64 = 0.5;
+
+/// Elements of the FEM that tells lag from flap (the share is read to a few
+/// per cent; 40 cubic elements put the lowest modes within 1e-6).
+pub(crate) const SHAPE_ELEMENTS: usize = 40;
+
+/// Inverse-iteration steps for a held-hub shape: the shift sits within
+/// rounding of the eigenvalue, so one step converges; two remove any doubt.
+const INVERSE_STEPS: usize = 2;
+
+/// A collective mode within this relative distance (in omega^2) of a
+/// held-hub eigenvalue of the shape FEM is that held-hub mode: the coupling
+/// to the hub moves every coupled mode much further, and the shape FEM is
+/// within 1e-6 of the solvers' frequencies for the lowest modes.
+const HELD_MATCH: f64 = 1e-5;
+
+/// A held-hub mode whose hub load c^T x is below this fraction of its
+/// largest possible value sqrt(x^T M x I) does not move the drive train:
+/// at pitch pi/2, or for a round section, flap is exactly decoupled and the
+/// fraction is rounding (1e-16).
+const AT_REST: f64 = 1e-9;
+
+/// What the blades do in a collective mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct CollectiveMotion {
+    /// Lag or flap.
+    pub(crate) motion: BladeMotion,
+    /// The mode is a held-hub blade mode that leaves the drive train at
+    /// rest (to rounding): the solvers' drive-train shape is meaningless.
+    pub(crate) drive_train_at_rest: bool,
+}
+
+/// Held-hub coupled bending frequencies (rad/s): every one below `limit`,
+/// or the first `count`.
+pub(crate) fn coupled_family(
+    method: Method,
+    blade: &CoupledBlade,
+    speed: f64,
+    limit: Option<f64>,
+    count: usize,
+) -> Result<Vec<f64>, AnalysisError> {
+    match method {
+        Method::Tmm => {
+            let wanted = limit.map_or(count, |w| coupled_modes_below(blade, speed, w));
+            Ok(coupled_blade_frequencies(blade, speed, wanted))
+        }
+        Method::Fem => {
+            let all = limit.map_or(count, |_| usize::MAX);
+            let omegas = coupled_fem_frequencies(blade, speed, BLADE_ELEMENTS, all);
+            if omegas.is_empty() && (limit.is_some() || count > 0) {
+                return Err(AnalysisError::EigenSolver {
+                    dofs: 4 * BLADE_ELEMENTS,
+                });
+            }
+            Ok(match limit {
+                Some(w) => omegas.into_iter().filter(|&o| o < w).collect(),
+                None => omegas,
+            })
+        }
+    }
+}
+
+/// Held-hub blade frequencies below `omega` (J0) of `rotor`'s in-plane
+/// family: the coupled one when pitched, lag alone otherwise.
+pub(crate) fn held_count(rotor: &Rotor, speed: f64, omega: f64) -> usize {
+    match &rotor.beams.coupled {
+        Some(c) => coupled_modes_below(c, speed, omega),
+        None => clamped_modes_below(&rotor.beams.lag, Bending::Lag, speed, omega),
+    }
+}
+
+/// Per-blade hub dynamic stiffness D(omega) of `rotor`, N m/rad.
+pub(crate) fn hub_stiffness(rotor: &Rotor, speed: f64, omega: f64) -> f64 {
+    match &rotor.beams.coupled {
+        Some(c) => {
+            CoupledBranch::new(c, speed, omega)
+                .hub_contribution(omega)
+                .stiffness
+        }
+        None => hub_dynamic_stiffness(&rotor.beams.lag, speed, omega),
+    }
+}
+
+/// Tells lag from flap in the modes of one coupled rotor at one speed.
+pub(crate) struct MotionSplit {
+    held: CoupledMatrices,
+    /// int m (r0 + x) N_v per blade DOF: the load of a unit hub rotation per omega^2.
+    coupling: Vec<f64>,
+    /// int m (r0 + x)^2: the blade's inertia about the axis, kg m^2.
+    axis_inertia: f64,
+}
+
+impl MotionSplit {
+    /// The split for `blade` at rotor speed `speed` (rad/s).
+    pub(crate) fn new(blade: &CoupledBlade, speed: f64) -> Self {
+        let held = assemble_coupled_blade(blade, speed, SHAPE_ELEMENTS);
+        let one = assemble_coupled_collective(blade, 1, 0.0, speed, SHAPE_ELEMENTS);
+        let n = held.mass.len();
+        let coupling = (0..n).map(|i| one.mass[i][n]).collect();
+        MotionSplit {
+            held,
+            coupling,
+            axis_inertia: one.mass[n][n],
+        }
+    }
+
+    /// The dominant motion of the held-hub mode at `omega` (rad/s).
+    pub(crate) fn held(&self, omega: f64) -> BladeMotion {
+        self.motion(&self.held_mode(omega).0)
+    }
+
+    /// The held-hub mode nearest `omega` (rad/s) and its eigenvalue (the
+    /// Rayleigh quotient), by inverse iteration.
+    fn held_mode(&self, omega: f64) -> (Vec<f64>, f64) {
+        let n = self.held.mass.len();
+        // Shifted just below the eigenvalue: the system is regular and the
+        // nearest mode dominates the solution by the ratio of the gaps.
+        let a = self.shifted(omega * omega * (1.0 - 1e-9));
+        let mut x = vec![1.0; n];
+        for _ in 0..INVERSE_STEPS {
+            let rhs: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| self.held.mass[i][j] * x[j]).sum())
+                .collect();
+            match solve(&a, &Matrix::from_vec(n, 1, rhs)) {
+                Some(y) => {
+                    let scale = y.max_abs();
+                    x = y.as_slice().iter().map(|v| v / scale).collect();
+                }
+                // Exactly singular: x already spans the null space's neighbourhood.
+                None => break,
+            }
+        }
+        let lambda = quadratic(&self.held.stiffness, &x) / quadratic(&self.held.mass, &x);
+        (x, lambda)
+    }
+
+    /// What the blades do in a collective mode at `omega` (rad/s) on a free
+    /// hub: the held-hub mode there if `omega` is one (see [`HELD_MATCH`]),
+    /// else the blades' response to the hub's rotation,
+    /// (K - omega^2 M) q = omega^2 c.
+    pub(crate) fn collective(&self, omega: f64) -> CollectiveMotion {
+        let n = self.held.mass.len();
+        let w2 = omega * omega;
+        let (x, lambda) = self.held_mode(omega);
+        if (lambda - w2).abs() <= HELD_MATCH * w2 {
+            let load: f64 = x.iter().zip(&self.coupling).map(|(a, c)| a * c).sum();
+            let mass = quadratic(&self.held.mass, &x);
+            return CollectiveMotion {
+                motion: self.motion(&x),
+                drive_train_at_rest: load.abs() <= AT_REST * (mass * self.axis_inertia).sqrt(),
+            };
+        }
+        let rhs = self.coupling.iter().map(|c| w2 * c).collect();
+        let motion = match solve(&self.shifted(w2), &Matrix::from_vec(n, 1, rhs)) {
+            Some(q) => self.motion(q.as_slice()),
+            None => self.motion(&x),
+        };
+        CollectiveMotion {
+            motion,
+            drive_train_at_rest: false,
+        }
+    }
+
+    fn shifted(&self, w2: f64) -> Matrix {
+        let n = self.held.mass.len();
+        Matrix::from_fn(n, n, |i, j| {
+            self.held.stiffness[i][j] - w2 * self.held.mass[i][j]
+        })
+    }
+
+    fn motion(&self, q: &[f64]) -> BladeMotion {
+        if self.held.lag_kinetic_share(q) >= LAG_SHARE {
+            BladeMotion::Lag
+        } else {
+            BladeMotion::Flap
+        }
+    }
+}
+
+/// x^T A x.
+fn quadratic(a: &[Vec<f64>], x: &[f64]) -> f64 {
+    a.iter()
+        .zip(x)
+        .map(|(row, xi)| xi * row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>())
+        .sum()
+}
