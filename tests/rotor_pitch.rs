@@ -222,6 +222,20 @@ fn tmm_and_fem_agree_on_a_pitched_twisted_rotor_with_a_drive_train() {
             assert_eq!(a.kind.blade_motion, b.kind.blade_motion, "{}", a.kind.label);
             assert_eq!(a.kind.symmetry, b.kind.symmetry, "{}", a.kind.label);
             assert_eq!(a.kind.label, b.kind.label);
+            // Modal inertia (shape normalised on the drive train): for a
+            // flap-dominated mode within 1.5e-5 of a held-hub frequency it
+            // grows as 1/distance^2, so the FEM's frequency error (5e-8)
+            // moves it by up to ~1 %; 2 % bounds that. The TMM's dynamic mass
+            // straddled the pole there once and came out negative.
+            if a.modal_inertia > 0.0 || b.modal_inertia > 0.0 {
+                assert!(
+                    rel(a.modal_inertia, b.modal_inertia) < 2e-2,
+                    "hinged {hinged}, {}: {} vs {}",
+                    a.kind.label,
+                    a.modal_inertia,
+                    b.modal_inertia
+                );
+            }
         }
         let cyclic: Vec<f64> = t
             .modes
@@ -343,4 +357,103 @@ fn the_coupling_vanishes_continuously_with_the_pitch() {
         moved = moved.max(rel(a.frequency_hz, c.frequency_hz));
     }
     assert!(moved > 1e-3, "{moved}");
+}
+
+/// The time-domain blade model carries lag only: a pitched UH-60A rotor (lag and
+/// flap coupled) is refused before anything runs, with what to do instead; the
+/// same scenario on the shipped, unpitched rotor prepares.
+#[test]
+fn simulate_refuses_a_pitched_rotor_and_says_what_takes_the_coupling() {
+    use std::path::Path;
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/models/scenarios");
+    let text = std::fs::read_to_string(format!("{dir}/uh60a_elastic_pulse.toml")).unwrap();
+    let load = |pitch: bool| {
+        rotordrive::simulate::load_scenario_text(
+            &format!("{dir}/pitched.toml"),
+            &text,
+            &mut |p: &Path| {
+                let t = std::fs::read_to_string(p)?;
+                Ok(if pitch && p.ends_with("uh60a_elastic.toml") {
+                    t.replace("blades = 4\n", "blades = 4\npitch = \"8 deg\"\n")
+                } else {
+                    t
+                })
+            },
+        )
+        .unwrap()
+    };
+    let (model, scenario) = load(true);
+    assert!(model.rotors[0].beams.coupled.is_some());
+    let err = rotordrive::simulate::prepare(&model, &scenario)
+        .err()
+        .expect("a pitched rotor must be refused")
+        .to_string();
+    assert!(
+        err.contains("main rotor")
+            && err.contains("couples lag and flap")
+            && err.contains("pitch = 0"),
+        "{err}"
+    );
+    let (model, scenario) = load(false);
+    assert!(rotordrive::simulate::prepare(&model, &scenario).is_ok());
+}
+
+/// `campbell` on a pitched rotor takes the per-speed path (the reduced models are
+/// per family) and says why; each speed then is the full coupled solve, so its
+/// frequencies at the reference speed are those of `modes` (same solver, 1e-12).
+#[test]
+fn campbell_of_a_pitched_rotor_solves_every_speed_in_full() {
+    let dir = std::env::temp_dir().join(format!("rotordrive-pitch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("pitched.toml");
+    std::fs::write(&file, drive_train_rotor(0.25, -0.3, TAPERED, false)).unwrap();
+    let file = file.to_string_lossy().into_owned();
+    let (code, out, err) = common::rotordrive(&[
+        "campbell",
+        &file,
+        "--speed",
+        "0.9:1.1:0.1",
+        "--max-frequency",
+        "30",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let text = v.to_string();
+    assert!(
+        text.contains("pitched blades whose lag and flap are coupled"),
+        "{text}"
+    );
+    let at_one = solve(
+        &model(&drive_train_rotor(0.25, -0.3, TAPERED, false)),
+        Method::Tmm,
+        Selection::MaxFrequency(30.0),
+    );
+    let want: Vec<f64> = at_one
+        .modes
+        .iter()
+        .filter(|m| !m.rigid)
+        .map(|m| m.frequency_hz)
+        .collect();
+    let speeds = v["speed_ratio"].as_array().unwrap();
+    let k = speeds
+        .iter()
+        .position(|s| (s.as_f64().unwrap() - 1.0).abs() < 1e-12)
+        .unwrap();
+    let mut got: Vec<f64> = v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|m| m["frequency_hz"][k].as_f64())
+        .filter(|f| *f > 0.0)
+        .collect();
+    got.sort_by(f64::total_cmp);
+    got.dedup_by(|a, b| rel(*a, *b) < 1e-12);
+    let mut want = want;
+    want.dedup_by(|a, b| rel(*a, *b) < 1e-12);
+    assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
+    for (a, b) in got.iter().zip(&want) {
+        assert!(rel(*a, *b) < 1e-12, "{a} vs {b}");
+    }
 }

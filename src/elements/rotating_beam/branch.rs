@@ -429,18 +429,12 @@ impl<'a> BladeBranch<'a> {
 
     /// Dynamic mass of the hub contribution, -dD/d(omega^2) (kg m^2), for
     /// the M(omega)-orthonormalisation of TMM mode shapes; the rigid
-    /// inertia int m (r0 + x)^2 at omega = 0. Richardson-extrapolated
-    /// central differences in omega^2 on one mesh (relative error ~1e-10
-    /// away from the poles).
+    /// inertia int m (r0 + x)^2 at omega = 0. See [`dynamic_mass`].
     pub fn hub_dynamic_mass(&mut self, omega: f64) -> f64 {
         let s = omega * omega;
         let reference = (1e-2 * self.blade.frequency_scale()).powi(2);
-        let h = 1e-3 * (s + reference);
-        self.ensure((s + h).sqrt());
-        let mut d = |x: f64| self.hub_contribution_squared(x).stiffness;
-        let wide = d(s + h) - d(s - h);
-        let narrow = d(s + 0.5 * h) - d(s - 0.5 * h);
-        -(8.0 * narrow - wide) / (6.0 * h)
+        self.ensure((s + 1e-3 * (s + reference)).sqrt());
+        dynamic_mass(|x| self.hub_contribution_squared(x).stiffness, s, reference)
     }
 
     /// [`BladeBranch::hub_contribution`] at omega^2 = `omega2` (negative allowed).
@@ -460,6 +454,29 @@ impl<'a> BladeBranch<'a> {
                 }
             }
         }
+    }
+}
+
+/// -dD/ds of a hub dynamic stiffness `d` at s = omega^2 (kg m^2): Richardson-
+/// extrapolated central differences with steps h and h/2, h = 1e-3 (s +
+/// `reference`) first (relative error ~1e-10 away from the poles of D).
+///
+/// D has poles at the held-hub blade frequencies, and a weakly coupled blade
+/// mode (flap of a pitched blade) lies close to one: there the two estimates
+/// disagree, because the step reaches the pole. The step then shrinks tenfold
+/// until they agree to 1e-3 (their difference is O(h^2), so the step is then
+/// a few per cent of the distance to the pole and the extrapolated value is
+/// good to ~1e-6), or reaches 1e-10 of the scale, where rounding of D would
+/// dominate.
+pub(crate) fn dynamic_mass(mut d: impl FnMut(f64) -> f64, s: f64, reference: f64) -> f64 {
+    let mut h = 1e-3 * (s + reference);
+    loop {
+        let wide = -(d(s + h) - d(s - h)) / (2.0 * h);
+        let narrow = -(d(s + 0.5 * h) - d(s - 0.5 * h)) / h;
+        if (wide - narrow).abs() <= 1e-3 * narrow.abs() || h < 1e-10 * (s + reference) {
+            return (4.0 * narrow - wide) / 3.0;
+        }
+        h *= 0.1;
     }
 }
 

@@ -46,7 +46,7 @@
 //!   negative eigenvalues add to J0 and D loses g_s^T P_s^-1 g_s.
 
 use super::super::blade::{Bending, Blade, Root, Station};
-use super::super::branch::{BladeMesh, Characteristic, HubContribution};
+use super::super::branch::{dynamic_mass, BladeMesh, Characteristic, HubContribution};
 use super::small::{self, SymmetricEigen, M4};
 use super::transfer::{CoupledIntegrator, CoupledTransfer};
 use super::CoupledBlade;
@@ -368,29 +368,12 @@ impl<'a> CoupledBranch<'a> {
     }
 
     /// Dynamic mass of the hub contribution, -dD/d(omega^2) (kg m^2); the
-    /// rigid inertia int m (r0 + x)^2 at omega = 0. Richardson-extrapolated
-    /// central differences in omega^2 on one mesh, as `BladeBranch::hub_dynamic_mass`.
+    /// rigid inertia int m (r0 + x)^2 at omega = 0 (see `branch::dynamic_mass`).
     pub fn hub_dynamic_mass(&mut self, omega: f64) -> f64 {
         let s = omega * omega;
         let reference = (1e-2 * frequency_scale(self.blade)).powi(2);
-        let mut h = 1e-3 * (s + reference);
-        self.ensure((s + h).sqrt());
-        // A weakly coupled (flap-dominated) mode lies close to a held-hub
-        // pole of D: the differences must not straddle it. Shrink the step
-        // until both ends see the same pole count (at the floor, rounding of
-        // D, relative 1e-14, stays below 1e-4 of the result).
-        loop {
-            let below = self.hub_contribution_squared(s - h).poles;
-            let above = self.hub_contribution_squared(s + h).poles;
-            if below == above || h < 1e-10 * (s + reference) {
-                break;
-            }
-            h *= 1e-2;
-        }
-        let mut d = |x: f64| self.hub_contribution_squared(x).stiffness;
-        let wide = d(s + h) - d(s - h);
-        let narrow = d(s + 0.5 * h) - d(s - 0.5 * h);
-        -(8.0 * narrow - wide) / (6.0 * h)
+        self.ensure((s + 1e-3 * (s + reference)).sqrt());
+        dynamic_mass(|x| self.hub_contribution_squared(x).stiffness, s, reference)
     }
 }
 
