@@ -457,3 +457,48 @@ fn campbell_of_a_pitched_rotor_solves_every_speed_in_full() {
         assert!(rel(*a, *b) < 1e-12, "{a} vs {b}");
     }
 }
+
+/// The shipped UH-60A-like rotor at its hover pitch (models/
+/// uh60a_elastic_hover_pitch.toml): articulated blades whose rigid flap about
+/// the hinge barely loads the hub. Every flap family k below the limit must show
+/// both as N - 1 = 3 cyclic copies and as one collective `F<k>` (flap-dominated,
+/// whatever its in-plane inertia), by both methods, and the lag-dominated
+/// collective modes keep the seed's RD_L numbering.
+#[test]
+fn a_pitched_articulated_rotor_lists_each_flap_family_once_collective() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/uh60a_elastic_hover_pitch.toml"
+    );
+    let m = rotordrive::input::load_file(path).unwrap();
+    assert!(m.rotors[0].beams.coupled.is_some());
+    for method in [Method::Tmm, Method::Fem] {
+        let r = solve(&m, method, Selection::MaxFrequency(25.0));
+        let labels = |motion: BladeMotion, symmetry: RotorSymmetry| -> Vec<String> {
+            let mut v: Vec<String> = r
+                .modes
+                .iter()
+                .filter(|x| {
+                    x.kind.blade_motion == Some(motion) && x.kind.symmetry == Some(symmetry)
+                })
+                .map(|x| x.kind.label.clone())
+                .collect();
+            v.dedup();
+            v
+        };
+        let cyclic = labels(BladeMotion::Flap, RotorSymmetry::Cyclic);
+        let collective = labels(BladeMotion::Flap, RotorSymmetry::Collective);
+        assert_eq!(cyclic, ["F1", "F2", "F3"], "{method:?}");
+        assert_eq!(collective, cyclic, "{method:?}");
+        let lag = labels(BladeMotion::Lag, RotorSymmetry::Collective);
+        assert_eq!(lag, ["RD_L1", "RD_L2", "RD_L3"], "{method:?}");
+        for k in &cyclic {
+            let copies = r
+                .modes
+                .iter()
+                .filter(|x| &x.kind.label == k && x.kind.symmetry == Some(RotorSymmetry::Cyclic))
+                .count();
+            assert_eq!(copies, 3, "{method:?} {k}");
+        }
+    }
+}

@@ -394,16 +394,15 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
                     drive_train_at_rest(mode, r, blades.motion, k);
                     continue;
                 }
-                let (motion, label) = if held || blades_deform(model, mode, r) {
+                // A flap-dominated mode is a blade mode even when its blades'
+                // in-plane inertia is nearly rigid (weak coupling).
+                let flap = blades.motion == BladeMotion::Flap;
+                let (motion, label) = if held || flap || blades_deform(model, mode, r) {
                     let motion = blades.motion;
                     let k = number(r, motion);
                     // RD_ marks collective lag on a free hub (seed 001); a
                     // pitched rotor's collective flap keeps its blade label.
-                    let prefix = if held || motion == BladeMotion::Flap {
-                        ""
-                    } else {
-                        "RD_"
-                    };
+                    let prefix = if held || flap { "" } else { "RD_" };
                     (motion, format!("{prefix}{}{k}", letter(motion)))
                 } else {
                     let label = unique(&mut seen, format!("RD_{}", node_code(model, node)));
