@@ -52,7 +52,7 @@ pub struct ElementMatrices {
 
 /// Cubic Hermite shape functions and their first two x-derivatives at
 /// xi in [0, 1] on an element of length h.
-fn hermite(xi: f64, h: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
+pub(crate) fn hermite(xi: f64, h: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
     let (x2, x3) = (xi * xi, xi * xi * xi);
     (
         [

@@ -75,7 +75,7 @@ use std::sync::OnceLock;
 use crate::linalg::symmetric::{symmetric_definite_eigenvalues, Dense};
 
 use super::super::blade::Root;
-use super::super::fem::element_nodes;
+use super::super::fem::{element_nodes, hermite};
 use super::super::gauss::GaussRule;
 use super::CoupledBlade;
 
@@ -118,34 +118,6 @@ pub struct CoupledElement {
     pub hub_coupling: [f64; 8],
     /// int m (r0 + x)^2 dx over the element, kg m^2.
     pub hub_inertia: f64,
-}
-
-/// Cubic Hermite functions (w_a, w'_a, w_b, w'_b) and their first two
-/// x-derivatives at xi in [0, 1] on an element of length h. (The scalar
-/// element's own copy is private to `rotating_beam::fem`; the test
-/// `zero_pitch_matches_scalar_assembly` checks both agree.)
-fn hermite(xi: f64, h: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
-    let (x2, x3) = (xi * xi, xi * xi * xi);
-    (
-        [
-            1.0 - 3.0 * x2 + 2.0 * x3,
-            h * (xi - 2.0 * x2 + x3),
-            3.0 * x2 - 2.0 * x3,
-            h * (x3 - x2),
-        ],
-        [
-            6.0 * (x2 - xi) / h,
-            1.0 - 4.0 * xi + 3.0 * x2,
-            6.0 * (xi - x2) / h,
-            3.0 * x2 - 2.0 * xi,
-        ],
-        [
-            (12.0 * xi - 6.0) / (h * h),
-            (6.0 * xi - 4.0) / h,
-            (6.0 - 12.0 * xi) / (h * h),
-            (6.0 * xi - 2.0) / h,
-        ],
-    )
 }
 
 /// Matrices of the coupled element [x_a, x_b] (m from the root) of `blade`
