@@ -502,3 +502,29 @@ fn a_pitched_articulated_rotor_lists_each_flap_family_once_collective() {
         }
     }
 }
+
+/// A section table's `twist [deg]` column is read in degrees and converted
+/// once: the shipped UH-60A table's last station carries -18 deg x r/R with
+/// r = R (its header), -0.3141593 rad to the 6 printed digits.
+#[test]
+fn a_twist_column_in_a_section_table_is_read_with_its_unit() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/uh60a_elastic_hover_pitch.toml"
+    );
+    let m = rotordrive::input::load_file(path).unwrap();
+    let r = &m.rotors[0];
+    let tip = r.sections.last().unwrap();
+    assert!(
+        (tip.twist - (-18.0f64).to_radians()).abs() < 1e-8,
+        "{}",
+        tip.twist
+    );
+    assert!(
+        (r.pitch - 21.9f64.to_radians()).abs() < 1e-12,
+        "{}",
+        r.pitch
+    );
+    let root = &r.sections[0];
+    assert!((root.twist - (-18.0 * 0.381 / 8.1787f64).to_radians()).abs() < 1e-8);
+}
