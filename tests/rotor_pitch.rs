@@ -139,6 +139,23 @@ fn misplaced_twist_and_unmodelled_couplings_are_refused() {
         assert!(err.contains(expect), "{key}: {err}");
         assert!(err.contains("rotor.toml:16:"), "{key}: {err}");
     }
+    // A blade turned over is refused at the value, in degrees as typed.
+    let text = base.replace("pitch = 0", "pitch = \"100 deg\"");
+    let err = rotordrive::input::load_str("rotor.toml", &text)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("pitch 100.0 deg is beyond +-90 deg") && err.contains("rotor.toml:15:"),
+        "{err}"
+    );
+    let text = base.replacen("twist = 0 ", "twist = \"-120 deg\" ", 1);
+    let err = rotordrive::input::load_str("rotor.toml", &text)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("section 1: twist -120.0 deg is beyond +-90 deg"),
+        "{err}"
+    );
 }
 
 /// The tapered four-bladed rotor of `rotor_modes.rs` on a hub with a drive

@@ -13,6 +13,7 @@ use super::rotor_table::read_section_table;
 use super::source::SourceFile;
 use crate::elements::rotor::section_at;
 use crate::model::{BladeSection, Hinge};
+use crate::text::sig;
 use crate::units::Quantity;
 
 const ROTOR_KEYS: &[&str] = &[
@@ -38,6 +39,10 @@ const UNMODELLED: &[(&str, &str)] = &[
     ("precone", "precone (torsion-lag coupling)"),
     ("mass_offset", "mass-axis offset (flap-torsion coupling)"),
 ];
+
+/// Largest collective pitch and section twist, rad (90 deg): beyond it the
+/// section is turned over, which no blade is.
+const MAX_ANGLE: f64 = std::f64::consts::FRAC_PI_2;
 
 /// A `[[rotor]]` as read.
 #[derive(Clone, Debug)]
@@ -121,9 +126,18 @@ pub fn read_rotor(
     let pitch_link_stiffness = f
         .positive(sink, "pitch_link_stiffness", Quantity::TorsionalStiffness)
         .map(|x| x.0);
-    let pitch = f
-        .quantity(sink, "pitch", Quantity::Angle)
-        .map_or(0.0, |x| x.0);
+    let pitch = match f.quantity(sink, "pitch", Quantity::Angle) {
+        Some((p, span)) if p.abs() > MAX_ANGLE => {
+            sink.error(
+                span,
+                Some(f.element()),
+                format!("pitch {} deg is beyond +-90 deg", sig(p.to_degrees(), 4)),
+                "give the collective pitch of the blade, positive nose up, e.g. pitch = \"8 deg\"",
+            );
+            0.0
+        }
+        found => found.map_or(0.0, |x| x.0),
+    };
     let tags = f
         .strings(sink, "tags")
         .map(|v| v.into_iter().map(|(s, _)| s).collect())
@@ -443,6 +457,18 @@ fn check_stations(
                     s.mass
                 ),
                 "give the mass per length in kg/m",
+            );
+            ok = false;
+        }
+        if s.twist.abs() > MAX_ANGLE {
+            bad(
+                sink,
+                format!(
+                    "section {}: twist {} deg is beyond +-90 deg",
+                    i + 1,
+                    sig(s.twist.to_degrees(), 4)
+                ),
+                "give the built-in twist at this station relative to the collective pitch, e.g. twist = \"-8 deg\"",
             );
             ok = false;
         }
