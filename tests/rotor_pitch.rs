@@ -545,3 +545,66 @@ fn a_twist_column_in_a_section_table_is_read_with_its_unit() {
     let root = &r.sections[0];
     assert!((root.twist - (-18.0 * 0.381 / 8.1787f64).to_radians()).abs() < 1e-8);
 }
+
+/// `sweep --set rotor.<name>.pitch=...` rebuilds the blade at each pitch: each
+/// column is `modes` of the model written with that pitch (same solver, 1e-12),
+/// and the flap lines run through both values (they follow their label).
+#[test]
+fn a_pitch_sweep_is_modes_at_each_pitch_and_its_lines_are_continuous() {
+    let dir = std::env::temp_dir().join(format!("rotordrive-pitch-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("flat.toml");
+    std::fs::write(&file, drive_train_rotor(0.0, -0.3, TAPERED, false)).unwrap();
+    let file = file.to_string_lossy().into_owned();
+    let (code, out, err) = common::rotordrive(&[
+        "sweep",
+        &file,
+        "--set",
+        "rotor.main rotor.pitch=0,0.25",
+        "--max-frequency",
+        "30",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let lines = v["modes"].as_array().unwrap();
+    for (k, pitch) in [0.0, 0.25].iter().enumerate() {
+        let r = solve(
+            &model(&drive_train_rotor(*pitch, -0.3, TAPERED, false)),
+            Method::Tmm,
+            Selection::MaxFrequency(30.0),
+        );
+        let mut want: Vec<f64> = r
+            .modes
+            .iter()
+            .filter(|m| !m.rigid)
+            .map(|m| m.frequency_hz)
+            .collect();
+        want.dedup_by(|a, b| rel(*a, *b) < 1e-12);
+        let mut got: Vec<f64> = lines
+            .iter()
+            .filter_map(|l| l["frequency_hz"][k].as_f64())
+            .collect();
+        got.sort_by(f64::total_cmp);
+        assert_eq!(got.len(), want.len(), "pitch {pitch}: {got:?} vs {want:?}");
+        for (a, b) in got.iter().zip(&want) {
+            assert!(rel(*a, *b) < 1e-12, "pitch {pitch}: {a} vs {b}");
+        }
+    }
+    // The flap lines follow their label: F1 (collective and cyclic) runs through
+    // both pitches. (Near 24 Hz lag and flap veer and the dominant motion of one
+    // mode changes between the two values: that line ends and another begins.)
+    let f1: Vec<&serde_json::Value> = lines.iter().filter(|l| l["label"] == "F1").collect();
+    assert_eq!(f1.len(), 2, "{f1:?}");
+    for l in f1 {
+        assert!(
+            l["frequency_hz"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|f| f.is_f64()),
+            "{l}"
+        );
+    }
+}

@@ -4,6 +4,7 @@
 //! A value is named by a path: `node.<name>.inertia`,
 //! `shaft.<name>.stiffness`, `gear.<name>.mesh_stiffness`, `reference.speed`
 //! (rad/s), `rotor.<name>.lag_hinge.spring`, `rotor.<name>.flap_hinge.spring`,
+//! `rotor.<name>.pitch` (collective, rad: lag-flap coupling of the sections),
 //! or a scale factor on every section of a rotor: `rotor.<name>.ei_lag_scale`,
 //! `ei_flap_scale`, `mass_scale`. The limits are part of the range: an
 //! infinite inertia holds the node (`fixed`), an infinite stiffness makes the
@@ -33,6 +34,8 @@ pub enum Target {
     HingeSpring(usize, bool),
     /// Scale on a rotor's sections: which property.
     SectionScale(usize, SectionProperty),
+    /// Collective pitch of a rotor, rad.
+    Pitch(usize),
 }
 
 /// A section property scaled as a whole.
@@ -144,6 +147,7 @@ pub fn parse_target(model: &Model, path: &str) -> Result<Target, SweepError> {
             let fields = [
                 "lag_hinge.spring",
                 "flap_hinge.spring",
+                "pitch",
                 "ei_lag_scale",
                 "ei_flap_scale",
                 "mass_scale",
@@ -158,6 +162,7 @@ pub fn parse_target(model: &Model, path: &str) -> Result<Target, SweepError> {
             Ok(match field {
                 "lag_hinge.spring" => Target::HingeSpring(r, true),
                 "flap_hinge.spring" => Target::HingeSpring(r, false),
+                "pitch" => Target::Pitch(r),
                 "ei_lag_scale" => Target::SectionScale(r, SectionProperty::EiLag),
                 "ei_flap_scale" => Target::SectionScale(r, SectionProperty::EiFlap),
                 _ => Target::SectionScale(r, SectionProperty::Mass),
@@ -239,6 +244,13 @@ pub fn apply(model: &Model, target: &Target, value: f64, path: &str) -> Result<M
                 Some(h) => h.spring = value,
                 None => return Err(bad("this rotor has no such hinge")),
             }
+            rebuild(&mut m, r, path, value)?;
+        }
+        Target::Pitch(r) => {
+            if value.is_nan() || value.abs() > std::f64::consts::FRAC_PI_2 {
+                return Err(bad("the collective pitch is in rad, within +-pi/2"));
+            }
+            m.rotors[r].pitch = value;
             rebuild(&mut m, r, path, value)?;
         }
         Target::SectionScale(r, property) => {

@@ -2,7 +2,12 @@
 //! values) by their shapes: the mass-weighted modal assurance criterion
 //! (MAC) for modes the drive train takes part in, the label for blade-only
 //! modes (their families never exchange shapes: flap, lag and torsion are
-//! uncoupled in the blade model).
+//! uncoupled in the blade model) and for flap-dominated modes. A pitched
+//! rotor's collective flap loads the hub, but so weakly that its drive-train
+//! shape is small beside its blades' share, and every such mode would look
+//! alike to the MAC; its label (flap modes numbered by frequency) follows it.
+//! Where a pitched blade's lag and flap veer, a line follows the dominant
+//! motion.
 
 use super::modes::{BladeMotion, ModalResult, Mode, RotorSymmetry};
 use crate::model::Model;
@@ -90,6 +95,9 @@ fn similarity(a: &Entry, b: &Entry) -> f64 {
     }
     let na: f64 = a.weighted.iter().map(|x| x * x).sum();
     let nb: f64 = b.weighted.iter().map(|x| x * x).sum();
+    if a.blade_motion == Some(BladeMotion::Flap) {
+        return if a.label == b.label { 1.0 } else { 0.0 };
+    }
     if na == 0.0 || nb == 0.0 {
         // Blade-only modes: the family and order are the identity.
         return if na == nb && a.label == b.label {
