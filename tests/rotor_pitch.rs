@@ -420,12 +420,11 @@ fn simulate_refuses_a_pitched_rotor_and_says_what_takes_the_coupling() {
 /// frequencies at the reference speed are those of `modes` (same solver, 1e-12).
 #[test]
 fn campbell_of_a_pitched_rotor_solves_every_speed_in_full() {
-    let dir = std::env::temp_dir().join(format!("rotordrive-pitch-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("pitched.toml");
-    std::fs::write(&file, drive_train_rotor(0.25, -0.3, TAPERED, false)).unwrap();
-    let file = file.to_string_lossy().into_owned();
-    let (code, out, err) = common::rotordrive(&[
+    let file = temp_model(
+        "pitched.toml",
+        &drive_train_rotor(0.25, -0.3, TAPERED, false),
+    );
+    let v = run_json(&[
         "campbell",
         &file,
         "--speed",
@@ -435,44 +434,17 @@ fn campbell_of_a_pitched_rotor_solves_every_speed_in_full() {
         "--format",
         "json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let text = v.to_string();
     assert!(
         text.contains("pitched blades whose lag and flap are coupled"),
         "{text}"
     );
-    let at_one = solve(
-        &model(&drive_train_rotor(0.25, -0.3, TAPERED, false)),
-        Method::Tmm,
-        Selection::MaxFrequency(30.0),
-    );
-    let want: Vec<f64> = at_one
-        .modes
-        .iter()
-        .filter(|m| !m.rigid)
-        .map(|m| m.frequency_hz)
-        .collect();
     let speeds = v["speed_ratio"].as_array().unwrap();
     let k = speeds
         .iter()
         .position(|s| (s.as_f64().unwrap() - 1.0).abs() < 1e-12)
         .unwrap();
-    let mut got: Vec<f64> = v["modes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter_map(|m| m["frequency_hz"][k].as_f64())
-        .filter(|f| *f > 0.0)
-        .collect();
-    got.sort_by(f64::total_cmp);
-    got.dedup_by(|a, b| rel(*a, *b) < 1e-12);
-    let mut want = want;
-    want.dedup_by(|a, b| rel(*a, *b) < 1e-12);
-    assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
-    for (a, b) in got.iter().zip(&want) {
-        assert!(rel(*a, *b) < 1e-12, "{a} vs {b}");
-    }
+    assert_column_is_modes(&v, k, &drive_train_rotor(0.25, -0.3, TAPERED, false));
 }
 
 /// The shipped UH-60A-like rotor at its hover pitch (models/
@@ -551,12 +523,8 @@ fn a_twist_column_in_a_section_table_is_read_with_its_unit() {
 /// and the flap lines run through both values (they follow their label).
 #[test]
 fn a_pitch_sweep_is_modes_at_each_pitch_and_its_lines_are_continuous() {
-    let dir = std::env::temp_dir().join(format!("rotordrive-pitch-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("flat.toml");
-    std::fs::write(&file, drive_train_rotor(0.0, -0.3, TAPERED, false)).unwrap();
-    let file = file.to_string_lossy().into_owned();
-    let (code, out, err) = common::rotordrive(&[
+    let file = temp_model("flat.toml", &drive_train_rotor(0.0, -0.3, TAPERED, false));
+    let v = run_json(&[
         "sweep",
         &file,
         "--set",
@@ -566,32 +534,10 @@ fn a_pitch_sweep_is_modes_at_each_pitch_and_its_lines_are_continuous() {
         "--format",
         "json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let lines = v["modes"].as_array().unwrap();
     for (k, pitch) in [0.0, 0.25].iter().enumerate() {
-        let r = solve(
-            &model(&drive_train_rotor(*pitch, -0.3, TAPERED, false)),
-            Method::Tmm,
-            Selection::MaxFrequency(30.0),
-        );
-        let mut want: Vec<f64> = r
-            .modes
-            .iter()
-            .filter(|m| !m.rigid)
-            .map(|m| m.frequency_hz)
-            .collect();
-        want.dedup_by(|a, b| rel(*a, *b) < 1e-12);
-        let mut got: Vec<f64> = lines
-            .iter()
-            .filter_map(|l| l["frequency_hz"][k].as_f64())
-            .collect();
-        got.sort_by(f64::total_cmp);
-        assert_eq!(got.len(), want.len(), "pitch {pitch}: {got:?} vs {want:?}");
-        for (a, b) in got.iter().zip(&want) {
-            assert!(rel(*a, *b) < 1e-12, "pitch {pitch}: {a} vs {b}");
-        }
+        assert_column_is_modes(&v, k, &drive_train_rotor(*pitch, -0.3, TAPERED, false));
     }
+    let lines = v["modes"].as_array().unwrap();
     // The flap lines follow their label: F1 (collective and cyclic) runs through
     // both pitches. (Near 24 Hz lag and flap veer and the dominant motion of one
     // mode changes between the two values: that line ends and another begins.)
@@ -606,5 +552,46 @@ fn a_pitch_sweep_is_modes_at_each_pitch_and_its_lines_are_continuous() {
                 .all(|f| f.is_f64()),
             "{l}"
         );
+    }
+}
+
+/// `text` written to a fresh file `name` of this test process; its path.
+fn temp_model(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("rotordrive-pitch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(name);
+    std::fs::write(&file, text).unwrap();
+    file.to_string_lossy().into_owned()
+}
+
+/// The JSON of a `rotordrive` run that must succeed.
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = common::rotordrive(args);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+/// Column `k` of a fan plot or sweep (every line's k-th frequency) is the
+/// distinct elastic spectrum of `modes` on the model `text` below 30 Hz (same
+/// solver on the same model: 1e-12).
+fn assert_column_is_modes(v: &serde_json::Value, k: usize, text: &str) {
+    let r = solve(&model(text), Method::Tmm, Selection::MaxFrequency(30.0));
+    let mut want: Vec<f64> = r
+        .modes
+        .iter()
+        .filter(|m| !m.rigid)
+        .map(|m| m.frequency_hz)
+        .collect();
+    want.dedup_by(|a, b| rel(*a, *b) < 1e-12);
+    let mut got: Vec<f64> = v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|l| l["frequency_hz"][k].as_f64())
+        .collect();
+    got.sort_by(f64::total_cmp);
+    assert_eq!(got.len(), want.len(), "column {k}: {got:?} vs {want:?}");
+    for (a, b) in got.iter().zip(&want) {
+        assert!(rel(*a, *b) < 1e-12, "column {k}: {a} vs {b}");
     }
 }
