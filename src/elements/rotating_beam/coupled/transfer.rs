@@ -80,6 +80,16 @@
 //! the stability region, excluded by k h <= phase). It cut the cost of a
 //! hub contribution from 5.2e6 to 1.8e6 instructions (BENCHMARKS.md).
 //!
+//! The reduced matrix is built from its structure: Td and Wd are diagonal
+//! and a (x) I2 acts on v and w alike, so G_de = d_de I - h a diag(C_de) N_e
+//! with the s x s N_e = h a diag(T) + P Q h^3 a^2 diag(W_e) a. The
+//! right-hand sides are built column by column from the unit inputs
+//! (constant over the stages), and the step follows from the slopes
+//! alone: sum_j b_j W_j U_j through the weights b W a, sum_j b_j S_j
+//! through b a, and h sum_j b_j C_j M_j = sum_j beta_j (p_j - p0) with
+//! beta = b a^-1 (the slope equation p = p0 + Ah Cd M), so no other stage
+//! value is formed. Fixed-size arrays keep the step off the heap.
+//!
 //! Local wave number: k = max((m max(|omega^2 + Omega^2|, |omega^2|) /
 //! EI_min)^(1/4), sqrt(T / EI_min)), EI_min = min(EI_lag, EI_flap): the
 //! largest root of det(E s^4 - T s^2 - m W) = 0 is at most about that.
@@ -118,9 +128,33 @@ type P9 = [[f64; 9]; 8];
 /// Gauss collocation integrator of the coupled field equations.
 #[derive(Clone, Debug)]
 pub struct CoupledIntegrator {
-    rule: GaussRule,
+    stages: usize,
+    /// Boxed: the padded tables are large next to the other tree branches.
+    tables: Box<Tables>,
     phase: f64,
 }
+
+/// The Gauss rule's tables, padded to `MAX_STAGES`.
+#[derive(Clone, Debug)]
+struct Tables {
+    /// Nodes c, weights b and tableau a.
+    nodes: [f64; MAX_STAGES],
+    weights: [f64; MAX_STAGES],
+    tableau: [[f64; MAX_STAGES]; MAX_STAGES],
+    /// a a, for the condensed stage matrix.
+    tableau_squared: [[f64; MAX_STAGES]; MAX_STAGES],
+    /// b a (= b (1 - c) for Gauss), the weights of the stage values.
+    weights_tableau: [f64; MAX_STAGES],
+    /// beta = b a^-1: h sum_j b_j f_j = sum_j beta_j (h a f)_j.
+    inverse_weights: [f64; MAX_STAGES],
+}
+
+/// Most Gauss stages of a [`CoupledIntegrator`] (order 16): the stage
+/// arrays live on the stack.
+pub const MAX_STAGES: usize = 8;
+
+/// Size of the condensed stage system at `MAX_STAGES`.
+const MAX_N: usize = 2 * MAX_STAGES;
 
 impl Default for CoupledIntegrator {
     fn default() -> Self {
@@ -141,9 +175,39 @@ struct Problem {
 impl CoupledIntegrator {
     /// `stages`-point Gauss collocation (order 2 `stages`) with steps of at
     /// most `phase` radians of k h and of change of theta and ln EI.
+    /// `stages` is clamped to 1..=`MAX_STAGES`.
     pub fn new(stages: usize, phase: f64) -> Self {
+        let st = stages.clamp(1, MAX_STAGES);
+        let rule = GaussRule::new(st);
+        let mut nodes = [0.0; MAX_STAGES];
+        let mut weights = [0.0; MAX_STAGES];
+        let mut tableau = [[0.0; MAX_STAGES]; MAX_STAGES];
+        nodes[..st].copy_from_slice(&rule.nodes);
+        weights[..st].copy_from_slice(&rule.weights);
+        for (row, r) in tableau.iter_mut().zip(&rule.tableau) {
+            row[..st].copy_from_slice(r);
+        }
+        let tableau_squared = std::array::from_fn(|i| {
+            std::array::from_fn(|j| (0..st).map(|k| tableau[i][k] * tableau[k][j]).sum())
+        });
+        let weights_tableau =
+            std::array::from_fn(|j| (0..st).map(|i| weights[i] * tableau[i][j]).sum());
+        // beta solves a^T beta = b.
+        let mut at: Vec<f64> = (0..st * st).map(|k| tableau[k % st][k / st]).collect();
+        let mut beta = rule.weights.clone();
+        lu_solve(st, &mut at, &mut beta, 1);
+        let mut inverse_weights = [0.0; MAX_STAGES];
+        inverse_weights[..st].copy_from_slice(&beta);
         CoupledIntegrator {
-            rule: GaussRule::new(stages.max(1)),
+            stages: st,
+            tables: Box::new(Tables {
+                nodes,
+                weights,
+                tableau,
+                tableau_squared,
+                weights_tableau,
+                inverse_weights,
+            }),
             phase: phase.max(1e-6),
         }
     }
@@ -260,87 +324,183 @@ impl CoupledIntegrator {
         x: f64,
         h: f64,
     ) -> P9 {
-        let st = self.rule.len();
+        let st = self.stages;
         let n = 2 * st;
-        let c: Vec<Stage> = self
-            .rule
-            .nodes
-            .iter()
-            .map(|node| p.stage(blade, i, scale, x + node * h))
-            .collect();
+        let mut c: [Stage; MAX_STAGES] = std::array::from_fn(|_| Stage::default());
+        for (stage, node) in c.iter_mut().zip(&self.tables.nodes[..st]) {
+            *stage = p.stage(blade, i, scale, x + node * h);
+        }
+        let c = &c[..st];
         let (pk, qk) = (scale[2] / scale[0], scale[6] / scale[4]);
-        let ah = |v: &Stacked| self.tableau_times(h, v);
-        // Inputs: the 8 unit states and phi, per stage.
-        let unit = |state: usize| {
-            Stacked::from_fn(n, 9, |row, col| f64::from(u8::from(col == state + row % 2)))
-        };
-        let (u0, p0, m0, s0) = (unit(0), unit(2), unit(4), unit(6));
-        let load = Stacked::from_fn(n, 9, |row, col| {
-            if col == 8 && row % 2 == 0 {
-                c[row / 2].load
-            } else {
-                0.0
+        let a = &self.tables.tableau;
+        // G = I - Ah Cd (Ah Td + P Q Ah Ah Wd Ah): the inner operator is
+        // diagonal in the direction, N_e = h a diag(T) + P Q h^3 a^2 diag(W_e) a.
+        let h3 = pk * qk * h * h * h;
+        let mut inner = [[[0.0; MAX_STAGES]; MAX_STAGES]; 2];
+        for (e, ne) in inner.iter_mut().enumerate() {
+            let mut a2w = [[0.0; MAX_STAGES]; MAX_STAGES];
+            for (row, a2row) in a2w.iter_mut().zip(&self.tables.tableau_squared).take(st) {
+                for ((v, a2), stage) in row.iter_mut().zip(a2row).zip(c) {
+                    *v = a2 * stage.inertia[e];
+                }
             }
-        });
-        let wd = |v: &Stacked| {
-            v.block_diagonal(|stage, d, e| if d == e { c[stage].inertia[d] } else { 0.0 })
-        };
-        let td = |v: &Stacked| {
-            v.block_diagonal(|stage, d, e| if d == e { c[stage].tension } else { 0.0 })
-        };
-        let cd = |v: &Stacked| v.block_diagonal(|stage, d, e| c[stage].compliance[d][e]);
-        // G = I - Ah Cd (Ah Td + P Q Ah Ah Wd Ah), on the unit columns.
-        let eye = Stacked::from_fn(n, n, |row, col| f64::from(u8::from(row == col)));
-        let inner = ah(&td(&eye)).plus(pk * qk, &ah(&ah(&wd(&ah(&eye)))));
-        let mut g = eye.plus(-1.0, &ah(&cd(&inner)));
-        // R = Y0p + Ah Cd (Y0M + Q Ah (Y0S + Ah (Wd Y0u + B))).
-        let forcing = wd(&u0).plus(1.0, &load);
-        let shear = s0.plus(1.0, &ah(&forcing));
-        let moment = m0.plus(qk, &ah(&shear));
-        let mut slope = p0.plus(1.0, &ah(&cd(&moment)));
-        lu_solve(n, &mut g.data, &mut slope.data, 9);
-        let disp = u0.plus(pk, &ah(&slope));
-        let shear = s0.plus(1.0, &ah(&wd(&disp).plus(1.0, &load)));
-        let moment = m0.plus(1.0, &ah(&td(&slope).plus(qk, &shear)));
-        // Stage derivatives of (u, u', M, S).
-        let k = [
-            slope.times(pk),
-            cd(&moment),
-            td(&slope).plus(qk, &shear),
-            wd(&disp).plus(1.0, &load),
-        ];
-        let mut e = identity();
-        for (a, w) in self.rule.weights.iter().enumerate() {
-            for (block, kb) in k.iter().enumerate() {
-                for d in 0..2 {
-                    let row = &mut e[2 * block + d];
-                    for (col, v) in row.iter_mut().enumerate() {
-                        *v += h * w * kb.at(2 * a + d, col);
+            for (j, nrow) in ne.iter_mut().enumerate().take(st) {
+                for (k, v) in nrow.iter_mut().enumerate().take(st) {
+                    let mut sum = 0.0;
+                    for (l, arow) in a.iter().enumerate().take(st) {
+                        sum += a2w[j][l] * arow[k];
+                    }
+                    *v = h * a[j][k] * c[k].tension + h3 * sum;
+                }
+            }
+        }
+        let mut g = [0.0; MAX_N * MAX_N];
+        for d in 0..2 {
+            for e in 0..2 {
+                // H_de = diag(C_j[d][e]) N_e, then G_de = I - h a H_de.
+                let mut hde = [[0.0; MAX_STAGES]; MAX_STAGES];
+                for (j, row) in hde.iter_mut().enumerate().take(st) {
+                    let f = c[j].compliance[d][e];
+                    for (v, nv) in row.iter_mut().zip(&inner[e][j]).take(st) {
+                        *v = f * nv;
                     }
                 }
+                for (ii, arow) in a.iter().enumerate().take(st) {
+                    let grow = &mut g[(2 * ii + d) * n..(2 * ii + d + 1) * n];
+                    for k in 0..st {
+                        let mut sum = 0.0;
+                        for (j, hrow) in hde.iter().enumerate().take(st) {
+                            sum += arow[j] * hrow[k];
+                        }
+                        grow[2 * k + e] = f64::from(u8::from(ii == k && d == e)) - h * sum;
+                    }
+                }
+            }
+        }
+        // R = Y0p + Ah Cd (Y0M + Q Ah (Y0S + Ah (Wd Y0u + B))), column by
+        // column; the unit inputs are constant over the stages.
+        let mut slope = [0.0; MAX_N * 9];
+        for col in 0..9 {
+            let unit = |base: usize| -> [f64; 2] {
+                std::array::from_fn(|d| f64::from(u8::from(col == base + d)))
+            };
+            let (u0, p0, m0, s0) = (unit(0), unit(2), unit(4), unit(6));
+            let mut t = [[0.0; 2]; MAX_STAGES];
+            let mut live = false;
+            if col < 2 || col == 8 {
+                for (tj, stage) in t.iter_mut().zip(c) {
+                    *tj = [
+                        stage.inertia[0] * u0[0] + if col == 8 { stage.load } else { 0.0 },
+                        stage.inertia[1] * u0[1],
+                    ];
+                }
+                t = self.tableau_times(h, &t);
+                live = true;
+            }
+            if live || col >= 6 {
+                for tj in t.iter_mut().take(st) {
+                    *tj = [tj[0] + s0[0], tj[1] + s0[1]];
+                }
+                t = self.tableau_times(qk * h, &t);
+                live = true;
+            }
+            if live || col >= 4 {
+                for (tj, stage) in t.iter_mut().zip(c) {
+                    let m = [tj[0] + m0[0], tj[1] + m0[1]];
+                    let cm = stage.compliance;
+                    *tj = [
+                        cm[0][0] * m[0] + cm[0][1] * m[1],
+                        cm[1][0] * m[0] + cm[1][1] * m[1],
+                    ];
+                }
+                t = self.tableau_times(h, &t);
+            }
+            for (j, tj) in t.iter().enumerate().take(st) {
+                for d in 0..2 {
+                    slope[(2 * j + d) * 9 + col] = tj[d] + p0[d];
+                }
+            }
+        }
+        lu_solve(n, &mut g[..n * n], &mut slope[..n * 9], 9);
+        // The step y1 = y0 + h sum_j b_j Y'_j from the slopes alone:
+        // u' = P p; S' = W U + B with U_j = U0 + P h sum_k a_jk p_k, so
+        // sum_j b_j W_j U_j = sum_j b_j W_j U0 + P h sum_k (b W a)_k p_k;
+        // M' = T p + Q S with sum_j b_j S_j = S0 + h sum_j (b a)_j S'_j;
+        // p' = C M with h a (C M) = p - p0 (the slope equation), so
+        // h sum_j b_j C_j M_j = sum_j beta_j (p_j - p0), beta = b a^-1.
+        let b = &self.tables.weights;
+        let mut bw = [[0.0; MAX_STAGES]; 2];
+        let mut gw = [[0.0; MAX_STAGES]; 2];
+        let (mut sum_bw, mut sum_gw) = ([0.0; 2], [0.0; 2]);
+        for d in 0..2 {
+            for (j, stage) in c.iter().enumerate() {
+                let w = stage.inertia[d];
+                sum_bw[d] += b[j] * w;
+                sum_gw[d] += self.tables.weights_tableau[j] * w;
+                for (k, (bwk, gwk)) in bw[d].iter_mut().zip(gw[d].iter_mut()).enumerate().take(st) {
+                    *bwk += b[j] * w * a[j][k];
+                    *gwk += self.tables.weights_tableau[j] * w * a[j][k];
+                }
+            }
+        }
+        let (sum_b_load, sum_g_load) =
+            c.iter()
+                .enumerate()
+                .fold((0.0, 0.0), |(sb, sg), (j, stage)| {
+                    (
+                        sb + b[j] * stage.load,
+                        sg + self.tables.weights_tableau[j] * stage.load,
+                    )
+                });
+        let sum_beta: f64 = self.tables.inverse_weights[..st].iter().sum();
+        let mut e = identity();
+        for col in 0..9 {
+            for d in 0..2 {
+                let (mut pb, mut pbeta, mut pbt, mut pbw, mut pgw) = (0.0, 0.0, 0.0, 0.0, 0.0);
+                for (j, stage) in c.iter().enumerate() {
+                    let v = slope[(2 * j + d) * 9 + col];
+                    pb += b[j] * v;
+                    pbeta += self.tables.inverse_weights[j] * v;
+                    pbt += b[j] * stage.tension * v;
+                    pbw += bw[d][j] * v;
+                    pgw += gw[d][j] * v;
+                }
+                let u0 = f64::from(u8::from(col == d));
+                let p0 = f64::from(u8::from(col == 2 + d));
+                let s0 = f64::from(u8::from(col == 6 + d));
+                let load = if col == 8 && d == 0 { 1.0 } else { 0.0 };
+                // h sum_j b_j S'_j and h sum_j (b a)_j S'_j.
+                let ds_b = h * (sum_bw[d] * u0 + pk * h * pbw + load * sum_b_load);
+                let ds_g = h * (sum_gw[d] * u0 + pk * h * pgw + load * sum_g_load);
+                e[d][col] += pk * h * pb;
+                e[2 + d][col] += pbeta - sum_beta * p0;
+                e[4 + d][col] += h * pbt + qk * h * (s0 + ds_g);
+                e[6 + d][col] += ds_b;
             }
         }
         e
     }
 
     /// h (a (x) I2) v: the tableau acting on the stage index of each (v, w) pair.
-    fn tableau_times(&self, h: f64, v: &Stacked) -> Stacked {
-        let mut out = Stacked::zeros(v.rows, v.cols);
-        for (a, coefficients) in self.rule.tableau.iter().enumerate() {
-            for (b, t) in coefficients.iter().enumerate() {
-                let f = h * t;
-                for d in 0..2 {
-                    for (x, y) in out.row_mut(2 * a + d).iter_mut().zip(v.row(2 * b + d)) {
-                        *x += f * y;
-                    }
-                }
+    fn tableau_times(&self, h: f64, v: &Pairs) -> Pairs {
+        let mut out = [[0.0; 2]; MAX_STAGES];
+        for (o, arow) in out.iter_mut().zip(&self.tables.tableau).take(self.stages) {
+            let (mut s0, mut s1) = (0.0, 0.0);
+            for (t, vj) in arow.iter().zip(v).take(self.stages) {
+                s0 += t * vj[0];
+                s1 += t * vj[1];
             }
+            *o = [h * s0, h * s1];
         }
         out
     }
 }
 
+/// Stage values of a (v, w) pair.
+type Pairs = [[f64; 2]; MAX_STAGES];
+
 /// Scaled coefficients of the field equations at one stage.
+#[derive(Clone, Copy, Default)]
 struct Stage {
     /// E^-1 in scaled variables.
     compliance: [[f64; 2]; 2],
@@ -350,78 +510,6 @@ struct Stage {
     inertia: [f64; 2],
     /// Hub load on S_v per unit phi, scaled.
     load: f64,
-}
-
-/// A matrix of 2s stage rows (stage-major, then v and w), row-major.
-struct Stacked {
-    rows: usize,
-    cols: usize,
-    data: Vec<f64>,
-}
-
-impl Stacked {
-    fn from_fn(rows: usize, cols: usize, f: impl Fn(usize, usize) -> f64) -> Self {
-        let data = (0..rows * cols).map(|k| f(k / cols, k % cols)).collect();
-        Stacked { rows, cols, data }
-    }
-
-    fn at(&self, row: usize, col: usize) -> f64 {
-        self.data[row * self.cols + col]
-    }
-
-    /// alpha self.
-    fn times(&self, alpha: f64) -> Stacked {
-        Stacked {
-            rows: self.rows,
-            cols: self.cols,
-            data: self.data.iter().map(|a| alpha * a).collect(),
-        }
-    }
-
-    /// self + alpha other.
-    fn plus(&self, alpha: f64, other: &Stacked) -> Stacked {
-        Stacked {
-            rows: self.rows,
-            cols: self.cols,
-            data: self
-                .data
-                .iter()
-                .zip(&other.data)
-                .map(|(a, b)| a + alpha * b)
-                .collect(),
-        }
-    }
-
-    /// diag_i(B_i) self with the 2x2 blocks B_i[d][e] = `block(i, d, e)`.
-    fn block_diagonal(&self, block: impl Fn(usize, usize, usize) -> f64) -> Stacked {
-        let mut out = Stacked::zeros(self.rows, self.cols);
-        for row in 0..self.rows {
-            let (a, d) = (row / 2, row % 2);
-            for e in 0..2 {
-                let f = block(a, d, e);
-                for (x, y) in out.row_mut(row).iter_mut().zip(self.row(2 * a + e)) {
-                    *x += f * y;
-                }
-            }
-        }
-        out
-    }
-
-    fn zeros(rows: usize, cols: usize) -> Self {
-        Stacked {
-            rows,
-            cols,
-            data: vec![0.0; rows * cols],
-        }
-    }
-
-    fn row(&self, row: usize) -> &[f64] {
-        &self.data[row * self.cols..(row + 1) * self.cols]
-    }
-
-    fn row_mut(&mut self, row: usize) -> &mut [f64] {
-        &mut self.data[row * self.cols..(row + 1) * self.cols]
-    }
 }
 
 impl Problem {
