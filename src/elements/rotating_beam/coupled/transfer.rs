@@ -354,7 +354,7 @@ impl CoupledIntegrator {
                 }
             }
         }
-        let mut g = [0.0; MAX_N * MAX_N];
+        let mut g = [[0.0; MAX_N]; MAX_N];
         for d in 0..2 {
             for e in 0..2 {
                 // H_de = diag(C_j[d][e]) N_e, then G_de = I - h a H_de.
@@ -366,7 +366,7 @@ impl CoupledIntegrator {
                     }
                 }
                 for (ii, arow) in a.iter().enumerate().take(st) {
-                    let grow = &mut g[(2 * ii + d) * n..(2 * ii + d + 1) * n];
+                    let grow = &mut g[2 * ii + d];
                     for k in 0..st {
                         let mut sum = 0.0;
                         for (j, hrow) in hde.iter().enumerate().take(st) {
@@ -379,8 +379,7 @@ impl CoupledIntegrator {
         }
         // R = Y0p + Ah Cd (Y0M + Q Ah (Y0S + Ah (Wd Y0u + B))), column by
         // column; the unit inputs are constant over the stages.
-        let mut slope = [0.0; MAX_N * 9];
-        for col in 0..9 {
+        let column = |col: usize| -> Pairs {
             let unit = |base: usize| -> [f64; 2] {
                 std::array::from_fn(|d| f64::from(u8::from(col == base + d)))
             };
@@ -415,13 +414,19 @@ impl CoupledIntegrator {
                 }
                 t = self.tableau_times(h, &t);
             }
-            for (j, tj) in t.iter().enumerate().take(st) {
-                for d in 0..2 {
-                    slope[(2 * j + d) * 9 + col] = tj[d] + p0[d];
-                }
+            for tj in t.iter_mut().take(st) {
+                *tj = [tj[0] + p0[0], tj[1] + p0[1]];
+            }
+            t
+        };
+        let columns: [Pairs; 9] = std::array::from_fn(column);
+        let mut slope = [[0.0; 9]; MAX_N];
+        for (row, values) in slope.iter_mut().enumerate().take(n) {
+            for (v, col) in values.iter_mut().zip(&columns) {
+                *v = col[row / 2][row % 2];
             }
         }
-        lu_solve(n, &mut g[..n * n], &mut slope[..n * 9], 9);
+        solve_in_place(n, &mut g, &mut slope);
         // The step y1 = y0 + h sum_j b_j Y'_j from the slopes alone:
         // u' = P p; S' = W U + B with U_j = U0 + P h sum_k a_jk p_k, so
         // sum_j b_j W_j U_j = sum_j b_j W_j U0 + P h sum_k (b W a)_k p_k;
@@ -458,7 +463,7 @@ impl CoupledIntegrator {
             for d in 0..2 {
                 let (mut pb, mut pbeta, mut pbt, mut pbw, mut pgw) = (0.0, 0.0, 0.0, 0.0, 0.0);
                 for (j, stage) in c.iter().enumerate() {
-                    let v = slope[(2 * j + d) * 9 + col];
+                    let v = slope[2 * j + d][col];
                     pb += b[j] * v;
                     pbeta += self.tables.inverse_weights[j] * v;
                     pbt += b[j] * stage.tension * v;
@@ -540,6 +545,52 @@ impl Problem {
             tension: t * s[2] / s[4],
             inertia: self.w2.map(|w| m * w * s[0] / s[6]),
             load: m * self.load2 * (self.r0 + x) / s[6],
+        }
+    }
+}
+
+/// Solve G X = R in place (G the leading n x n block, R n x 9) by LU
+/// with partial pivoting; the fixed row stride lets the inner loops run
+/// without index checks. A zero pivot (a step far beyond the stability
+/// region) leaves non-finite values that the caller propagates.
+fn solve_in_place(n: usize, g: &mut [[f64; MAX_N]; MAX_N], r: &mut [[f64; 9]; MAX_N]) {
+    for k in 0..n {
+        let mut p = k;
+        for i in k + 1..n {
+            if g[i][k].abs() > g[p][k].abs() {
+                p = i;
+            }
+        }
+        g.swap(k, p);
+        r.swap(k, p);
+        let (top, rest) = g[..n].split_at_mut(k + 1);
+        let (rtop, rrest) = r[..n].split_at_mut(k + 1);
+        let (pivot_row, pivot_rhs) = (&top[k][k + 1..n], &rtop[k]);
+        let pivot = top[k][k];
+        for (gi, ri) in rest.iter_mut().zip(rrest.iter_mut()) {
+            let f = gi[k] / pivot;
+            if f == 0.0 {
+                continue;
+            }
+            for (x, y) in gi[k + 1..n].iter_mut().zip(pivot_row) {
+                *x -= f * y;
+            }
+            for (x, y) in ri.iter_mut().zip(pivot_rhs) {
+                *x -= f * y;
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        let (top, below) = r[..n].split_at_mut(k + 1);
+        let row = &mut top[k];
+        for (f, rj) in g[k][k + 1..n].iter().zip(below.iter()) {
+            for (x, y) in row.iter_mut().zip(rj) {
+                *x -= f * y;
+            }
+        }
+        let d = g[k][k];
+        for x in row.iter_mut() {
+            *x /= d;
         }
     }
 }
