@@ -49,7 +49,9 @@
 //!
 //! Each step works in scaled variables
 //! y = diag(1, 1, k, k, E0 k^2, E0 k^2, E0 k^3, E0 k^3) y^ (E0 the
-//! geometric mean of the principal stiffnesses at the span middle), in
+//! geometric mean of the principal stiffnesses at the span middle, k the
+//! wave number or 1/span if larger: the floor scales only the variables,
+//! so a short span of small wave number is one step), in
 //! which the system reads u' = P p, p' = C M, M' = T p + Q S,
 //! S' = W u + b phi with the constants P = Q = k and the scaled E^-1 (C),
 //! T, m W and load (b) all O(1), so that no elimination loses digits to
@@ -264,10 +266,10 @@ impl CoupledIntegrator {
     fn span(&self, blade: &CoupledBlade, p: &Problem, i: usize, s0: f64, s1: f64) -> P9 {
         let span = s1 - s0;
         let (lag, flap) = (&blade.lag().intervals()[i], &blade.flap().intervals()[i]);
-        let k = p
-            .wave_number(blade, i, s0)
-            .max(p.wave_number(blade, i, s1))
-            .max(1.0 / span);
+        // The wave number bounds the step; its floor 1/span only sets the
+        // variable scales (a slowly varying short span is one step).
+        let wave = p.wave_number(blade, i, s0).max(p.wave_number(blade, i, s1));
+        let k = wave.max(1.0 / span);
         let slope = |iv: &Interval| (iv.stiffness[1] - iv.stiffness[0]) / iv.length();
         let (lag_slope, flap_slope) = (slope(lag), slope(flap));
         let pitch_rate = (blade.pitch_in(i, s1) - blade.pitch_in(i, s0)).abs() / span;
@@ -289,7 +291,7 @@ impl CoupledIntegrator {
             // Distance to the nearer pole of 1/EI (EI linear in the interval).
             let pole = (lag.stiffness_at(x) / lag_slope.abs())
                 .min(flap.stiffness_at(x) / flap_slope.abs());
-            let limit = (self.phase / k)
+            let limit = (self.phase / wave)
                 .min(self.phase / pitch_rate)
                 .min(POLE_FRACTION * self.phase * pole);
             let left = s1 - x;
