@@ -5,7 +5,7 @@
 //! N blades on a free hub; the torsional TMM does the same on its tree.
 
 use super::blade::{Bending, Blade};
-use super::branch::BladeBranch;
+use super::branch::{BladeBranch, Characteristic};
 
 /// One evaluation of a frequency equation at a trial frequency.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,15 +120,16 @@ pub fn root_number(
     }
 }
 
-/// One trial of a held-hub blade branch at `omega`: the number of its
-/// frequencies below and its characteristic determinant.
-fn branch_trial(branch: &mut BladeBranch, omega: f64) -> Trial {
-    let c = branch.characteristic(omega);
-    Trial {
-        count: c.below,
-        poles: 0,
-        negative: c.negative,
-        log_abs: c.log_det,
+impl From<Characteristic> for Trial {
+    /// A held-hub frequency equation as a trial: its count below omega and
+    /// its determinant (held hub: no poles of its own).
+    fn from(c: Characteristic) -> Trial {
+        Trial {
+            count: c.below,
+            poles: 0,
+            negative: c.negative,
+            log_abs: c.log_det,
+        }
     }
 }
 
@@ -145,7 +146,7 @@ pub fn blade_root_number(
     let scale = blade.frequency_scale().max(estimate);
     let mut branch = BladeBranch::new(blade, bending, omega_rot, scale);
     root_number(
-        |omega| branch_trial(&mut branch, omega),
+        |omega| branch.characteristic(omega).into(),
         index,
         estimate,
         spread,
@@ -252,7 +253,7 @@ pub fn blade_frequencies(
 ) -> Vec<f64> {
     let scale = blade.frequency_scale();
     let mut branch = BladeBranch::new(blade, bending, omega_rot, scale);
-    find_frequencies(|omega| branch_trial(&mut branch, omega), count, scale)
+    find_frequencies(|omega| branch.characteristic(omega).into(), count, scale)
 }
 
 /// The first `count` collective lag frequencies (rad/s) of `blades`

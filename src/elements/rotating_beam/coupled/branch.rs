@@ -389,29 +389,8 @@ pub fn frequency_scale(blade: &CoupledBlade) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::super::super::branch::BladeBranch;
+    use super::super::fixtures::blade;
     use super::*;
-
-    /// A tapered blade from hub radius 0.4 m: m 12 -> 9 -> 6 kg/m over
-    /// 2.5 + 2.5 m, EI_lag and EI_flap by station, with its roots and pitch.
-    fn blade(ei: [[f64; 3]; 2], roots: [Root; 2], pitch: [[f64; 2]; 2]) -> CoupledBlade {
-        let beam = |ei: [f64; 3], root| {
-            let st = |radius, mass, stiffness| Station {
-                radius,
-                mass,
-                stiffness,
-            };
-            Blade::new(
-                &[
-                    st(0.4, 12.0, ei[0]),
-                    st(2.9, 9.0, ei[1]),
-                    st(5.4, 6.0, ei[2]),
-                ],
-                root,
-            )
-            .unwrap()
-        };
-        CoupledBlade::new(beam(ei[0], roots[0]), beam(ei[1], roots[1]), pitch.to_vec()).unwrap()
-    }
 
     const LAG: [f64; 3] = [4.0e6, 2.5e6, 1.0e6];
     const FLAP: [f64; 3] = [6.0e5, 3.0e5, 1.5e5];

@@ -3,20 +3,9 @@
 //! method on the signed characteristic determinant refines it
 //! (`frequencies::find_frequencies`, as for the scalar blade).
 
-use super::super::frequencies::{find_frequencies, Trial};
+use super::super::frequencies::find_frequencies;
 use super::branch::{frequency_scale, CoupledBranch};
 use super::CoupledBlade;
-
-/// One trial of the held-hub coupled frequency equation at `omega`.
-fn coupled_trial(branch: &mut CoupledBranch, omega: f64) -> Trial {
-    let c = branch.characteristic(omega);
-    Trial {
-        count: c.below,
-        poles: 0,
-        negative: c.negative,
-        log_abs: c.log_det,
-    }
-}
 
 /// The first `count` coupled lag-flap natural frequencies (rad/s,
 /// ascending, repeated by multiplicity) of `blade` with the hub held, at
@@ -25,7 +14,7 @@ fn coupled_trial(branch: &mut CoupledBranch, omega: f64) -> Trial {
 pub fn coupled_blade_frequencies(blade: &CoupledBlade, omega_rot: f64, count: usize) -> Vec<f64> {
     let scale = frequency_scale(blade);
     let mut branch = CoupledBranch::new(blade, omega_rot, scale);
-    find_frequencies(|omega| coupled_trial(&mut branch, omega), count, scale)
+    find_frequencies(|omega| branch.characteristic(omega).into(), count, scale)
 }
 
 /// Coupled natural frequencies of `blade` below `omega` (rad/s) with the
@@ -36,10 +25,11 @@ pub fn coupled_modes_below(blade: &CoupledBlade, omega_rot: f64, omega: f64) -> 
 
 #[cfg(test)]
 mod tests {
-    use super::super::super::blade::{Bending, Blade, Root, Station};
+    use super::super::super::blade::{Bending, Blade, Root};
     use super::super::super::frequencies::{blade_frequencies, blade_root_number};
     use super::super::super::gauss::GaussRule;
     use super::super::super::sturm;
+    use super::super::fixtures::blade;
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
@@ -48,29 +38,6 @@ mod tests {
     const HINGED: Root = Root::Hinged { spring: 2.0e4 };
     const OMEGA_ROT: f64 = 27.0;
     const COUNT: usize = 8;
-
-    /// A beam from hub radius 0.4 m, m 12 -> 9 -> 6 kg/m over 2.5 + 2.5 m,
-    /// EI by station.
-    fn beam(ei: [f64; 3], root: Root) -> Blade {
-        let st = |radius, mass, stiffness| Station {
-            radius,
-            mass,
-            stiffness,
-        };
-        Blade::new(
-            &[
-                st(0.4, 12.0, ei[0]),
-                st(2.9, 9.0, ei[1]),
-                st(5.4, 6.0, ei[2]),
-            ],
-            root,
-        )
-        .unwrap()
-    }
-
-    fn blade(ei: [[f64; 3]; 2], roots: [Root; 2], pitch: [[f64; 2]; 2]) -> CoupledBlade {
-        CoupledBlade::new(beam(ei[0], roots[0]), beam(ei[1], roots[1]), pitch.to_vec()).unwrap()
-    }
 
     /// The first `COUNT` scalar frequencies of `beam`, each refined on the
     /// mesh of its own frequency (`blade_root_number`): `blade_frequencies`

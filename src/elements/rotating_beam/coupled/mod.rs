@@ -168,6 +168,38 @@ pub fn rotor_frame_tensor(ei_lag: f64, ei_flap: f64, theta: f64) -> [[f64; 2]; 2
     ]
 }
 
+/// The tapered test blade of the coupled solvers' unit tests.
+#[cfg(test)]
+pub(crate) mod fixtures {
+    use super::super::blade::{Blade, Root, Station};
+    use super::CoupledBlade;
+
+    /// A beam from hub radius 0.4 m, m 12 -> 9 -> 6 kg/m over 2.5 + 2.5 m,
+    /// EI by station.
+    pub(crate) fn beam(ei: [f64; 3], root: Root) -> Blade {
+        let st = |radius, mass, stiffness| Station {
+            radius,
+            mass,
+            stiffness,
+        };
+        Blade::new(
+            &[
+                st(0.4, 12.0, ei[0]),
+                st(2.9, 9.0, ei[1]),
+                st(5.4, 6.0, ei[2]),
+            ],
+            root,
+        )
+        .unwrap()
+    }
+
+    /// That blade with EI_lag = `ei[0]`, EI_flap = `ei[1]`, the given roots and
+    /// structural pitch per interval.
+    pub(crate) fn blade(ei: [[f64; 3]; 2], roots: [Root; 2], pitch: [[f64; 2]; 2]) -> CoupledBlade {
+        CoupledBlade::new(beam(ei[0], roots[0]), beam(ei[1], roots[1]), pitch.to_vec()).unwrap()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
