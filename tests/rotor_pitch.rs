@@ -595,3 +595,54 @@ fn assert_column_is_modes(v: &serde_json::Value, k: usize, text: &str) {
         assert!(rel(*a, *b) < 1e-12, "column {k}: {a} vs {b}");
     }
 }
+
+/// The Bo105 of seed 001 (models/bo105_elastic.toml, untwisted uniform blade)
+/// against collective pitch, as in its Fig. 16 (middle):
+/// - a pitch of -10 deg and +10 deg give the same spectrum (theta -> -theta is
+///   w -> -w; same solver, 1e-10);
+/// - RD_L1 moves by less than 2 % between -10 and 20 deg (seed 001: "no
+///   significant change of rotor-drivetrain Eigenfrequencies"; we find -0.4 %
+///   at 10 deg and -1.4 % at 20 deg).
+#[test]
+fn bo105_pitch_leaves_rd_l1_nearly_unchanged_and_the_spectrum_is_even_in_pitch() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/bo105_elastic.toml");
+    let v = run_json(&[
+        "sweep",
+        path,
+        "--set",
+        "rotor.main rotor.pitch=-0.17453292519943295,0,0.17453292519943295,0.3490658503988659",
+        "--max-frequency",
+        "40",
+        "--format",
+        "json",
+    ]);
+    let lines = v["modes"].as_array().unwrap();
+    let column = |k: usize| -> Vec<f64> {
+        let mut c: Vec<f64> = lines
+            .iter()
+            .filter_map(|l| l["frequency_hz"][k].as_f64())
+            .collect();
+        c.sort_by(f64::total_cmp);
+        c
+    };
+    let (minus, plus) = (column(0), column(2));
+    assert_eq!(minus.len(), plus.len());
+    for (a, b) in minus.iter().zip(&plus) {
+        assert!(rel(*a, *b) < 1e-10, "{a} vs {b}");
+    }
+    let rd_l1 = lines.iter().find(|l| l["label"] == "RD_L1").unwrap();
+    let f: Vec<f64> = rd_l1["frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    for x in [f[0], f[2], f[3]] {
+        assert!(rel(x, f[1]) < 2e-2, "RD_L1 {x} vs {} at 0 deg", f[1]);
+        assert!(
+            rel(x, f[1]) > 1e-4,
+            "the pitch must move RD_L1 a little: {x} vs {}",
+            f[1]
+        );
+    }
+}

@@ -181,7 +181,9 @@ pub fn apply(model: &Model, target: &Target, value: f64, path: &str) -> Result<M
         value,
         help: help.to_string(),
     };
-    if value.is_nan() || value < 0.0 {
+    // A pitch may be negative (nose down); every other value is a size.
+    let signed = matches!(target, Target::Pitch(_));
+    if value.is_nan() || (value < 0.0 && !signed) {
         return Err(bad(
             "give a value >= 0 (inf is allowed for inertias and stiffnesses)",
         ));
