@@ -8,7 +8,7 @@
 //! - lag: the N - 1 non-collective (cyclic) copies of every held-hub lag mode;
 //! - flap and torsion: all N copies (one collective, N - 1 cyclic), since the
 //!   torsional drive train does not take out-of-plane or pitch loads here;
-//! - a pitched blade whose lag and flap are coupled ([`super::rotor_coupled`]):
+//! - a pitched blade whose lag and flap are coupled (`rotor_coupled`):
 //!   one bending family in place of lag and flap, N - 1 cyclic copies, each
 //!   mode called lag or flap by its blades' kinetic energy; all its collective
 //!   modes couple with the drive train. Torsion stays uncoupled.

@@ -429,7 +429,7 @@ impl<'a> BladeBranch<'a> {
 
     /// Dynamic mass of the hub contribution, -dD/d(omega^2) (kg m^2), for
     /// the M(omega)-orthonormalisation of TMM mode shapes; the rigid
-    /// inertia int m (r0 + x)^2 at omega = 0. See [`dynamic_mass`].
+    /// inertia int m (r0 + x)^2 at omega = 0 (see `dynamic_mass` in this file).
     pub fn hub_dynamic_mass(&mut self, omega: f64) -> f64 {
         let s = omega * omega;
         let reference = (1e-2 * self.blade.frequency_scale()).powi(2);
