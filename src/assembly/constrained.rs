@@ -20,8 +20,8 @@
 //! ([`crate::model::Planetary::mesh_springs`]); with both meshes compliant
 //! the planet spin is a physical DOF of its own (after the blade DOFs).
 
-use crate::elements::rotating_beam::assemble_collective;
 use crate::elements::rotating_beam::coupled::fem::assemble_coupled_collective;
+use crate::elements::rotating_beam::{assemble_collective, BeamMatrices};
 use crate::elements::shaft::linear_element;
 use crate::model::planetary::PlanetSpin;
 use crate::model::{Model, ShaftKind};
@@ -518,23 +518,20 @@ struct Collective {
 /// DOFs differ only in number).
 fn collective_matrices(rotor: &crate::model::Rotor, speed: f64, elements: usize) -> Collective {
     match &rotor.beams.coupled {
-        None => {
-            let c = assemble_collective(&rotor.beams.lag, rotor.blades, 0.0, speed, elements);
-            Collective {
-                mass: c.mass,
-                stiffness: c.stiffness,
-                nodes: c.nodes,
-                hub: c.hub,
-            }
-        }
+        None => assemble_collective(&rotor.beams.lag, rotor.blades, 0.0, speed, elements).into(),
         Some(blade) => {
-            let c = assemble_coupled_collective(blade, rotor.blades, 0.0, speed, elements);
-            Collective {
-                mass: c.mass,
-                stiffness: c.stiffness,
-                nodes: c.nodes,
-                hub: c.hub,
-            }
+            assemble_coupled_collective(blade, rotor.blades, 0.0, speed, elements).into()
+        }
+    }
+}
+
+impl<const D: usize> From<BeamMatrices<D>> for Collective {
+    fn from(c: BeamMatrices<D>) -> Self {
+        Collective {
+            mass: c.mass,
+            stiffness: c.stiffness,
+            nodes: c.nodes,
+            hub: c.hub,
         }
     }
 }

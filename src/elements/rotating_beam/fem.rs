@@ -126,17 +126,20 @@ pub fn element(
     e
 }
 
-/// Assembled matrices with their degree-of-freedom map.
+/// Assembled matrices with their degree-of-freedom map, for `D` degrees of
+/// freedom per node: 2 for one bending direction (displacement, slope), 4 for
+/// the coupled lag-flap blade (`coupled::fem`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct BeamMatrices {
+pub struct BeamMatrices<const D: usize = 2> {
     /// Mass matrix, dense, symmetric.
     pub mass: Vec<Vec<f64>>,
     /// Stiffness matrix, dense, symmetric.
     pub stiffness: Vec<Vec<f64>>,
     /// Node positions, m from the root.
     pub nodes: Vec<f64>,
-    /// Global index of (node, 0 = displacement | 1 = slope), `None` if constrained.
-    pub dofs: Vec<[Option<usize>; 2]>,
+    /// Global index of each nodal degree of freedom (D = 2: 0 = displacement,
+    /// 1 = slope), `None` if constrained.
+    pub dofs: Vec<[Option<usize>; D]>,
     /// Index of the hub rotation (the last), for the collective assembly.
     pub hub: Option<usize>,
 }

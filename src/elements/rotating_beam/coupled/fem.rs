@@ -75,7 +75,7 @@ use std::sync::OnceLock;
 use crate::linalg::symmetric::{symmetric_definite_eigenvalues, Dense};
 
 use super::super::blade::Root;
-use super::super::fem::{element_nodes, hermite};
+use super::super::fem::{element_nodes, hermite, BeamMatrices};
 use super::super::gauss::GaussRule;
 use super::CoupledBlade;
 
@@ -186,21 +186,9 @@ fn element_with_rule(
     e
 }
 
-/// Assembled coupled matrices with their degree-of-freedom map.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CoupledMatrices {
-    /// Mass matrix, dense, symmetric.
-    pub mass: Vec<Vec<f64>>,
-    /// Stiffness matrix, dense, symmetric.
-    pub stiffness: Vec<Vec<f64>>,
-    /// Node positions (element boundaries), m from the root.
-    pub nodes: Vec<f64>,
-    /// Global index of each node's (v, v', w, w') (indexed by [`Component`]),
-    /// `None` where the root constrains it.
-    pub dofs: Vec<[Option<usize>; 4]>,
-    /// Index of the hub rotation (the last), for the collective assembly.
-    pub hub: Option<usize>,
-}
+/// Assembled coupled matrices: four degrees of freedom per node, (v, v', w, w')
+/// indexed by [`Component`].
+pub type CoupledMatrices = BeamMatrices<4>;
 
 impl CoupledMatrices {
     /// Global index of `component` at node `node`, `None` if constrained
