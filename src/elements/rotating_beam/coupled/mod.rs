@@ -19,8 +19,30 @@
 //! pitch does not simply rotate the problem: with Omega > 0 and
 //! EI_lag != EI_flap the lag and flap families become one. Without rotation,
 //! or with equal stiffnesses, the frequencies are those of the principal axes.
-//! Torsion stays uncoupled (no mass or tension offset from the elastic axis,
-//! no steady deflection in vacuum).
+//!
+//! # Torsion and the mass-axis offset
+//! A blade may carry its torsion ([`BladeTorsion`]): GJ, the polar mass
+//! moment I_p and the propeller coefficient c about the elastic axis, and
+//! the chordwise offset e of the mass axis from the elastic axis (positive
+//! towards the leading edge). The tension axis is taken on the elastic axis.
+//! With the torsion phi (positive nose up) and v_t = v + (r0 + x) psi the
+//! in-plane displacement with the hub rotation psi, a section's mass point
+//! at the offset lies at (v + e cos(theta + phi), w + e sin(theta + phi)) and
+//! the energies per length gain, to second order (Coriolis neglected, as
+//! for bending):
+//!
+//! ```text
+//! kinetic    I_p phi_t^2 / 2 + m e phi_t (w_t cos theta - v_t,t sin theta)
+//! potential  GJ phi'^2 / 2 + Omega^2 c cos(2 theta) phi^2 / 2
+//!            + Omega^2 m e [ r phi (w' cos theta - v' sin theta) + sin theta v phi ],   r = r0 + x
+//! ```
+//!
+//! (the centrifugal potential -Omega^2 int rho (X^2 + Y^2) / 2 of the offset
+//! mass, X = r - e (v' cos(theta + phi) + w' sin(theta + phi))). At zero
+//! pitch the offset couples flap with torsion; with pitch it couples lag
+//! with torsion too, and through the lag the hub. Without torsion data
+//! torsion stays a separate family (no mass offset, no steady deflection in
+//! vacuum).
 
 pub mod branch;
 pub mod fem;
@@ -40,12 +62,51 @@ use thiserror::Error;
 
 use super::blade::{Blade, Root};
 
-/// A blade whose lag and flap bending are coupled by its structural pitch.
+/// A blade whose lag and flap bending are coupled by its structural pitch,
+/// and, when it carries [`BladeTorsion`], with its torsion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CoupledBlade {
     lag: Blade,
     flap: Blade,
     pitch: Vec<[f64; 2]>,
+    torsion: Option<BladeTorsion>,
+}
+
+/// Torsion properties of one section of a bending-torsion coupled blade.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TorsionSection {
+    /// Torsional rigidity GJ, N m^2.
+    pub rigidity: f64,
+    /// Polar mass moment per length about the elastic axis, kg m.
+    pub polar: f64,
+    /// Propeller-moment coefficient c = J_flap - J_lag about the elastic
+    /// axis, kg m (the torsion stiffness Omega^2 c cos(2 theta)).
+    pub propeller: f64,
+    /// Chordwise offset of the mass axis from the elastic axis, m, positive
+    /// towards the leading edge (the direction of rotation at zero pitch).
+    pub mass_offset: f64,
+}
+
+impl TorsionSection {
+    fn lerp(a: &Self, b: &Self, t: f64) -> Self {
+        let mix = |x: f64, y: f64| x + t * (y - x);
+        TorsionSection {
+            rigidity: mix(a.rigidity, b.rigidity),
+            polar: mix(a.polar, b.polar),
+            propeller: mix(a.propeller, b.propeller),
+            mass_offset: mix(a.mass_offset, b.mass_offset),
+        }
+    }
+}
+
+/// Torsion of a coupled blade: sections at the start and end of every
+/// station interval of the lag beam (linear between), and the root restraint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BladeTorsion {
+    /// (start, end) section of every station interval.
+    pub sections: Vec<[TorsionSection; 2]>,
+    /// Pitch-link spring at the root, N m/rad (`None`: clamped in torsion).
+    pub root_spring: Option<f64>,
 }
 
 /// Lag and flap descriptions that do not describe one blade.
@@ -66,6 +127,15 @@ pub enum CoupledBladeError {
     SectionMismatch {
         /// First interval that differs.
         index: usize,
+    },
+    /// Torsion sections not one pair per interval, not finite, or with a
+    /// non-positive GJ or polar inertia.
+    #[error("the torsion of a coupled blade needs one finite (start, end) section pair per station interval with GJ > 0 and polar inertia > 0: interval {index} of {intervals} is not")]
+    BadTorsion {
+        /// First interval at fault (or the count given, if it differs).
+        index: usize,
+        /// Intervals of the blade.
+        intervals: usize,
     },
     /// Pitch values not one pair per interval, or not finite.
     #[error("the structural pitch needs one finite (start, end) pair per station interval: got {given} for {intervals} intervals")]
@@ -107,7 +177,75 @@ impl CoupledBlade {
                 intervals: a.len(),
             });
         }
-        Ok(CoupledBlade { lag, flap, pitch })
+        Ok(CoupledBlade {
+            lag,
+            flap,
+            pitch,
+            torsion: None,
+        })
+    }
+
+    /// The blade with torsion coupled to its bending (one section pair per
+    /// station interval of the lag beam).
+    pub fn with_torsion(mut self, torsion: BladeTorsion) -> Result<Self, CoupledBladeError> {
+        let intervals = self.lag.intervals().len();
+        if torsion.sections.len() != intervals {
+            return Err(CoupledBladeError::BadTorsion {
+                index: torsion.sections.len(),
+                intervals,
+            });
+        }
+        let valid = |s: &TorsionSection| {
+            [s.rigidity, s.polar, s.propeller, s.mass_offset]
+                .iter()
+                .all(|v| v.is_finite())
+                && s.rigidity > 0.0
+                && s.polar > 0.0
+        };
+        if let Some(index) = torsion
+            .sections
+            .iter()
+            .position(|pair| !pair.iter().all(valid))
+        {
+            return Err(CoupledBladeError::BadTorsion { index, intervals });
+        }
+        if torsion
+            .root_spring
+            .is_some_and(|k| !(k.is_finite() && k >= 0.0))
+        {
+            return Err(CoupledBladeError::BadTorsion {
+                index: 0,
+                intervals,
+            });
+        }
+        self.torsion = Some(torsion);
+        Ok(self)
+    }
+
+    /// The torsion coupled to the bending, if any.
+    pub fn torsion(&self) -> Option<&BladeTorsion> {
+        self.torsion.as_ref()
+    }
+
+    /// Torsion section at `x` (m from the root) in station interval `i`
+    /// (linear within the interval), if the blade carries torsion.
+    pub fn torsion_in(&self, i: usize, x: f64) -> Option<TorsionSection> {
+        let pair = &self.torsion.as_ref()?.sections[i];
+        Some(TorsionSection::lerp(
+            &pair[0],
+            &pair[1],
+            self.fraction(i, x),
+        ))
+    }
+
+    /// Position of `x` within interval `i`, 0 at its start and 1 at its end.
+    fn fraction(&self, i: usize, x: f64) -> f64 {
+        let iv = &self.lag.intervals()[i];
+        if iv.length() > 0.0 {
+            (x - iv.x0) / iv.length()
+        } else {
+            0.0
+        }
     }
 
     /// The lag beam: stations, masses, EI_lag and the lag root condition.
@@ -128,12 +266,7 @@ impl CoupledBlade {
     /// Structural pitch (rad) at `x` (m from the root) in station interval `i`
     /// (linear within the interval).
     pub fn pitch_in(&self, i: usize, x: f64) -> f64 {
-        let iv = &self.lag.intervals()[i];
-        let t = if iv.length() > 0.0 {
-            (x - iv.x0) / iv.length()
-        } else {
-            0.0
-        };
+        let t = self.fraction(i, x);
         let [p0, p1] = self.pitch[i];
         p0 + t * (p1 - p0)
     }
@@ -172,7 +305,7 @@ pub fn rotor_frame_tensor(ei_lag: f64, ei_flap: f64, theta: f64) -> [[f64; 2]; 2
 #[cfg(test)]
 pub(crate) mod fixtures {
     use super::super::blade::{Blade, Root, Station};
-    use super::CoupledBlade;
+    use super::{BladeTorsion, CoupledBlade, TorsionSection};
 
     /// A beam from hub radius 0.4 m, m 12 -> 9 -> 6 kg/m over 2.5 + 2.5 m,
     /// EI by station.
@@ -197,6 +330,29 @@ pub(crate) mod fixtures {
     /// structural pitch per interval.
     pub(crate) fn blade(ei: [[f64; 3]; 2], roots: [Root; 2], pitch: [[f64; 2]; 2]) -> CoupledBlade {
         CoupledBlade::new(beam(ei[0], roots[0]), beam(ei[1], roots[1]), pitch.to_vec()).unwrap()
+    }
+
+    /// `blade` with torsion: GJ 1.2e5 -> 1.0e5 -> 0.8e5 N m^2, polar inertia
+    /// 0.15 -> 0.125 -> 0.10 kg m, propeller coefficient 0.12 -> 0.10 -> 0.08
+    /// kg m, the mass-axis offset `offset` (m) at the three stations, and
+    /// the pitch-link spring `root_spring`.
+    pub(crate) fn torsion_blade(
+        blade: CoupledBlade,
+        offset: [f64; 3],
+        root_spring: Option<f64>,
+    ) -> CoupledBlade {
+        let section = |k: usize| TorsionSection {
+            rigidity: [1.2e5, 1.0e5, 0.8e5][k],
+            polar: [0.15, 0.125, 0.10][k],
+            propeller: [0.12, 0.10, 0.08][k],
+            mass_offset: offset[k],
+        };
+        blade
+            .with_torsion(BladeTorsion {
+                sections: vec![[section(0), section(1)], [section(1), section(2)]],
+                root_spring,
+            })
+            .unwrap()
     }
 }
 
