@@ -128,9 +128,9 @@ pub enum CoupledBladeError {
         /// First interval that differs.
         index: usize,
     },
-    /// Torsion sections not one pair per interval, not finite, or with a
-    /// non-positive GJ or polar inertia.
-    #[error("the torsion of a coupled blade needs one finite (start, end) section pair per station interval with GJ > 0 and polar inertia > 0: interval {index} of {intervals} is not")]
+    /// Torsion sections not one pair per interval, not finite, with a
+    /// non-positive GJ, or a polar inertia not above m e^2.
+    #[error("the torsion of a coupled blade needs one finite (start, end) section pair per station interval with GJ > 0 and a polar inertia about the elastic axis above m e^2 (mass times offset squared): interval {index} of {intervals} is not")]
     BadTorsion {
         /// First interval at fault (or the count given, if it differs).
         index: usize,
@@ -206,6 +206,21 @@ impl CoupledBlade {
             .sections
             .iter()
             .position(|pair| !pair.iter().all(valid))
+        {
+            return Err(CoupledBladeError::BadTorsion { index, intervals });
+        }
+        // The section mass matrix [m, -m e s, m e c; ..., I_p] is positive
+        // definite only if I_p > m e^2 (I_p is about the elastic axis).
+        let masses = self.lag.intervals().iter().map(|iv| iv.mass);
+        if let Some(index) = torsion
+            .sections
+            .iter()
+            .zip(masses)
+            .position(|(pair, mass)| {
+                pair.iter()
+                    .zip(mass)
+                    .any(|(s, m)| s.polar <= m * s.mass_offset * s.mass_offset)
+            })
         {
             return Err(CoupledBladeError::BadTorsion { index, intervals });
         }
