@@ -100,6 +100,8 @@ fn held_hub_family(
             limit,
             count,
         ),
+        // Torsion coupled to bending by a mass-axis offset is part of the family above.
+        (BladeMotion::Torsion, Some(c)) if c.torsion().is_some() => Ok(Vec::new()),
         (BladeMotion::Torsion, _) => Ok(match &rotor.beams.torsion {
             Some(beam) => torsion_family(beam, speed, limit, count),
             None => Vec::new(),
@@ -115,7 +117,16 @@ pub(crate) fn complete_with(
     result: &mut ModalResult,
     solve_family: &mut FamilySolver<'_>,
 ) -> Result<(), AnalysisError> {
-    classify_coupled(model, &mut result.modes);
+    // Built once per rotor: the coupled FEM that tells lag, flap and torsion apart.
+    let splits: Vec<Option<MotionSplit>> = model
+        .rotors
+        .iter()
+        .map(|r| {
+            let speed = (model.speed_ratio[r.hub] * model.reference.speed).abs();
+            r.beams.coupled.as_ref().map(|c| MotionSplit::new(c, speed))
+        })
+        .collect();
+    classify_coupled(model, &splits, &mut result.modes);
     if model.rotors.is_empty() {
         return Ok(());
     }
@@ -131,24 +142,28 @@ pub(crate) fn complete_with(
     for (index, rotor) in model.rotors.iter().enumerate() {
         let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
         let n = rotor.blades;
-        // A pitched blade's lag family holds its flap modes too (see rotor_coupled).
-        let split = rotor
-            .beams
-            .coupled
-            .as_ref()
-            .map(|c| MotionSplit::new(c, speed));
-        let flap_copies = if split.is_some() { 0 } else { n };
+        // A coupled blade's lag family holds its flap modes too, and its
+        // torsion modes when a mass-axis offset couples them (see rotor_coupled).
+        let split = splits[index].as_ref();
+        let coupled = rotor.beams.coupled.as_ref();
+        let flap_copies = if coupled.is_some() { 0 } else { n };
+        let torsion_copies = if coupled.is_some_and(|c| c.torsion().is_some()) {
+            0
+        } else {
+            n
+        };
         let families = [
             (BladeMotion::Lag, n - 1, 0),
             (BladeMotion::Flap, flap_copies, 1),
-            (BladeMotion::Torsion, n, 1),
+            (BladeMotion::Torsion, torsion_copies, 1),
         ];
         for (family, copies, collective_copies) in families {
             if copies == 0 {
                 continue;
             }
             let omegas = solve_family(index, family, speed, limit, count)?;
-            let mut index_of = [0usize; 2];
+            // Held-hub modes numbered per motion: lag, flap, torsion.
+            let mut index_of = [0usize; 3];
             for omega in omegas.iter() {
                 if !omega.is_finite() {
                     return Err(AnalysisError::NonFinite {
@@ -162,17 +177,14 @@ pub(crate) fn complete_with(
                         family.name()
                     ));
                     // Counted, as the mode is: the next one keeps its number.
-                    index_of[0] += 1;
+                    index_of[motion_index(family)] += 1;
                     continue;
                 }
-                let motion = match (&split, family) {
+                let motion = match (split, family) {
                     (Some(s), BladeMotion::Lag) => s.held(*omega),
                     _ => family,
                 };
-                let k = match motion {
-                    BladeMotion::Flap => &mut index_of[1],
-                    _ => &mut index_of[0],
-                };
+                let k = &mut index_of[motion_index(motion)];
                 *k += 1;
                 let (letter, k) = (letter(motion), *k);
                 for copy in 0..copies {
@@ -321,17 +333,9 @@ fn blade_mode(model: &Model, omega: f64, kind: ModeKind) -> Mode {
 }
 
 /// Label the modes the solver coupled with the drive train.
-fn classify_coupled(model: &Model, modes: &mut [Mode]) {
-    let mut lag_index = vec![0usize; model.rotors.len()];
-    let mut flap_index = vec![0usize; model.rotors.len()];
-    let splits: Vec<Option<MotionSplit>> = model
-        .rotors
-        .iter()
-        .map(|r| {
-            let speed = (model.speed_ratio[r.hub] * model.reference.speed).abs();
-            r.beams.coupled.as_ref().map(|c| MotionSplit::new(c, speed))
-        })
-        .collect();
+fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [Mode]) {
+    // Collective modes numbered per rotor and motion (lag, flap, torsion).
+    let mut index = vec![[0usize; 3]; model.rotors.len()];
     // What the blades of rotor r do in a collective mode at omega.
     let motion_of = |r: usize, omega: f64, held: bool| -> CollectiveMotion {
         match &splits[r] {
@@ -346,12 +350,9 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
             },
         }
     };
-    // The next number of a collective lag or flap mode of rotor r.
+    // The next number of a collective mode of rotor r with this motion.
     let mut number = |r: usize, motion: BladeMotion| -> usize {
-        let k = match motion {
-            BladeMotion::Flap => &mut flap_index[r],
-            _ => &mut lag_index[r],
-        };
+        let k = &mut index[r][motion_index(motion)];
         *k += 1;
         *k
     };
@@ -372,6 +373,28 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
             drive_train_at_rest(mode, r, motion, k);
             continue;
         }
+        let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+        // What each coupled rotor's blades do at this frequency. A held-hub
+        // blade mode that does not load the hub (flap and torsion of an
+        // unpitched blade with a mass-axis offset, flap at a quarter turn of
+        // pitch) leaves the drive train at rest: the solver's drive-train
+        // shape there is rounding (the TMM meets it as a pole), so it cannot
+        // tell which rotor the mode belongs to; the blades can.
+        let motions: Vec<Option<CollectiveMotion>> = (0..model.rotors.len())
+            .map(|r| {
+                let held = model.nodes[model.rotors[r].hub].fixed;
+                splits[r].as_ref().map(|_| motion_of(r, omega, held))
+            })
+            .collect();
+        if let Some((r, m)) = motions
+            .iter()
+            .enumerate()
+            .find_map(|(r, m)| m.filter(|m| m.drive_train_at_rest).map(|m| (r, m)))
+        {
+            let k = number(r, m.motion);
+            drive_train_at_rest(mode, r, m.motion, k);
+            continue;
+        }
         let total = mode.modal_inertia.abs().max(f64::MIN_POSITIVE);
         let best_rotor = mode
             .rotor_inertia
@@ -384,24 +407,17 @@ fn classify_coupled(model: &Model, modes: &mut [Mode]) {
             Some((r, share)) if share >= BLADE_SHARE => {
                 let hub = model.rotors[r].hub;
                 let held = model.nodes[hub].fixed;
-                let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
-                let blades = motion_of(r, omega, held);
-                if blades.drive_train_at_rest {
-                    // A held-hub blade mode that does not load the hub (a
-                    // decoupled flap): the solver's drive-train shape is
-                    // rounding, as at a TMM pole.
-                    let k = number(r, blades.motion);
-                    drive_train_at_rest(mode, r, blades.motion, k);
-                    continue;
-                }
-                // A flap-dominated mode is a blade mode even when its blades'
-                // in-plane inertia is nearly rigid (weak coupling).
+                let blades = motions[r].unwrap_or_else(|| motion_of(r, omega, held));
+                // A flap- or torsion-dominated mode is a blade mode even when
+                // its blades' in-plane inertia is nearly rigid (weak coupling).
                 let flap = blades.motion == BladeMotion::Flap;
-                let (motion, label) = if held || flap || blades_deform(model, mode, r) {
+                let out_of_plane = blades.motion != BladeMotion::Lag;
+                let (motion, label) = if held || out_of_plane || blades_deform(model, mode, r) {
                     let motion = blades.motion;
                     let k = number(r, motion);
-                    // RD_ marks collective lag on a free hub (seed 001); a
-                    // pitched rotor's collective flap keeps its blade label.
+                    // RD_ marks collective lag and torsion on a free hub
+                    // (seed 001: RD_L1, RD_T1); a coupled rotor's collective
+                    // flap keeps its blade label.
                     let prefix = if held || flap { "" } else { "RD_" };
                     (motion, format!("{prefix}{}{k}", letter(motion)))
                 } else {
@@ -474,6 +490,15 @@ fn blades_deform(model: &Model, mode: &Mode, r: usize) -> bool {
     let effective = (hub_stiffness(rotor, speed, omega) - w2 * inboard) / -w2;
     let departure = (effective / rigid - 1.0).abs();
     departure > DEFORMATION || departure.is_nan()
+}
+
+/// Index of a blade motion in per-motion counters: lag, flap, torsion.
+fn motion_index(motion: BladeMotion) -> usize {
+    match motion {
+        BladeMotion::Lag => 0,
+        BladeMotion::Flap => 1,
+        BladeMotion::Torsion => 2,
+    }
 }
 
 /// The label letter of a blade motion.
