@@ -1,20 +1,26 @@
-//! Coupled lag-flap cubic-Hermite finite elements for pitched and twisted
-//! blades, their assembly with the hub held or free (collective), and the
-//! held-hub natural frequencies.
+//! Coupled lag-flap(-torsion) cubic-Hermite finite elements for pitched and
+//! twisted blades, their assembly with the hub held or free (collective),
+//! and the held-hub natural frequencies.
 //!
 //! # Element
-//! Each node carries (v, v', w, w'): lag displacement and slope, then flap
-//! displacement and slope. An element [x_a, x_b] has the eight degrees of
+//! Each node carries (v, v', w, w', phi, phi'): lag displacement and slope,
+//! flap displacement and slope, torsion and its rate. The torsion slots are
+//! used only by a blade that carries torsion ([`CoupledBlade::torsion`]);
+//! otherwise they stay empty (constrained) and the matrices are those of
+//! lag and flap alone. An element [x_a, x_b] has the twelve degrees of
 //! freedom of its two nodes, node a first:
 //!
 //! ```text
-//! q = (v_a, v'_a, w_a, w'_a, v_b, v'_b, w_b, w'_b)
+//! q = (v_a, v'_a, w_a, w'_a, phi_a, phi'_a, v_b, v'_b, w_b, w'_b, phi_b, phi'_b)
 //! ```
 //!
-//! so v = N^T q_v and w = N^T q_w with the scalar Hermite functions N of
-//! `rotating_beam::fem` on the element slots (0, 1, 4, 5) and (2, 3, 6, 7).
-//! From the energies of the module docs of `coupled` (u = (v, w), E the
-//! rotor-frame bending tensor, T the centrifugal tension):
+//! so v = N^T q_v, w = N^T q_w and phi = N^T q_phi with the scalar Hermite
+//! functions N of `rotating_beam::fem` on the element slots (0, 1, 6, 7),
+//! (2, 3, 8, 9) and (4, 5, 10, 11). Torsion takes cubic Hermite functions
+//! too: GJ is continuous, so phi' is continuous, and the free-tip condition
+//! GJ phi' = 0 is natural. From the energies of the module docs of
+//! `coupled` (u = (v, w), E the rotor-frame bending tensor, T the
+//! centrifugal tension), bending:
 //!
 //! ```text
 //! M  = int m [N N^T  0; 0  N N^T]                       (consistent, no lag-flap mass coupling)
@@ -25,7 +31,17 @@
 //! ```
 //!
 //! The pitch couples lag and flap only through E_vw; mass, tension and the
-//! centrifugal softening stay per direction, as in the scalar element.
+//! centrifugal softening stay per direction, as in the scalar element. The
+//! torsion terms (index p for phi, c_p the propeller coefficient, e the
+//! mass-axis offset, r = r0 + x) are in `fem_torsion`:
+//!
+//! ```text
+//! M_pp = int I_p N N^T       M_wp = int m e cos theta N N^T      M_vp = -int m e sin theta N N^T
+//! K_pp = int GJ N' N'^T + Omega^2 int c_p cos(2 theta) N N^T
+//! K_wp = Omega^2 int m e r cos theta N' N^T
+//! K_vp = Omega^2 int m e sin theta (N N^T - r N' N^T)
+//! c_phi = -int m e r sin theta N                       (hub coupling on the torsion slots)
+//! ```
 //!
 //! # Quadrature
 //! Six Gauss points per piece of the element inside one station interval.
@@ -39,17 +55,24 @@
 //! largest element stiffness entry differs by 8e-15 of the element's largest
 //! entry (10 points: 1.1e-15, the rounding level), far below the
 //! discretisation error at 80 elements (4e-10 relative on mode 2, 4e-8 on
-//! mode 6; test `six_point_quadrature_is_converged`).
+//! mode 6; test `six_point_quadrature_is_converged`). The torsion terms are
+//! polynomial times a trigonometric factor of theta: I_p N N^T (degree 7),
+//! GJ N' N'^T (5), m e N N^T and m e r N' N^T (8, m and e both linear) and
+//! the hub coupling m e r N (6) are exact for a constant pitch; with twist
+//! the rule misses only the trigonometric Taylor terms beyond degree 3.
 //!
 //! # Assembly
 //! Nodes are the scalar element boundaries `fem::element_nodes` of the lag
 //! beam (the flap beam has the same stations). Degrees of freedom are
-//! numbered node by node from the root, (v, v', w, w') within a node, so an
-//! element couples at most eight consecutive indices. Held hub: per
-//! direction, a clamped root removes the displacement and slope, a hinged
-//! root removes the displacement and adds its spring on the slope. The
-//! collective assembly of N blades on a hub of inertia J_h (the hub alone)
-//! appends the hub rotation phi, exactly as the scalar `assemble_collective`:
+//! numbered node by node from the root, (v, v', w, w', phi, phi') within a
+//! node (the empty torsion slots skipped), so an element couples at most
+//! twelve consecutive indices. Held hub: per bending direction, a clamped
+//! root removes the displacement and slope, a hinged root removes the
+//! displacement and adds its spring on the slope; in torsion a clamped root
+//! removes phi(0) (phi'(0) stays free), a pitch-link spring k adds k on
+//! phi(0). The collective assembly of N blades on a hub of inertia J_h (the
+//! hub alone) appends the hub rotation psi, exactly as the scalar
+//! `assemble_collective`:
 //!
 //! ```text
 //! M = [ N M_b     N c         ]     K = [ N K_b  0 ]
@@ -57,7 +80,9 @@
 //! ```
 //!
 //! A hub rotation moves the blade in the rotor plane only; with the pitch,
-//! the flap-dominated modes feel the hub through E_vw.
+//! the flap-dominated modes feel the hub through E_vw, and an offset mass
+//! axis couples it to the torsion (c_phi). The section's
+//! own inertia m e^2 about the axis is left out of I_0 ((e / r)^2 ~ 1e-5).
 //!
 //! # Frequencies and accuracy
 //! [`coupled_fem_frequencies`] solves the inverted pencil
@@ -68,7 +93,8 @@
 //! Measured by the tests: at zero pitch 40 elements meet the Wright et al.
 //! (1982) tables B1-B3 to 1.1e-5, and the coupled and scalar assemblies
 //! agree to 7e-12; on the pitched, twisted, tapered blade the observed
-//! order between 20, 40 and 80 elements is 3.98-3.99.
+//! order between 20, 40 and 80 elements is 3.98-3.99. With torsion: see
+//! the tests of `fem_torsion`.
 
 use std::sync::OnceLock;
 
@@ -77,15 +103,23 @@ use crate::linalg::symmetric::{symmetric_definite_eigenvalues, Dense};
 use super::super::blade::Root;
 use super::super::fem::{element_nodes, hermite, BeamMatrices};
 use super::super::gauss::GaussRule;
+use super::fem_torsion::{add_torsion_terms, TorsionPoint};
 use super::CoupledBlade;
 
 /// Gauss points per station-interval piece of an element (see the module docs).
 const GAUSS_POINTS: usize = 6;
 
+/// Degrees of freedom per node: (v, v', w, w', phi, phi').
+const NODE_DOFS: usize = 6;
+/// Degrees of freedom of an element: its two nodes.
+pub(super) const ELEMENT_DOFS: usize = 2 * NODE_DOFS;
+
 /// Element slots of the four Hermite functions (w_a, w'_a, w_b, w'_b) for lag v.
-const LAG_SLOTS: [usize; 4] = [0, 1, 4, 5];
+pub(super) const LAG_SLOTS: [usize; 4] = [0, 1, 6, 7];
 /// Element slots of the four Hermite functions for flap w.
-const FLAP_SLOTS: [usize; 4] = [2, 3, 6, 7];
+pub(super) const FLAP_SLOTS: [usize; 4] = [2, 3, 8, 9];
+/// Element slots of the four Hermite functions for torsion phi.
+pub(super) const TORSION_SLOTS: [usize; 4] = [4, 5, 10, 11];
 
 /// The element rule, built once (its Newton iteration costs more than an element).
 fn element_rule() -> &'static GaussRule {
@@ -104,18 +138,25 @@ pub enum Component {
     Flap = 2,
     /// Flap slope w'.
     FlapSlope = 3,
+    /// Torsion phi (nose up), rad; only for a blade that carries torsion.
+    Torsion = 4,
+    /// Torsion rate phi', rad/m.
+    TorsionSlope = 5,
 }
 
 /// Matrices of one coupled element, degrees of freedom
-/// (v_a, v'_a, w_a, w'_a, v_b, v'_b, w_b, w'_b).
+/// (v_a, v'_a, w_a, w'_a, phi_a, phi'_a, v_b, v'_b, w_b, w'_b, phi_b, phi'_b);
+/// the torsion rows and columns are zero for a blade without torsion.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CoupledElement {
     /// Consistent mass, kg (per unit of each DOF pair).
-    pub mass: [[f64; 8]; 8],
-    /// Bending (rotor-frame tensor) + tension stiffness, minus Omega^2 times the lag mass.
-    pub stiffness: [[f64; 8]; 8],
-    /// int m (r0 + x) N dx on the lag slots (zero on the flap slots), kg m.
-    pub hub_coupling: [f64; 8],
+    pub mass: [[f64; ELEMENT_DOFS]; ELEMENT_DOFS],
+    /// Bending (rotor-frame tensor) + tension stiffness, minus Omega^2 times
+    /// the lag mass; torsion and the centrifugal offset terms.
+    pub stiffness: [[f64; ELEMENT_DOFS]; ELEMENT_DOFS],
+    /// int m (r0 + x) N dx on the lag slots, -int m e (r0 + x) sin theta N dx
+    /// on the torsion slots (zero on the flap slots), kg m.
+    pub hub_coupling: [f64; ELEMENT_DOFS],
     /// int m (r0 + x)^2 dx over the element, kg m^2.
     pub hub_inertia: f64,
 }
@@ -139,9 +180,9 @@ fn element_with_rule(
     let r0 = lag.root_radius();
     let w2 = omega_rot * omega_rot;
     let mut e = CoupledElement {
-        mass: [[0.0; 8]; 8],
-        stiffness: [[0.0; 8]; 8],
-        hub_coupling: [0.0; 8],
+        mass: [[0.0; ELEMENT_DOFS]; ELEMENT_DOFS],
+        stiffness: [[0.0; ELEMENT_DOFS]; ELEMENT_DOFS],
+        hub_coupling: [0.0; ELEMENT_DOFS],
         hub_inertia: 0.0,
     };
     let first = lag.interval_index(x_a);
@@ -181,14 +222,27 @@ fn element_with_rule(
                 e.hub_coupling[va] += m * (r0 + x) * n[a] * dx;
             }
             e.hub_inertia += m * (r0 + x) * (r0 + x) * dx;
+            if let Some(section) = blade.torsion_in(i, x) {
+                let point = TorsionPoint {
+                    n,
+                    d1,
+                    dx,
+                    mass: m,
+                    radius: r0 + x,
+                    pitch: blade.pitch_in(i, x),
+                    omega2: w2,
+                };
+                add_torsion_terms(&mut e, &section, &point);
+            }
         }
     }
     e
 }
 
-/// Assembled coupled matrices: four degrees of freedom per node, (v, v', w, w')
-/// indexed by [`Component`].
-pub type CoupledMatrices = BeamMatrices<4>;
+/// Assembled coupled matrices: six degrees of freedom per node,
+/// (v, v', w, w', phi, phi') indexed by [`Component`], the torsion pair
+/// `None` for a blade without torsion.
+pub type CoupledMatrices = BeamMatrices<NODE_DOFS>;
 
 impl CoupledMatrices {
     /// Global index of `component` at node `node`, `None` if constrained
@@ -207,28 +261,52 @@ impl CoupledMatrices {
 
     /// The lag share of the blade's modal mass, q_v^T M_vv q_v / q_b^T M_bb q_b,
     /// over the blade degrees of freedom b (all but the hub) with v their lag
-    /// part. In [0, 1] (lag and flap do not share mass terms); 0 for a `q`
-    /// without blade motion. `q` has one entry per degree of freedom of
-    /// this assembly.
+    /// part. In [0, 1] for a blade without torsion (lag and flap do not share
+    /// mass terms); with a mass-axis offset the total includes the offset's
+    /// bending-torsion cross terms (see [`Self::kinetic_shares`] for a split
+    /// without them). 0 for a `q` without blade motion. `q` has one entry
+    /// per degree of freedom of this assembly.
     pub fn lag_kinetic_share(&self, q: &[f64]) -> f64 {
-        let lag: Vec<usize> = self
-            .dofs
-            .iter()
-            .flat_map(|d| [d[0], d[1]])
-            .flatten()
-            .collect();
         let blade: Vec<usize> = self.dofs.iter().flatten().flatten().copied().collect();
-        let quadratic = |set: &[usize]| -> f64 {
-            set.iter()
-                .map(|&i| q[i] * set.iter().map(|&j| self.mass[i][j] * q[j]).sum::<f64>())
-                .sum()
-        };
-        let total = quadratic(&blade);
+        let total = self.quadratic(q, &blade);
         if total > 0.0 {
-            quadratic(&lag) / total
+            self.quadratic(q, &self.component_dofs([0, 1])) / total
         } else {
             0.0
         }
+    }
+
+    /// The blades' kinetic energy of the mode `q` split into lag
+    /// (int m v^2), flap (int m w^2) and torsion (int I_p phi^2), each over
+    /// their sum: three shares in [0, 1] adding to 1 ([0, 0, 0] for a `q`
+    /// without blade motion). The offset's cross terms
+    /// 2 int m e phi (w cos theta - v sin theta) belong to no one motion
+    /// and are left out. `q` has one entry per degree of freedom of this
+    /// assembly (the hub's, if any, is not used).
+    pub fn kinetic_shares(&self, q: &[f64]) -> [f64; 3] {
+        let parts = [[0, 1], [2, 3], [4, 5]].map(|c| self.quadratic(q, &self.component_dofs(c)));
+        let total: f64 = parts.iter().sum();
+        if total > 0.0 {
+            parts.map(|p| p / total)
+        } else {
+            [0.0; 3]
+        }
+    }
+
+    /// The free degrees of freedom of the nodal components `components`.
+    fn component_dofs(&self, components: [usize; 2]) -> Vec<usize> {
+        self.dofs
+            .iter()
+            .flat_map(|d| components.map(|c| d[c]))
+            .flatten()
+            .collect()
+    }
+
+    /// q_S^T M_SS q_S over the degrees of freedom `set`.
+    fn quadratic(&self, q: &[f64], set: &[usize]) -> f64 {
+        set.iter()
+            .map(|&i| q[i] * set.iter().map(|&j| self.mass[i][j] * q[j]).sum::<f64>())
+            .sum()
     }
 }
 
@@ -240,16 +318,27 @@ fn root_free(root: Root) -> [bool; 2] {
     }
 }
 
-/// The degree-of-freedom map of `nodes` nodes: node by node, (v, v', w, w')
-/// within a node, the root's constrained components `None`.
-fn coupled_dof_map(blade: &CoupledBlade, nodes: usize) -> Vec<[Option<usize>; 4]> {
+/// The degree-of-freedom map of `nodes` nodes: node by node,
+/// (v, v', w, w', phi, phi') within a node, the root's constrained
+/// components and the torsion of a blade without torsion `None`.
+fn coupled_dof_map(blade: &CoupledBlade, nodes: usize) -> Vec<[Option<usize>; NODE_DOFS]> {
     let (lag, flap) = blade.roots();
     let [v, vs] = root_free(lag);
     let [w, ws] = root_free(flap);
+    // Torsion at the root: clamped removes phi(0), a pitch-link spring keeps it.
+    let [p, ps] = match blade.torsion() {
+        None => [false, false],
+        Some(t) => [t.root_spring.is_some(), true],
+    };
+    let torsion = blade.torsion().is_some();
     let mut next = 0;
     (0..nodes)
         .map(|node| {
-            let free = if node == 0 { [v, vs, w, ws] } else { [true; 4] };
+            let free = if node == 0 {
+                [v, vs, w, ws, p, ps]
+            } else {
+                [true, true, true, true, torsion, torsion]
+            };
             free.map(|f| {
                 f.then(|| {
                     next += 1;
@@ -281,7 +370,13 @@ fn assemble_with_hub_terms(
     for k in 0..out.nodes.len() - 1 {
         let e = coupled_element(blade, omega_rot, out.nodes[k], out.nodes[k + 1]);
         let [a, b] = [out.dofs[k], out.dofs[k + 1]];
-        let map = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
+        let map: [Option<usize>; ELEMENT_DOFS] = std::array::from_fn(|i| {
+            if i < NODE_DOFS {
+                a[i]
+            } else {
+                b[i - NODE_DOFS]
+            }
+        });
         for (i, gi) in map.iter().enumerate() {
             let Some(gi) = *gi else { continue };
             for (j, gj) in map.iter().enumerate() {
@@ -300,13 +395,18 @@ fn assemble_with_hub_terms(
             out.stiffness[i][i] += spring;
         }
     }
+    let pitch_link = blade.torsion().and_then(|t| t.root_spring);
+    if let (Some(spring), Some(i)) = (pitch_link, out.dof(0, Component::Torsion)) {
+        out.stiffness[i][i] += spring;
+    }
     (out, coupling, inertia)
 }
 
 /// One coupled blade with the hub held, about `elements` elements: per
 /// direction the root constraints of the lag and flap `Root` (clamped
 /// removes displacement and slope; hinged removes the displacement and adds
-/// its spring on the slope).
+/// its spring on the slope), and for a blade with torsion its root
+/// restraint (clamped removes phi(0); a pitch-link spring acts on phi(0)).
 pub fn assemble_coupled_blade(
     blade: &CoupledBlade,
     omega_rot: f64,
@@ -351,8 +451,9 @@ pub fn assemble_coupled_collective(
 /// The first `count` natural frequencies (rad/s, ascending) of the coupled
 /// blade with the hub held, from about `elements` elements, by the
 /// symmetric-definite eigen solver on the inverted pencil of the module
-/// docs. Empty for a non-finite `omega_rot`, or if the mass matrix is not
-/// positive definite (a station interval without mass).
+/// docs, torsion included when the blade carries it. Empty for a
+/// non-finite `omega_rot`, or if the mass matrix is not positive definite
+/// (a station interval without mass).
 pub fn coupled_fem_frequencies(
     blade: &CoupledBlade,
     omega_rot: f64,
@@ -401,7 +502,7 @@ fn lowest_frequencies(fe: &CoupledMatrices, shift: f64, count: usize) -> Vec<f64
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::elements::rotating_beam::blade::{Bending, Blade, Station};
     use crate::elements::rotating_beam::fem::{assemble_blade, assemble_collective, BeamMatrices};
@@ -460,7 +561,7 @@ mod tests {
 
     /// Largest relative frequency deviation; a zero reference (rigid mode)
     /// is compared absolutely.
-    fn frequency_deviation(got: &[f64], expect: &[f64]) -> f64 {
+    pub(crate) fn frequency_deviation(got: &[f64], expect: &[f64]) -> f64 {
         assert_eq!(got.len(), expect.len());
         got.iter()
             .zip(expect)
@@ -469,7 +570,7 @@ mod tests {
     }
 
     /// The lowest `count` of two frequency lists, merged.
-    fn union(a: &[f64], b: &[f64], count: usize) -> Vec<f64> {
+    pub(crate) fn union(a: &[f64], b: &[f64], count: usize) -> Vec<f64> {
         let mut all = [a, b].concat();
         all.sort_by(f64::total_cmp);
         all.truncate(count);
@@ -482,13 +583,13 @@ mod tests {
     }
 
     /// Frequency shift of the inverted eigen problems of the tests.
-    const SHIFT: f64 = 1.0;
+    pub(crate) const SHIFT: f64 = 1.0;
 
     /// Frequencies and mode shapes of (K, M), ascending, from the inverted
     /// form of [`lowest_frequencies`]: the shapes come out (K + shift M)-
     /// orthonormal and are scaled to unit modal mass here, so their
     /// M-orthogonality is a property of the pencil, not of the construction.
-    fn modes(fe: &CoupledMatrices) -> (Vec<f64>, Vec<Vec<f64>>) {
+    pub(crate) fn modes(fe: &CoupledMatrices) -> (Vec<f64>, Vec<Vec<f64>>) {
         let n = fe.mass.len();
         let m = Dense::from_fn(n, |i, j| fe.mass[i][j]);
         let shifted = Dense::from_fn(n, |i, j| fe.stiffness[i][j] + SHIFT * fe.mass[i][j]);

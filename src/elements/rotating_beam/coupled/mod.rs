@@ -46,6 +46,7 @@
 
 pub mod branch;
 pub mod fem;
+mod fem_torsion;
 pub mod frequencies;
 pub(crate) mod small;
 pub mod transfer;
