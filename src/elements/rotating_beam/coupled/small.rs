@@ -1,5 +1,5 @@
-//! Small dense kernels of the coupled elimination: 4x4 products and
-//! inverse, and the symmetric eigen decomposition (cyclic Jacobi) that
+//! Small dense kernels of the coupled elimination: N x N products and
+//! inverse (N = 4 for lag-flap nodes, 5 with torsion), and the symmetric eigen decomposition (cyclic Jacobi) that
 //! gives the inertia, ln |det| and inverse of each symmetric pivot.
 //!
 //! Jacobi rather than an LDL^T: a 4x4 pivot of the node elimination is
@@ -10,12 +10,15 @@
 //! (then the frequency sits on a root of a partial span, the same
 //! measure-zero case as in the scalar elimination).
 
+/// An N x N matrix, row-major.
+pub type M<const N: usize> = [[f64; N]; N];
+
 /// A 4x4 matrix, row-major.
-pub type M4 = [[f64; 4]; 4];
+pub type M4 = M<4>;
 
 /// Product a b.
-pub fn mul(a: &M4, b: &M4) -> M4 {
-    let mut c = [[0.0; 4]; 4];
+pub fn mul<const N: usize>(a: &M<N>, b: &M<N>) -> M<N> {
+    let mut c = [[0.0; N]; N];
     for (ci, ai) in c.iter_mut().zip(a) {
         for (k, bk) in b.iter().enumerate() {
             for (cij, bkj) in ci.iter_mut().zip(bk) {
@@ -27,13 +30,13 @@ pub fn mul(a: &M4, b: &M4) -> M4 {
 }
 
 /// Product a v.
-pub fn mul_vec(a: &M4, v: &[f64; 4]) -> [f64; 4] {
+pub fn mul_vec<const N: usize>(a: &M<N>, v: &[f64; N]) -> [f64; N] {
     a.map(|row| row.iter().zip(v).map(|(x, y)| x * y).sum())
 }
 
 /// Transpose.
-pub fn transpose(a: &M4) -> M4 {
-    let mut t = [[0.0; 4]; 4];
+pub fn transpose<const N: usize>(a: &M<N>) -> M<N> {
+    let mut t = [[0.0; N]; N];
     for (i, row) in a.iter().enumerate() {
         for (j, v) in row.iter().enumerate() {
             t[j][i] = *v;
@@ -43,7 +46,7 @@ pub fn transpose(a: &M4) -> M4 {
 }
 
 /// a - b.
-pub fn sub(a: &M4, b: &M4) -> M4 {
+pub fn sub<const N: usize>(a: &M<N>, b: &M<N>) -> M<N> {
     let mut c = *a;
     for (ci, bi) in c.iter_mut().zip(b) {
         for (x, y) in ci.iter_mut().zip(bi) {
@@ -55,9 +58,9 @@ pub fn sub(a: &M4, b: &M4) -> M4 {
 
 /// (a + a^T) / 2: removes the rounding asymmetry of a matrix that is
 /// symmetric in exact arithmetic.
-pub fn symmetric_part(a: &M4) -> M4 {
+pub fn symmetric_part<const N: usize>(a: &M<N>) -> M<N> {
     let mut s = *a;
-    for i in 0..4 {
+    for i in 0..N {
         for j in 0..i {
             let m = 0.5 * (a[i][j] + a[j][i]);
             s[i][j] = m;
@@ -70,28 +73,28 @@ pub fn symmetric_part(a: &M4) -> M4 {
 /// Inverse by Gauss-Jordan elimination with partial pivoting (callers
 /// guarantee a regular matrix: a segment's B block, which is regular
 /// because no segment has a clamped-clamped frequency below the mesh limit).
-pub fn inverse(a: &M4) -> M4 {
+pub fn inverse<const N: usize>(a: &M<N>) -> M<N> {
     let mut m = *a;
-    let mut inv = [[0.0; 4]; 4];
+    let mut inv = [[0.0; N]; N];
     for (i, row) in inv.iter_mut().enumerate() {
         row[i] = 1.0;
     }
-    for k in 0..4 {
-        let p = (k..4)
+    for k in 0..N {
+        let p = (k..N)
             .max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))
             .unwrap_or(k);
         m.swap(k, p);
         inv.swap(k, p);
         let pivot = m[k][k];
-        for c in 0..4 {
+        for c in 0..N {
             m[k][c] /= pivot;
             inv[k][c] /= pivot;
         }
-        for i in 0..4 {
+        for i in 0..N {
             if i != k {
                 let f = m[i][k];
                 if f != 0.0 {
-                    for c in 0..4 {
+                    for c in 0..N {
                         m[i][c] -= f * m[k][c];
                         inv[i][c] -= f * inv[k][c];
                     }
