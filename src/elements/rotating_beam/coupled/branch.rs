@@ -44,10 +44,16 @@
 //!   Z_ss + diag(K) over the hinged slopes (1x1 or 2x2; a clamped slope is
 //!   padded as 1 so that it adds neither a count nor a determinant), its
 //!   negative eigenvalues add to J0 and D loses g_s^T P_s^-1 g_s.
+//!
+//! A blade with torsion ([`CoupledBlade::torsion`]) runs the same
+//! construction on the node displacements (v, w, phi, v', w') with the
+//! 10-state transfer (`torsion_branch.rs`); a blade without it runs the
+//! lag-flap code above.
 
 use super::super::blade::{Bending, Blade, Root, Station};
 use super::super::branch::{dynamic_mass, BladeMesh, Characteristic, HubContribution};
 use super::small::{self, SymmetricEigen, M4};
+use super::torsion_branch::TorsionBranch;
 use super::transfer::{CoupledIntegrator, CoupledTransfer};
 use super::CoupledBlade;
 
@@ -141,6 +147,9 @@ pub struct CoupledBranch<'a> {
     /// Highest frequency (rad/s) for which the count is exact.
     omega_max: f64,
     integrator: CoupledIntegrator,
+    /// The lag-flap-torsion evaluator of a blade with torsion, which then
+    /// answers every query.
+    torsion: Option<TorsionBranch<'a>>,
 }
 
 /// The beam that sets the mesh: the lag beam's stations and masses with
@@ -174,7 +183,7 @@ const SEGMENT_PHASE: f64 = 3.0;
 /// where the outer half still meets the segment bound. The inner half is a
 /// part of a valid segment, so valid (clamping a part only raises the
 /// Rayleigh quotient).
-fn segment_ends(envelope: &Blade, omega_rot: f64, omega_max: f64) -> Vec<f64> {
+pub(super) fn segment_ends(envelope: &Blade, omega_rot: f64, omega_max: f64) -> Vec<f64> {
     let mut nodes = BladeMesh::new(envelope, Bending::Lag, omega_rot, omega_max)
         .nodes()
         .to_vec();
@@ -216,6 +225,9 @@ impl<'a> CoupledBranch<'a> {
     pub fn new(blade: &'a CoupledBlade, omega_rot: f64, omega_max: f64) -> Self {
         let envelope = stiffness_envelope(blade);
         let nodes = segment_ends(&envelope, omega_rot, omega_max);
+        let torsion = blade
+            .torsion()
+            .map(|_| TorsionBranch::new(blade, envelope.clone(), omega_rot, omega_max));
         CoupledBranch {
             blade,
             omega_rot,
@@ -223,10 +235,12 @@ impl<'a> CoupledBranch<'a> {
             nodes,
             omega_max: omega_max.abs(),
             integrator: CoupledIntegrator::default(),
+            torsion,
         }
     }
 
-    /// The same evaluator with another integrator (accuracy studies).
+    /// The same evaluator with another lag-flap integrator (accuracy
+    /// studies; a blade with torsion keeps its own).
     pub fn with_integrator(mut self, integrator: CoupledIntegrator) -> Self {
         self.integrator = integrator;
         self
@@ -234,7 +248,10 @@ impl<'a> CoupledBranch<'a> {
 
     /// The current segment ends, m from the root.
     pub fn nodes(&self) -> &[f64] {
-        &self.nodes
+        match &self.torsion {
+            Some(t) => t.nodes(),
+            None => &self.nodes,
+        }
     }
 
     /// The blade.
@@ -244,7 +261,9 @@ impl<'a> CoupledBranch<'a> {
 
     /// Grow the mesh (doubling its limit at least) to cover `omega`.
     fn ensure(&mut self, omega: f64) {
-        if omega.abs() > self.omega_max {
+        if let Some(t) = &mut self.torsion {
+            t.ensure(omega);
+        } else if omega.abs() > self.omega_max {
             let limit = omega.abs().max(2.0 * self.omega_max);
             self.nodes = segment_ends(&self.envelope, self.omega_rot, limit);
             self.omega_max = limit;
@@ -315,15 +334,23 @@ impl<'a> CoupledBranch<'a> {
     /// Root dynamic stiffness at `omega` (rad/s) with the hub held: the
     /// loads (S_v, S_w, -M_v, -M_w) the support applies per unit motion
     /// (v, w, v', w') of the blade's root section (blade side of any
-    /// hinge), every other node free. Symmetric.
-    pub fn root_stiffness(&mut self, omega: f64) -> [[f64; 4]; 4] {
-        self.eliminate(omega * omega).root
+    /// hinge), every other node free; with torsion 5x5, the loads
+    /// (S_v, S_w, -Q, -M_v, -M_w) per unit (v, w, phi, v', w'). Symmetric.
+    pub fn root_stiffness(&mut self, omega: f64) -> Vec<Vec<f64>> {
+        if let Some(t) = &mut self.torsion {
+            return t.root_stiffness(omega);
+        }
+        let root = self.eliminate(omega * omega).root;
+        root.iter().map(|row| row.to_vec()).collect()
     }
 
     /// The held-hub frequency equation at `omega`: the count of coupled
     /// blade frequencies below omega (J0) and the sign and ln |det| of the
     /// dynamic stiffness of every free node.
     pub fn characteristic(&mut self, omega: f64) -> Characteristic {
+        if let Some(t) = &mut self.torsion {
+            return t.characteristic(omega);
+        }
         let e = self.eliminate(omega * omega);
         let hinge = self.hinge_pivot(&e.root);
         let below = e.negative + hinge.negative();
@@ -347,6 +374,9 @@ impl<'a> CoupledBranch<'a> {
 
     /// [`CoupledBranch::hub_contribution`] at omega^2 = `omega2` (negative allowed).
     pub fn hub_contribution_squared(&mut self, omega2: f64) -> HubContribution {
+        if let Some(t) = &mut self.torsion {
+            return t.hub_contribution_squared(omega2);
+        }
         let e = self.eliminate(omega2);
         let hinge = self.hinge_pivot(&e.root);
         let g = [0, 1].map(|d| {

@@ -48,6 +48,10 @@ pub mod branch;
 pub mod fem;
 pub mod frequencies;
 pub(crate) mod small;
+mod torsion_branch;
+#[cfg(test)]
+mod torsion_tests;
+pub mod torsion_transfer;
 pub mod transfer;
 
 pub use branch::CoupledBranch;
@@ -56,6 +60,7 @@ pub use fem::{
     Component, CoupledElement, CoupledMatrices,
 };
 pub use frequencies::{coupled_blade_frequencies, coupled_modes_below};
+pub use torsion_transfer::{TorsionIntegrator, TorsionTransfer};
 pub use transfer::{CoupledIntegrator, CoupledTransfer};
 
 use thiserror::Error;
