@@ -452,7 +452,8 @@ fn pitched_offset_blades() -> [CoupledBlade; 2] {
 /// (4.2e-7 on the first, hinged mode at 40, 2.7e-9 at 20).
 #[test]
 fn pitched_offset_spectrum_matches_fem() {
-    for b in pitched_offset_blades() {
+    let [a, b] = pitched_offset_blades();
+    for b in [a, b, soft_torsion_blade()] {
         let tmm = coupled_blade_frequencies(&b, OMEGA_ROT, 8);
         let fem = Fem::new(&b, OMEGA_ROT, 40).held_eigenvalues();
         for (i, (t, f)) in tmm.iter().zip(&fem).enumerate() {
@@ -465,24 +466,54 @@ fn pitched_offset_spectrum_matches_fem() {
     }
 }
 
+/// The tapered fixture with a soft torsion (GJ 1200 -> 800 N m^2, so
+/// that a segment of the lag-flap mesh, clamped, has torsion frequencies
+/// far below the mesh limit) and a large offset (eps = |e| sqrt(m / I_p)
+/// up to 0.9), pitched, lag hinged, torsion on a spring.
+fn soft_torsion_blade() -> CoupledBlade {
+    let b = blade(
+        [LAG, FLAP],
+        [HINGED, Root::Clamped],
+        [[0.35, 0.2], [0.2, -0.1]],
+    );
+    let section = |k: usize| TorsionSection {
+        rigidity: [1.2e3, 1.0e3, 0.8e3][k],
+        polar: [0.15, 0.125, 0.10][k],
+        propeller: [0.12, 0.10, 0.08][k],
+        mass_offset: [0.1, -0.08, 0.1][k],
+    };
+    b.with_torsion(BladeTorsion {
+        sections: vec![[section(0), section(1)], [section(1), section(2)]],
+        root_spring: Some(500.0),
+    })
+    .unwrap()
+}
+
 /// The Wittrick-Williams count (held hub, from `coupled_modes_below` and
-/// the hub contribution) equals the number of FEM eigenvalues below omega
-/// at frequencies from below the first mode to past the eighth, each at
-/// least 1 % from every FEM eigenvalue (so the FEM error cannot move one
-/// across). This checks the segment mesh bound: a segment with a
-/// clamped-clamped frequency below omega would be missed by the count.
+/// the hub contribution) equals the number of FEM eigenvalues below omega,
+/// below the first and between each pair of the first 13 FEM frequencies
+/// that lie more than 2 % apart (at their geometric mean, so at least 1 %
+/// from both: the FEM error, below 1e-4 there, cannot move one across).
+/// This checks the segment mesh bound: a segment with a clamped-clamped
+/// frequency below omega would be missed by the count (the soft-torsion
+/// blade fails without the torsion bound).
 #[test]
 fn count_matches_fem_eigenvalue_count() {
-    for b in pitched_offset_blades() {
+    let [a, b] = pitched_offset_blades();
+    for b in [a, b, soft_torsion_blade()] {
         let fem: Vec<f64> = Fem::new(&b, OMEGA_ROT, 20)
             .held_eigenvalues()
             .iter()
             .map(|v| v.sqrt())
             .collect();
+        let mut trials = vec![(0.5 * fem[0], 0)];
+        trials.extend(
+            (0..12)
+                .filter(|&i| fem[i + 1] > 1.02 * fem[i])
+                .map(|i| ((fem[i] * fem[i + 1]).sqrt(), i + 1)),
+        );
         let mut branch = CoupledBranch::new(&b, OMEGA_ROT, 10.0);
-        for omega in [5.0, 30.0, 75.0, 150.0, 260.0, 420.0, 600.0, 780.0, 1000.0] {
-            assert!(fem.iter().all(|f| (f - omega).abs() > 1e-2 * f), "{omega}");
-            let want = fem.iter().filter(|&&f| f < omega).count();
+        for (omega, want) in trials {
             assert_eq!(coupled_modes_below(&b, OMEGA_ROT, omega), want, "{omega}");
             assert_eq!(branch.hub_contribution(omega).poles, want, "{omega}");
         }
