@@ -46,7 +46,6 @@
 //! (phi scaled as a slope, Q as a moment).
 
 use super::super::blade::Interval;
-use super::super::dense::lu_solve;
 use super::super::gauss::GaussRule;
 use super::transfer::{DEFAULT_PHASE, DEFAULT_STAGES};
 use super::{rotor_frame_tensor, CoupledBlade, TorsionSection};
@@ -219,7 +218,7 @@ impl TorsionIntegrator {
                 rhs[row * COLUMNS + STATES] = b[r];
             }
         }
-        lu_solve(n, &mut g, &mut rhs, COLUMNS);
+        solve_in_place(n, &mut g, &mut rhs);
         let mut y = identity();
         for (si, weight) in self.rule.weights.iter().enumerate() {
             for (r, yr) in y.iter_mut().enumerate() {
@@ -321,6 +320,63 @@ impl Problem {
             b[r] /= scale[r];
         }
         (a, b)
+    }
+}
+
+/// Solve G X = R in place by LU with partial pivoting (G n x n, R n x
+/// `COLUMNS`, both row-major): `dense::lu_solve` on row slices, so that
+/// the inner loops run without index checks. A zero pivot (a step far
+/// beyond the stability region) leaves non-finite values that the caller
+/// propagates.
+fn solve_in_place(n: usize, g: &mut [f64], r: &mut [f64]) {
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| g[i * n + k].abs().total_cmp(&g[j * n + k].abs()))
+            .unwrap_or(k);
+        if p != k {
+            let (upper, lower) = g.split_at_mut(p * n);
+            upper[k * n..(k + 1) * n].swap_with_slice(&mut lower[..n]);
+            let (upper, lower) = r.split_at_mut(p * COLUMNS);
+            upper[k * COLUMNS..(k + 1) * COLUMNS].swap_with_slice(&mut lower[..COLUMNS]);
+        }
+        let (top, rest) = g.split_at_mut((k + 1) * n);
+        let (rtop, rrest) = r.split_at_mut((k + 1) * COLUMNS);
+        let pivot_row = &top[k * n + k + 1..(k + 1) * n];
+        let pivot_rhs = &rtop[k * COLUMNS..];
+        let pivot = top[k * n + k];
+        for (gi, ri) in rest
+            .chunks_exact_mut(n)
+            .zip(rrest.chunks_exact_mut(COLUMNS))
+        {
+            let f = gi[k] / pivot;
+            if f == 0.0 {
+                continue;
+            }
+            for (x, y) in gi[k + 1..].iter_mut().zip(pivot_row) {
+                *x -= f * y;
+            }
+            for (x, y) in ri.iter_mut().zip(pivot_rhs) {
+                *x -= f * y;
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        let (top, below) = r.split_at_mut((k + 1) * COLUMNS);
+        let row = &mut top[k * COLUMNS..];
+        for (f, rj) in g[k * n + k + 1..(k + 1) * n]
+            .iter()
+            .zip(below.chunks_exact(COLUMNS))
+        {
+            if *f != 0.0 {
+                for (x, y) in row.iter_mut().zip(rj) {
+                    *x -= f * y;
+                }
+            }
+        }
+        let d = g[k * n + k];
+        for x in row.iter_mut() {
+            *x /= d;
+        }
     }
 }
 
