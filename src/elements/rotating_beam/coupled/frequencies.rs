@@ -1,13 +1,16 @@
 //! Natural frequencies of a pitched blade with the hub held: bisection on
 //! the coupled Wittrick-Williams count isolates each frequency, Brent's
 //! method on the signed characteristic determinant refines it
-//! (`frequencies::find_frequencies`, as for the scalar blade).
+//! (`frequencies::find_frequencies`, as for the scalar blade). A blade with
+//! torsion gets its lag-flap-torsion frequencies (the torsion path of
+//! [`CoupledBranch`]).
 
 use super::super::frequencies::find_frequencies;
 use super::branch::{frequency_scale, CoupledBranch};
 use super::CoupledBlade;
 
-/// The first `count` coupled lag-flap natural frequencies (rad/s,
+/// The first `count` coupled lag-flap (and torsion, if the blade carries
+/// it) natural frequencies (rad/s,
 /// ascending, repeated by multiplicity) of `blade` with the hub held, at
 /// rotor speed `omega_rot` (rad/s). Rigid modes (a free hinge without
 /// rotation) are returned as 0.
