@@ -608,3 +608,35 @@ fn spectrum_is_even_in_offset_and_in_pitch() {
         .zip(&with)
         .any(|(z, w)| (z - w).abs() > 1e-4 * w));
 }
+
+/// The hub torque from the root stiffness, all roots clamped: the hub
+/// rotation as a rigid root motion rho = (r0, 0, 0, 1, 0) on
+/// (v, w, phi, v', w') (it does not twist the blade), so
+/// D = rho^T R rho + r0 T(0) as without torsion (the prestress work of the
+/// tension; the offset terms of the potential cancel under v -> v + r psi).
+/// 1e-8 of the largest term: the total form cancels terms of the size of R.
+#[test]
+fn hub_torque_is_the_rigid_root_motion_on_the_root_stiffness() {
+    let [_, b] = pitched_offset_blades();
+    let mut branch = CoupledBranch::new(&b, OMEGA_ROT, 100.0);
+    let r0 = b.lag().root_radius();
+    let rho = [r0, 0.0, 0.0, 1.0, 0.0];
+    for omega in [17.0, 64.0, 130.0, 270.0, 600.0] {
+        let d = branch.hub_contribution(omega).stiffness;
+        let r = branch.root_stiffness(omega);
+        assert_eq!(r.len(), 5);
+        let mut total = r0 * b.lag().tension(OMEGA_ROT, 0.0);
+        let mut size = total.abs();
+        for (i, row) in r.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                total += rho[i] * v * rho[j];
+                size = size.max((rho[i] * v * rho[j]).abs());
+                assert!((v - r[j][i]).abs() <= 1e-12 * size.max(v.abs()), "symmetry");
+            }
+        }
+        assert!(
+            (d - total).abs() < 1e-8 * size,
+            "{omega}: {d} against {total}"
+        );
+    }
+}
