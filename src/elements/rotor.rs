@@ -8,7 +8,9 @@
 
 use thiserror::Error;
 
-use super::rotating_beam::coupled::{rotor_frame_tensor, CoupledBlade, CoupledBladeError};
+use super::rotating_beam::coupled::{
+    rotor_frame_tensor, BladeTorsion, CoupledBlade, CoupledBladeError, TorsionSection,
+};
 use super::rotating_beam::{Blade, BladeError, Root, Station};
 use crate::model::blade::{BladeSection, Hinge};
 
@@ -39,6 +41,7 @@ pub fn section_at(s: &[BladeSection], r: f64) -> BladeSection {
         polar_inertia: opt(a.polar_inertia, b.polar_inertia),
         propeller_inertia: opt(a.propeller_inertia, b.propeller_inertia),
         twist: mix(a.twist, b.twist),
+        mass_offset: mix(a.mass_offset, b.mass_offset),
     }
 }
 
@@ -68,7 +71,9 @@ pub struct RotorBeams {
     /// Lag and flap as one coupled bending problem, when the structural
     /// pitch turns the principal axes of sections with EI_lag != EI_flap out
     /// of the rotor plane (`lag` and `flap` then describe the same blade
-    /// with the pitch left out).
+    /// with the pitch left out); it carries the torsion too when a mass-axis
+    /// offset couples torsion with bending (`torsion` is then that torsion
+    /// as a separate beam, for the uses that take it alone).
     pub coupled: Option<CoupledBlade>,
     /// Torsion, when the sections carry GJ and polar inertia.
     pub torsion: Option<TorsionBeam>,
@@ -131,16 +136,42 @@ fn coupled_blade(
     let couples = stations
         .iter()
         .any(|s| rotor_frame_tensor(s.ei_lag, s.ei_flap, at.pitch + s.twist)[0][1] != 0.0);
-    if !couples {
+    let offset = stations.iter().any(|s| s.mass_offset != 0.0);
+    if !couples && !offset {
         return Ok(None);
     }
-    // One (start, end) pitch per interval of non-zero length, as `Blade::new` keeps them.
-    let pitch = stations
-        .windows(2)
-        .filter(|w| w[1].radius > w[0].radius)
+    // One (start, end) pair per interval of non-zero length, as `Blade::new` keeps them.
+    let intervals = || stations.windows(2).filter(|w| w[1].radius > w[0].radius);
+    let pitch = intervals()
         .map(|w| [at.pitch + w[0].twist, at.pitch + w[1].twist])
         .collect();
-    CoupledBlade::new(lag.clone(), flap.clone(), pitch).map(Some)
+    let blade = CoupledBlade::new(lag.clone(), flap.clone(), pitch)?;
+    if !offset {
+        return Ok(Some(blade));
+    }
+    // The input layer requires torsion data wherever an offset is given.
+    let section = |s: &BladeSection| -> Option<TorsionSection> {
+        let polar = s.polar_inertia?;
+        Some(TorsionSection {
+            rigidity: s.gj?,
+            polar,
+            propeller: s.propeller_inertia.unwrap_or(polar),
+            mass_offset: s.mass_offset,
+        })
+    };
+    let sections = intervals()
+        .map(|w| Some([section(&w[0])?, section(&w[1])?]))
+        .collect::<Option<Vec<_>>>()
+        .ok_or(CoupledBladeError::BadTorsion {
+            index: 0,
+            intervals: lag.intervals().len(),
+        })?;
+    blade
+        .with_torsion(BladeTorsion {
+            sections,
+            root_spring: at.pitch_link_stiffness,
+        })
+        .map(Some)
 }
 
 /// Inertia about the rotor axis of the blade inboard of `end`, kg m^2:

@@ -14,10 +14,11 @@ pub(super) const SECTION_KEYS: &[(&str, Quantity)] = &[
     ("polar_inertia", Quantity::InertiaPerLength),
     ("propeller_inertia", Quantity::InertiaPerLength),
     ("twist", Quantity::Angle),
+    ("mass_offset", Quantity::Length),
 ];
 
 /// Number of [`SECTION_KEYS`].
-pub(super) const SECTION_KEY_COUNT: usize = 8;
+pub(super) const SECTION_KEY_COUNT: usize = 9;
 
 /// A section from values in [`SECTION_KEYS`] order (the four required ones present).
 pub(super) fn section_from(v: &[Option<f64>; SECTION_KEY_COUNT]) -> Option<BladeSection> {
@@ -30,5 +31,6 @@ pub(super) fn section_from(v: &[Option<f64>; SECTION_KEY_COUNT]) -> Option<Blade
         polar_inertia: v[5],
         propeller_inertia: v[6],
         twist: v[7].unwrap_or(0.0),
+        mass_offset: v[8].unwrap_or(0.0),
     })
 }

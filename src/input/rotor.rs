@@ -35,10 +35,7 @@ const ROTOR_KEYS: &[&str] = &[
 const HINGE_KEYS: &[&str] = &["offset", "spring", "damper", "source", "note"];
 /// Couplings real blades have that this model does not represent (yet):
 /// refused with a clear message rather than silently ignored.
-const UNMODELLED: &[(&str, &str)] = &[
-    ("precone", "precone (torsion-lag coupling)"),
-    ("mass_offset", "mass-axis offset (flap-torsion coupling)"),
-];
+const UNMODELLED: &[(&str, &str)] = &[("precone", "precone (torsion-lag coupling)")];
 
 /// Largest collective pitch and section twist, rad (90 deg): beyond it the
 /// section is turned over, which no blade is.
@@ -157,13 +154,22 @@ pub fn read_rotor(
         );
         f.raw("twist");
     }
+    if f.has("mass_offset") {
+        sink.error(
+            f.span_of("mass_offset"),
+            Some(f.element()),
+            "`mass_offset` belongs to the sections: the mass axis varies along the span",
+            "give it per station, e.g. sections = [{ r = 0.5, ..., mass_offset = \"-24 mm\" }, ...] (chordwise, positive towards the leading edge; needs gj and polar_inertia)",
+        );
+        f.raw("mass_offset");
+    }
     for (key, what) in UNMODELLED {
         if f.has(key) {
             sink.error(
                 f.span_of(key),
                 Some(f.element()),
                 format!("`{key}`: {what} is not modelled by rotordrive's blade model"),
-                "remove the key; blades are straight Euler-Bernoulli beams whose torsion is uncoupled from bending (see docs/rotor.md)",
+                "remove the key; the blades' elastic axes lie in the rotor plane (see docs/rotor.md, \"Limits\")",
             );
             f.raw(key);
         }
@@ -508,6 +514,42 @@ fn check_stations(
                     );
                     ok = false;
                 }
+            }
+        }
+        if !s.mass_offset.is_finite() {
+            bad(
+                sink,
+                format!("section {}: mass_offset must be finite", i + 1),
+                "give the chordwise offset of the mass axis from the elastic axis, e.g. mass_offset = \"-24 mm\"",
+            );
+            ok = false;
+        } else if s.mass_offset != 0.0 {
+            match s.polar_inertia {
+                None => {
+                    bad(
+                        sink,
+                        format!(
+                            "section {}: mass_offset couples torsion with bending, but the sections carry no torsion data",
+                            i + 1
+                        ),
+                        "give gj and polar_inertia on every section (the polar inertia about the elastic axis), or remove mass_offset",
+                    );
+                    ok = false;
+                }
+                Some(ip) if ip > 0.0 && ip <= s.mass * s.mass_offset * s.mass_offset => {
+                    bad(
+                        sink,
+                        format!(
+                            "section {}: polar_inertia {} kg m is not above mass x mass_offset^2 = {} kg m",
+                            i + 1,
+                            sig(ip, 4),
+                            sig(s.mass * s.mass_offset * s.mass_offset, 4)
+                        ),
+                        "polar_inertia is about the elastic axis and includes m e^2: check its axis and the offset's unit",
+                    );
+                    ok = false;
+                }
+                Some(_) => {}
             }
         }
         let torsion = [s.gj.is_some(), s.polar_inertia.is_some()];

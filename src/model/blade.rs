@@ -22,6 +22,10 @@ pub struct BladeSection {
     /// Built-in twist at this radius, rad, positive nose up; the section's
     /// structural pitch is the rotor's collective pitch plus this.
     pub twist: f64,
+    /// Chordwise offset of the mass axis from the elastic axis, m, positive
+    /// towards the leading edge; couples torsion with bending (needs the
+    /// torsion data `gj` and `polar_inertia`).
+    pub mass_offset: f64,
 }
 
 /// A hinge of an articulated blade: its radius and restraint.

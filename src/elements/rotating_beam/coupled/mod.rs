@@ -119,7 +119,7 @@ pub struct BladeTorsion {
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum CoupledBladeError {
     /// Lag and flap beams start at different radii (different hinge offsets).
-    #[error("the lag beam starts at {lag} m and the flap beam at {flap} m: a pitched blade couples them, so both must start at the same radius (give the lag and flap hinges the same offset)")]
+    #[error("the lag beam starts at {lag} m and the flap beam at {flap} m: a pitched blade or a mass-axis offset couples them, so both must start at the same radius (give the lag and flap hinges the same offset)")]
     RootMismatch {
         /// Lag beam root radius, m.
         lag: f64,
