@@ -144,7 +144,7 @@ pub fn fast_steps(
     }
     if let Some(r) = model.rotors.iter().find(|r| r.beams.coupled.is_some()) {
         return Ok(Err(format!(
-            "rotor `{}` has pitched blades whose lag and flap are coupled (the reduced models are per family)",
+            "rotor `{}` has blades whose lag, flap or torsion are coupled by pitch or a mass-axis offset (the reduced models are per family)",
             r.name
         )));
     }

@@ -117,19 +117,6 @@ pub(crate) fn complete_with(
     result: &mut ModalResult,
     solve_family: &mut FamilySolver<'_>,
 ) -> Result<(), AnalysisError> {
-    // Built once per rotor: the coupled FEM that tells lag, flap and torsion apart.
-    let splits: Vec<Option<MotionSplit>> = model
-        .rotors
-        .iter()
-        .map(|r| {
-            let speed = (model.speed_ratio[r.hub] * model.reference.speed).abs();
-            r.beams.coupled.as_ref().map(|c| MotionSplit::new(c, speed))
-        })
-        .collect();
-    classify_coupled(model, &splits, &mut result.modes);
-    if model.rotors.is_empty() {
-        return Ok(());
-    }
     let limit = match selection {
         Selection::MaxFrequency(f) => Some(2.0 * std::f64::consts::PI * f),
         Selection::Count(_) => None,
@@ -138,6 +125,25 @@ pub(crate) fn complete_with(
         Selection::Count(n) => n,
         Selection::MaxFrequency(_) => 0,
     };
+    // Built once per coupled rotor: its held-hub family, and the coupled FEM
+    // that tells lag, flap and torsion apart (it needs the family).
+    let mut coupled_families: Vec<Option<Vec<f64>>> = Vec::new();
+    let mut splits: Vec<Option<MotionSplit>> = Vec::new();
+    for (index, r) in model.rotors.iter().enumerate() {
+        let speed = (model.speed_ratio[r.hub] * model.reference.speed).abs();
+        let family = match &r.beams.coupled {
+            Some(_) => Some(solve_family(index, BladeMotion::Lag, speed, limit, count)?),
+            None => None,
+        };
+        splits.push(r.beams.coupled.as_ref().map(|c| {
+            MotionSplit::new(c, speed).with_held_frequencies(family.as_deref().unwrap_or(&[]))
+        }));
+        coupled_families.push(family);
+    }
+    classify_coupled(model, &splits, &mut result.modes);
+    if model.rotors.is_empty() {
+        return Ok(());
+    }
     let mut extra = Vec::new();
     for (index, rotor) in model.rotors.iter().enumerate() {
         let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
@@ -161,7 +167,10 @@ pub(crate) fn complete_with(
             if copies == 0 {
                 continue;
             }
-            let omegas = solve_family(index, family, speed, limit, count)?;
+            let omegas = match (&coupled_families[index], family) {
+                (Some(cached), BladeMotion::Lag) => cached.clone(),
+                _ => solve_family(index, family, speed, limit, count)?,
+            };
             // Held-hub modes numbered per motion: lag, flap, torsion.
             let mut index_of = [0usize; 3];
             for omega in omegas.iter() {

@@ -1,12 +1,14 @@
-//! Rotors whose blades' lag and flap are coupled by the structural pitch
-//! (`RotorBeams::coupled`): the held-hub bending family and which motion
-//! dominates each mode.
+//! Rotors whose blades' lag and flap are coupled by the structural pitch,
+//! and their torsion too by a mass-axis offset (`RotorBeams::coupled`): the
+//! held-hub family and which motion dominates each mode.
 //!
-//! With the pitch, lag and flap are one held-hub family (its N - 1 cyclic
-//! copies are modes of the whole system, as for lag alone), and every
-//! collective bending mode loads the hub, flap-dominated ones included.
-//! A mode is called lag or flap by its blades' kinetic energy: lag when the
-//! in-plane motion carries at least [`LAG_SHARE`] of it. The shape comes from
+//! With the coupling, lag and flap (and torsion) are one held-hub family
+//! (its N - 1 cyclic copies are modes of the whole system, as for lag
+//! alone), and every collective mode that moves the blades in the rotor
+//! plane loads the hub. A mode is called lag, flap or torsion by its blades'
+//! kinetic energy: the motion with the largest share (int m v^2, int m w^2,
+//! int I_p phi^2; for lag and flap alone, lag when the in-plane motion
+//! carries at least half of it). The shape comes from
 //! the coupled FEM on [`SHAPE_ELEMENTS`] elements at the mode's frequency
 //! (inverse iteration with the hub held; the response to the hub's rotation
 //! for a collective mode on a free hub), whichever method gave the frequency:
@@ -26,9 +28,6 @@ use crate::linalg::dense::solve;
 use crate::linalg::matrix::Matrix;
 use crate::model::Rotor;
 
-/// Share of the blades' kinetic energy in lag from which a mode is a lag mode.
-pub const LAG_SHARE: f64 = 0.5;
-
 /// Elements of the FEM that tells lag from flap (the share is read to a few
 /// per cent; 40 cubic elements put the lowest modes within 1e-6).
 pub(crate) const SHAPE_ELEMENTS: usize = 40;
@@ -42,6 +41,18 @@ const INVERSE_STEPS: usize = 2;
 /// to the hub moves every coupled mode much further, and the shape FEM is
 /// within 1e-6 of the solvers' frequencies for the lowest modes.
 const HELD_MATCH: f64 = 1e-5;
+
+/// A collective mode within this relative distance (in omega) of a
+/// held-hub frequency of the solver's own family (same method, same mesh)
+/// is that held-hub mode: a held-hub mode that does not load the hub is a
+/// mode of the whole system to rounding (the TMM meets it as a pole), which
+/// the shape FEM's [`HELD_MATCH`] cannot see once its own eigenvalue is off
+/// by more (higher flap-torsion modes of a 46-station blade on 40 elements).
+const SAME_FREQUENCY: f64 = 1e-9;
+
+/// Relative distance of the shift from the shape FEM's eigenvalue within
+/// which one inverse iteration leaves the other modes at rounding.
+const SHIFT_ROUNDING: f64 = 1e-9;
 
 /// A held-hub mode whose hub load c^T x is below this fraction of its
 /// largest possible value sqrt(x^T M x I) does not move the drive train:
@@ -117,6 +128,8 @@ pub(crate) struct MotionSplit {
     coupling: Vec<f64>,
     /// int m (r0 + x)^2: the blade's inertia about the axis, kg m^2.
     axis_inertia: f64,
+    /// The solver's held-hub frequencies of this family, rad/s.
+    held_frequencies: Vec<f64>,
 }
 
 impl MotionSplit {
@@ -130,7 +143,15 @@ impl MotionSplit {
             held,
             coupling,
             axis_inertia: one.mass[n][n],
+            held_frequencies: Vec::new(),
         }
+    }
+
+    /// The split that knows the solver's held-hub frequencies (rad/s) of
+    /// the family (see [`SAME_FREQUENCY`]).
+    pub(crate) fn with_held_frequencies(mut self, frequencies: &[f64]) -> Self {
+        self.held_frequencies = frequencies.to_vec();
+        self
     }
 
     /// The dominant motion of the held-hub mode at `omega` (rad/s).
@@ -141,10 +162,16 @@ impl MotionSplit {
     /// The held-hub mode nearest `omega` (rad/s) and its eigenvalue (the
     /// Rayleigh quotient), by inverse iteration.
     fn held_mode(&self, omega: f64) -> (Vec<f64>, f64) {
+        self.held_mode_near(omega * omega)
+    }
+
+    /// The held-hub mode nearest the eigenvalue `w2` (rad^2/s^2) and its
+    /// Rayleigh quotient, by inverse iteration.
+    fn held_mode_near(&self, w2: f64) -> (Vec<f64>, f64) {
         let n = self.held.mass.len();
         // Shifted just below the eigenvalue: the system is regular and the
         // nearest mode dominates the solution by the ratio of the gaps.
-        let a = self.shifted(omega * omega * (1.0 - 1e-9));
+        let a = self.shifted(w2 * (1.0 - 1e-9));
         let mut x = vec![1.0; n];
         for _ in 0..INVERSE_STEPS {
             let rhs: Vec<f64> = (0..n)
@@ -164,14 +191,26 @@ impl MotionSplit {
     }
 
     /// What the blades do in a collective mode at `omega` (rad/s) on a free
-    /// hub: the held-hub mode there if `omega` is one (see [`HELD_MATCH`]),
-    /// else the blades' response to the hub's rotation,
-    /// (K - omega^2 M) q = omega^2 c.
+    /// hub: the held-hub mode there if `omega` is one (see [`HELD_MATCH`]
+    /// and [`SAME_FREQUENCY`]), else the blades' response to the hub's
+    /// rotation, (K - omega^2 M) q = omega^2 c.
     pub(crate) fn collective(&self, omega: f64) -> CollectiveMotion {
         let n = self.held.mass.len();
         let w2 = omega * omega;
-        let (x, lambda) = self.held_mode(omega);
-        if (lambda - w2).abs() <= HELD_MATCH * w2 {
+        let (mut x, lambda) = self.held_mode(omega);
+        let held = self
+            .held_frequencies
+            .iter()
+            .any(|&h| (h - omega).abs() <= SAME_FREQUENCY * omega);
+        let near = (lambda - w2).abs() <= HELD_MATCH * w2;
+        if (held || near) && (lambda - w2).abs() > SHIFT_ROUNDING * w2 {
+            // The shape FEM's own eigenvalue is further off than the shift's
+            // rounding: shift again at its Rayleigh quotient, so that the
+            // neighbouring modes (the decoupled lag of a flap-torsion mode)
+            // fall to rounding before the hub load is read.
+            x = self.held_mode_near(lambda).0;
+        }
+        if held || near {
             let load: f64 = x.iter().zip(&self.coupling).map(|(a, c)| a * c).sum();
             let mass = quadratic(&self.held.mass, &x);
             return CollectiveMotion {
@@ -197,11 +236,16 @@ impl MotionSplit {
         })
     }
 
+    /// The motion with the largest share of the blades' kinetic energy, lag
+    /// then flap on a tie (for lag and flap alone: lag from half of it).
     fn motion(&self, q: &[f64]) -> BladeMotion {
-        if self.held.lag_kinetic_share(q) >= LAG_SHARE {
+        let [lag, flap, torsion] = self.held.kinetic_shares(q);
+        if lag >= flap && lag >= torsion {
             BladeMotion::Lag
-        } else {
+        } else if flap >= torsion {
             BladeMotion::Flap
+        } else {
+            BladeMotion::Torsion
         }
     }
 }

@@ -2,10 +2,11 @@
 //! values) by their shapes: the mass-weighted modal assurance criterion
 //! (MAC) for modes the drive train takes part in, the label for blade-only
 //! modes (their families never exchange shapes: flap, lag and torsion are
-//! uncoupled in the blade model) and for flap-dominated modes. A pitched
-//! rotor's collective flap loads the hub, but so weakly that its drive-train
-//! shape is small beside its blades' share, and every such mode would look
-//! alike to the MAC; its label (flap modes numbered by frequency) follows it.
+//! uncoupled in the blade model) and for flap- and torsion-dominated modes. A
+//! pitched rotor's collective flap (and, with a mass-axis offset, torsion)
+//! loads the hub, but so weakly that its drive-train shape is small beside
+//! its blades' share, and every such mode would look alike to the MAC; its
+//! label (numbered by frequency within its motion) follows it.
 //! Where a pitched blade's lag and flap veer, a line follows the dominant
 //! motion.
 
@@ -95,7 +96,10 @@ fn similarity(a: &Entry, b: &Entry) -> f64 {
     }
     let na: f64 = a.weighted.iter().map(|x| x * x).sum();
     let nb: f64 = b.weighted.iter().map(|x| x * x).sum();
-    if a.blade_motion == Some(BladeMotion::Flap) {
+    if matches!(
+        a.blade_motion,
+        Some(BladeMotion::Flap | BladeMotion::Torsion)
+    ) {
         return if a.label == b.label { 1.0 } else { 0.0 };
     }
     if na == 0.0 || nb == 0.0 {

@@ -223,15 +223,20 @@ impl LagMesh {
 }
 
 fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, SimulateError> {
-    if rotor.beams.coupled.is_some() {
-        // A pitched blade's collective flap loads the hub through the coupled
-        // stiffness; a lag-only basis would drop that path silently.
+    if let Some(coupled) = &rotor.beams.coupled {
+        // A pitched blade's collective flap (or an offset blade's torsion)
+        // loads the hub through the coupling; a lag-only basis would drop
+        // that path silently.
+        let cause = match coupled.torsion() {
+            Some(_) => "its mass-axis offset couples torsion with bending",
+            None => "its structural pitch couples lag and flap",
+        };
         return Err(SimulateError::setup(
             format!(
-                "rotor `{}` ({}): its structural pitch couples lag and flap, and the time-domain blade model carries lag only",
+                "rotor `{}` ({}): {cause}, and the time-domain blade model carries lag only",
                 rotor.name, rotor.origin
             ),
-            "simulate a copy of the model with pitch = 0 and no section twist (the modal analyses `modes`, `campbell` and `sweep` take the coupling)",
+            "simulate a copy of the model with pitch = 0, no section twist and no mass_offset (the modal analyses `modes`, `campbell` and `sweep` take the coupling)",
         ));
     }
     let blade = &rotor.beams.lag;
