@@ -5,7 +5,8 @@
 //! `shaft.<name>.stiffness`, `gear.<name>.mesh_stiffness`, `reference.speed`
 //! (rad/s), `rotor.<name>.lag_hinge.spring`, `rotor.<name>.flap_hinge.spring`,
 //! `rotor.<name>.pitch` (collective, rad: lag-flap coupling of the sections),
-//! or a scale factor on every section of a rotor: `rotor.<name>.ei_lag_scale`,
+//! `rotor.<name>.mass_offset` (m, the same chordwise mass-axis offset on every
+//! section: torsion coupled with bending), or a scale factor on every section of a rotor: `rotor.<name>.ei_lag_scale`,
 //! `ei_flap_scale`, `mass_scale`. The limits are part of the range: an
 //! infinite inertia holds the node (`fixed`), an infinite stiffness makes the
 //! connection rigid (an ideal 1:1 coupling, or an ideal mesh), a zero
@@ -36,6 +37,8 @@ pub enum Target {
     SectionScale(usize, SectionProperty),
     /// Collective pitch of a rotor, rad.
     Pitch(usize),
+    /// Mass-axis offset of every section of a rotor, m.
+    MassOffset(usize),
 }
 
 /// A section property scaled as a whole.
@@ -148,6 +151,7 @@ pub fn parse_target(model: &Model, path: &str) -> Result<Target, SweepError> {
                 "lag_hinge.spring",
                 "flap_hinge.spring",
                 "pitch",
+                "mass_offset",
                 "ei_lag_scale",
                 "ei_flap_scale",
                 "mass_scale",
@@ -163,6 +167,7 @@ pub fn parse_target(model: &Model, path: &str) -> Result<Target, SweepError> {
                 "lag_hinge.spring" => Target::HingeSpring(r, true),
                 "flap_hinge.spring" => Target::HingeSpring(r, false),
                 "pitch" => Target::Pitch(r),
+                "mass_offset" => Target::MassOffset(r),
                 "ei_lag_scale" => Target::SectionScale(r, SectionProperty::EiLag),
                 "ei_flap_scale" => Target::SectionScale(r, SectionProperty::EiFlap),
                 _ => Target::SectionScale(r, SectionProperty::Mass),
@@ -181,8 +186,8 @@ pub fn apply(model: &Model, target: &Target, value: f64, path: &str) -> Result<M
         value,
         help: help.to_string(),
     };
-    // A pitch may be negative (nose down); every other value is a size.
-    let signed = matches!(target, Target::Pitch(_));
+    // A pitch may be negative (nose down), an offset aft; every other value is a size.
+    let signed = matches!(target, Target::Pitch(_) | Target::MassOffset(_));
     if value.is_nan() || (value < 0.0 && !signed) {
         return Err(bad(
             "give a value >= 0 (inf is allowed for inertias and stiffnesses)",
@@ -253,6 +258,21 @@ pub fn apply(model: &Model, target: &Target, value: f64, path: &str) -> Result<M
                 return Err(bad("the collective pitch is in rad, within +-pi/2"));
             }
             m.rotors[r].pitch = value;
+            rebuild(&mut m, r, path, value)?;
+        }
+        Target::MassOffset(r) => {
+            if !value.is_finite() {
+                return Err(bad("the mass-axis offset is a finite length in m"));
+            }
+            let sections = &mut m.rotors[r].sections;
+            if value != 0.0 && sections.iter().any(|s| s.polar_inertia.is_none()) {
+                return Err(bad(
+                    "a mass-axis offset couples torsion with bending: give the sections gj and polar_inertia",
+                ));
+            }
+            for s in sections.iter_mut() {
+                s.mass_offset = value;
+            }
             rebuild(&mut m, r, path, value)?;
         }
         Target::SectionScale(r, property) => {
