@@ -116,8 +116,8 @@ fn pitch_of_a_round_section_changes_no_bending_frequency() {
     }
 }
 
-/// A rotor-level `twist` is refused at its line with the per-section form; precone
-/// and mass offset stay refused.
+/// A rotor-level `twist` or `mass_offset` is refused at its line with the
+/// per-section form; precone stays refused.
 #[test]
 fn misplaced_twist_and_unmodelled_couplings_are_refused() {
     let base = pitched_rotor(0.0, [0.0, 0.0], [6.0e5, 2.0e5], 2, 20.0);
@@ -129,7 +129,7 @@ fn misplaced_twist_and_unmodelled_couplings_are_refused() {
         ),
         (
             "mass_offset = 0.01",
-            "mass-axis offset (flap-torsion coupling) is not modelled",
+            "`mass_offset` belongs to the sections",
         ),
     ] {
         let text = base.replace("pitch = 0", &format!("pitch = 0\n        {key}"));
@@ -436,7 +436,7 @@ fn campbell_of_a_pitched_rotor_solves_every_speed_in_full() {
     ]);
     let text = v.to_string();
     assert!(
-        text.contains("pitched blades whose lag and flap are coupled"),
+        text.contains("coupled by pitch or a mass-axis offset"),
         "{text}"
     );
     let speeds = v["speed_ratio"].as_array().unwrap();

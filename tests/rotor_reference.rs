@@ -4,7 +4,9 @@
 //! symmetric eigen solver, all N blades and the hub and drive train in one pencil,
 //! Richardson-extrapolated over three meshes). Cases: a tapered blade on a condensed
 //! drive train, a uniform blade on a held hub, five tapered blades on a free hub, and two
-//! articulated blades with a lag spring on a drive train.
+//! articulated blades with a lag spring on a drive train. And blades whose lag, flap and
+//! torsion are coupled by pitch, twist and a mass-axis offset, against the same kind of
+//! whole-system FEM with torsion (tests/reference/coupled_refs.py), by both methods.
 
 use std::path::Path;
 use std::process::Command;
@@ -25,8 +27,18 @@ fn number(v: &Value) -> f64 {
     }
 }
 
+/// The coupled cases of tests/reference/coupled_refs.py.
+const COUPLED_CASES: [&str; 2] = ["pitched_offset_drive_train", "articulated_offset_free_hub"];
+
 fn check(case: &str) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/rotor");
+    check_in("rotor", case, "tmm");
+}
+
+/// `case` of tests/reference/`set` through `modes --method method`.
+fn check_in(set: &str, case: &str, method: &str) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/reference")
+        .join(set);
     let reference: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{case}.json"))).unwrap())
             .unwrap();
@@ -35,6 +47,7 @@ fn check(case: &str) {
         .arg("modes")
         .arg(dir.join(format!("{case}.toml")))
         .args(["--max-frequency", &limit.to_string(), "--format", "json"])
+        .args(["--method", method])
         .output()
         .unwrap();
     assert!(
@@ -86,6 +99,16 @@ fn check(case: &str) {
             .filter(|m| symmetry.map_or(true, |s| m["rotor_symmetry"] == s))
             .count() as u64
     };
+    if let Some(counts) = reference["motion_counts"].as_object() {
+        for (motion, n) in counts {
+            assert_eq!(
+                count(motion, None),
+                n.as_u64().unwrap(),
+                "{case} ({method}): {motion} modes"
+            );
+        }
+        return;
+    }
     assert_eq!(
         count("lag", None),
         reference["lag_modes"].as_u64().unwrap(),
@@ -123,4 +146,18 @@ fn five_tapered_blades_on_a_free_hub() {
 #[test]
 fn two_articulated_blades_on_a_drive_train() {
     check(CASES[3]);
+}
+
+#[test]
+fn pitched_twisted_offset_blades_on_a_drive_train_by_both_methods() {
+    for method in ["tmm", "fem"] {
+        check_in("coupled", COUPLED_CASES[0], method);
+    }
+}
+
+#[test]
+fn articulated_offset_blades_with_a_pitch_link_on_a_free_hub_by_both_methods() {
+    for method in ["tmm", "fem"] {
+        check_in("coupled", COUPLED_CASES[1], method);
+    }
 }

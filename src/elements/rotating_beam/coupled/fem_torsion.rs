@@ -290,23 +290,21 @@ mod tests {
     /// alone, are those of the scalar lag FEM on the same mesh and are
     /// removed.
     ///
-    /// The reference's pure flap modes (its flap 1 does not move with the
-    /// offset) lie 4-8e-6 below the project's flap TMM (`blade_frequencies`,
-    /// a transfer-matrix method), which this FEM meets to 3e-7; its pure
-    /// torsion mode (21.566180) agrees to 1e-8. So the family is checked
-    /// three ways: without offset against the TMM flap modes and the
-    /// reference's torsion; with it against the reference to 1e-5 (its
-    /// bending baseline); and the offset's effect, each mode's deviation
-    /// from the reference with the offset minus without, to 5e-7 on the
-    /// modes that keep their character (1, 2, 5, 6; 3 and 4 are the veering
-    /// flap 3 - torsion 1 pair).
+    /// The reference is the independent Hermite FEM of
+    /// tests/reference/coupled_refs.py (exact tension, Richardson over 2, 4
+    /// and 8 elements per interval, its error below 3e-7). The family is
+    /// checked three ways: without offset against the TMM flap modes and the
+    /// reference's torsion; with it against the reference to 1e-6; and the
+    /// offset's effect, each mode's deviation from the reference with the
+    /// offset minus without, to 5e-7 on the modes that keep their character
+    /// (1, 2, 5, 6; 3 and 4 are the veering flap 3 - torsion 1 pair).
     #[test]
     fn uh60a_flap_torsion_family() {
         const WITH_OFFSET: [f64; 6] = [
-            4.447587, 12.195352, 20.849796, 22.331586, 34.173350, 49.194339,
+            4.4476212, 12.1954175, 20.8498357, 22.3316520, 34.1734927, 49.1944839,
         ];
         const WITHOUT: [f64; 6] = [
-            4.447587, 12.200812, 21.566180, 21.632678, 33.881547, 49.263610,
+            4.4476224, 12.2008795, 21.5661797, 21.6327907, 33.8816918, 49.2637653,
         ];
         const ELEMENTS: usize = 200;
         let plain = uh60a_blade(0.0);
@@ -355,7 +353,7 @@ mod tests {
             .collect();
         let shown: Vec<String> = effect.iter().map(|v| format!("{v:.1e}")).collect();
         eprintln!("UH-60A, offset: {with:.6?} Hz, max relative deviation {d:.1e}, offset effect against the reference {shown:?}");
-        assert!(d < 1e-5, "{with:?} vs {WITH_OFFSET:?}");
+        assert!(d < 1e-6, "{with:?} vs {WITH_OFFSET:?}");
         for mode in [0, 1, 4, 5] {
             // 5e-7: the FEM's error at 200 elements on these modes (flap 4
             // at 34 Hz: 6e-7 from the TMM) and the reference's 7 digits.

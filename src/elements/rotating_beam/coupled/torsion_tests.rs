@@ -206,32 +206,30 @@ fn flap_torsion_hz(b: &CoupledBlade, count: usize) -> Vec<f64> {
     out
 }
 
-/// Against an independent Python Hermite FEM (4 and 8 elements per station
-/// interval agreeing to 1e-6): six flap-torsion frequencies (Hz) with the
-/// Yeo c.g. offsets and without them. The torsion mode without offset
-/// agrees to 1e-8, but the flap-dominated modes sit 2e-6 to 8e-6 above
-/// that reference (measured: 7.8e-6 on the first), with or without offset,
-/// as the project's scalar flap solver does (4.4476219 Hz for the first;
-/// tested against published tables) and the FEM of this module does (to
-/// 1e-7): a difference in the flap model of the reference, which mixes
-/// into the flap-torsion pair once the offset couples them. So the
-/// reference values are held to 1e-5, and the offset case to the FEM of
-/// this module, 8 elements per interval, to 1e-6 (its h^4 error:
-/// 9e-7 and 1e-7 at 4 and 8 per interval on the sixth mode, measured).
+/// Against an independent Hermite FEM of the whole blade (the `blade`
+/// function of tests/reference/coupled_refs.py: cubic v, w, phi, exact
+/// tension, 2, 4 and 8 elements per station interval, Richardson; its own
+/// error estimate below 3e-7 on these modes): six flap-torsion frequencies
+/// (Hz) with the Yeo c.g. offsets and without them, to 1e-6. (An earlier
+/// reference with a trapezoidal tension sat 2e-6 to 8e-6 low on the flap
+/// modes; this test and the scalar flap solver found it.) The offset case is
+/// also held to the FEM of this module, 8 elements per interval, to 1e-6
+/// (its h^4 error: 9e-7 and 1e-7 at 4 and 8 per interval on the sixth mode,
+/// measured).
 #[test]
 fn uh60a_flap_torsion_matches_the_reference() {
     let with = [
-        4.447587, 12.195352, 20.849796, 22.331586, 34.173350, 49.194339,
+        4.4476212, 12.1954175, 20.8498357, 22.3316520, 34.1734927, 49.1944839,
     ];
     let without = [
-        4.447587, 12.200812, 21.566180, 21.632678, 33.881547, 49.263610,
+        4.4476224, 12.2008795, 21.5661797, 21.6327907, 33.8816918, 49.2637653,
     ];
     let blade = uh60a(&UH60A_OFFSET);
     let got_with = flap_torsion_hz(&blade, 6);
     let got_without = flap_torsion_hz(&uh60a(&[0.0; 47]), 6);
     for i in 0..6 {
         for (g, w) in [(got_with[i], with[i]), (got_without[i], without[i])] {
-            assert!((g - w).abs() < 1e-5 * w, "mode {i}: {g} against {w}");
+            assert!((g - w).abs() < 1e-6 * w, "mode {i}: {g} against {w}");
         }
     }
     // The FEM spectrum holds the lag modes too: match each TMM value to
