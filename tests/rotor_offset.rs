@@ -389,3 +389,55 @@ fn a_mass_offset_sweep_starts_at_the_uncoupled_spectrum() {
         "{err}"
     );
 }
+
+/// The frequencies (Hz) of the line labelled `label` in a sweep's JSON.
+fn line(v: &serde_json::Value, label: &str) -> Vec<Option<f64>> {
+    v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["label"] == label)
+        .unwrap_or_else(|| panic!("no line {label}: {v}"))["frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64())
+        .collect()
+}
+
+/// Seed 001 (section 5, Fig. 16 left): the mass-axis offset, 0 to 48 mm
+/// behind the elastic axis, leaves RD_L1 and RD_L2 unchanged and moves F2 and
+/// T1 (flap-torsion coupling), "an effect on the uncoupled modes, not on
+/// rotor-drivetrain modes".
+#[test]
+fn bo105_offset_moves_f2_and_t1_and_leaves_the_rotor_drivetrain_modes() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/bo105_elastic_offset.toml"
+    );
+    let (code, out, err) = rotordrive(&[
+        "sweep",
+        path,
+        "--set",
+        "rotor.main rotor.mass_offset=0,-0.024,-0.048",
+        "--max-frequency",
+        "35",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for label in ["RD_L1", "RD_L2"] {
+        let f = line(&v, label);
+        // Zero pitch: lag is exactly decoupled from flap and torsion.
+        assert!(rel(f[2].unwrap(), f[0].unwrap()) < 1e-9, "{label}: {f:?}");
+    }
+    let (f2, t1) = (line(&v, "F2"), line(&v, "T1"));
+    // Measured: F2 -10.9 %, T1 +33.5 % at 48 mm; the seed gives no numbers,
+    // so only the direction and a clear size are asserted.
+    assert!(f2[2].unwrap() < 0.95 * f2[0].unwrap(), "{f2:?}");
+    assert!(t1[2].unwrap() > 1.2 * t1[0].unwrap(), "{t1:?}");
+    // The reference offset gives the identified T1 = 3.67/rev (model header).
+    let per_rev = t1[1].unwrap() * 2.0 * std::f64::consts::PI / 44.4;
+    assert!((per_rev - 3.67).abs() < 1e-4, "{per_rev}");
+}
