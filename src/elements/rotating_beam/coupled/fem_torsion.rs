@@ -74,6 +74,7 @@ mod tests {
         assemble_coupled_blade, assemble_coupled_collective, coupled_fem_frequencies, Component,
         CoupledMatrices,
     };
+    use super::super::fixtures::uh60a_offset_blade;
     use super::super::fixtures::{blade, torsion_blade};
     use super::super::{BladeTorsion, CoupledBlade, TorsionSection};
     use crate::linalg::symmetric::{Dense, StandardForm};
@@ -194,94 +195,6 @@ mod tests {
         }
     }
 
-    /// Mass-axis (c.g.) offset of the UH-60A blade, m: 0 at the cuff
-    /// station 0.381 m, then the column `xcg_m` of the Yeo/Dymore section
-    /// set (shared/reference/uh60a/blade_sections_yeo_dymore.csv) at its 46
-    /// stations 0.81787 ... 8.1787 m, the stations of
-    /// `models/uh60a/blade_yeo.csv`.
-    const UH60A_OFFSET: [f64; 47] = [
-        0.0,
-        0.0,
-        0.0,
-        -0.000995672,
-        -0.00267048,
-        -0.00434529,
-        -0.00692152,
-        -0.011652,
-        -0.0163825,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0208788,
-        -0.0199692,
-        -0.0184901,
-        -0.017011,
-        -0.0169408,
-        -0.0169408,
-        -0.0165009,
-        -0.0146447,
-        -0.0127885,
-        -0.0130202,
-        -0.0151716,
-        -0.0173229,
-        -0.00991819,
-        -0.000198702,
-        0.00747796,
-        0.00758416,
-        0.00769035,
-        0.00776161,
-        0.00782089,
-        0.00804565,
-        0.00870676,
-        0.0100795,
-        0.0319089,
-        0.052784,
-        0.0256786,
-        -0.02161,
-        -0.0963991,
-        -0.132414,
-    ];
-
-    /// The UH-60A blade of `models/uh60a_elastic.toml` at zero pitch with
-    /// its torsion (clamped at the 0.381 m hinge) and `sign` times the
-    /// offset table.
-    fn uh60a_blade(sign: f64) -> CoupledBlade {
-        let path = format!("{}/models/uh60a_elastic.toml", env!("CARGO_MANIFEST_DIR"));
-        let model = crate::input::load_file(path).unwrap();
-        let beams = &model.rotors[0].beams;
-        let torsion = beams.torsion.as_ref().unwrap();
-        let (lag, r0) = (&beams.lag, beams.lag.root_radius());
-        assert_eq!(torsion.radius.len(), UH60A_OFFSET.len());
-        assert_eq!(lag.intervals().len() + 1, UH60A_OFFSET.len());
-        for (iv, r) in lag.intervals().iter().zip(&torsion.radius) {
-            assert!((r0 + iv.x0 - r).abs() < 1e-12, "{r}");
-        }
-        assert_eq!(torsion.root_spring, None);
-        let section = |k: usize| TorsionSection {
-            rigidity: torsion.rigidity[k],
-            polar: torsion.inertia[k],
-            propeller: torsion.propeller[k],
-            mass_offset: sign * UH60A_OFFSET[k],
-        };
-        let intervals = lag.intervals().len();
-        CoupledBlade::new(lag.clone(), beams.flap.clone(), vec![[0.0; 2]; intervals])
-            .unwrap()
-            .with_torsion(BladeTorsion {
-                sections: (0..intervals)
-                    .map(|k| [section(k), section(k + 1)])
-                    .collect(),
-                root_spring: None,
-            })
-            .unwrap()
-    }
-
     /// The UH-60A flap-torsion family at 27 rad/s, zero pitch, 200
     /// elements, against the independent Python FEM of the equations (Hz;
     /// 4 and 8 Hermite elements per station interval agreeing to 1e-6), with
@@ -307,7 +220,7 @@ mod tests {
             4.4476224, 12.2008795, 21.5661797, 21.6327907, 33.8816918, 49.2637653,
         ];
         const ELEMENTS: usize = 200;
-        let plain = uh60a_blade(0.0);
+        let plain = uh60a_offset_blade(0.0);
         let lag_fe = assemble_blade(plain.lag(), Bending::Lag, 27.0, ELEMENTS);
         let lag = sturm::frequencies(&lag_fe.stiffness, &lag_fe.mass, 8, 3.0);
         let family = |blade: &CoupledBlade| -> Vec<f64> {
@@ -337,8 +250,8 @@ mod tests {
             d_tmm < 1e-6 && d_torsion < 1e-6,
             "{without:?} vs {flap_tmm:?}"
         );
-        let with = family(&uh60a_blade(1.0));
-        let reversed = family(&uh60a_blade(-1.0));
+        let with = family(&uh60a_offset_blade(1.0));
+        let reversed = family(&uh60a_offset_blade(-1.0));
         // 1e-10: the same spectrum up to the eigen solver's rounding.
         assert!(
             frequency_deviation(&reversed, &with) < 1e-10,

@@ -353,6 +353,24 @@ pub(crate) mod fixtures {
         CoupledBlade::new(beam(ei[0], roots[0]), beam(ei[1], roots[1]), pitch.to_vec()).unwrap()
     }
 
+    /// The blade of `models/uh60a_elastic.toml` with the mass-axis offsets
+    /// of `models/uh60a_elastic_offset.toml` (the Yeo c.g. column) times
+    /// `scale`, as the model file builds it: hinged in lag (spring) and flap,
+    /// torsion clamped at the hinge, zero pitch.
+    pub(crate) fn uh60a_offset_blade(scale: f64) -> CoupledBlade {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/models/uh60a_elastic_offset.toml"
+        );
+        let model = crate::input::load_file(path).unwrap();
+        let blade = model.rotors[0].beams.coupled.clone().unwrap();
+        let mut torsion = blade.torsion().unwrap().clone();
+        for s in torsion.sections.iter_mut().flatten() {
+            s.mass_offset *= scale;
+        }
+        blade.with_torsion(torsion).unwrap()
+    }
+
     /// `blade` with torsion: GJ 1.2e5 -> 1.0e5 -> 0.8e5 N m^2, polar inertia
     /// 0.15 -> 0.125 -> 0.10 kg m, propeller coefficient 0.12 -> 0.10 -> 0.08
     /// kg m, the mass-axis offset `offset` (m) at the three stations, and

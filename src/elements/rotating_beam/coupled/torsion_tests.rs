@@ -2,9 +2,9 @@
 //! 8-state lag-flap branch, a published-data reference and an independent
 //! finite-element model (below).
 
-use super::super::blade::{Bending, Blade, Root, Station};
+use super::super::blade::{Bending, Blade, Root};
 use super::super::frequencies::blade_frequencies;
-use super::fixtures::{blade, torsion_blade};
+use super::fixtures::{blade, torsion_blade, uh60a_offset_blade};
 use super::{
     coupled_blade_frequencies, coupled_modes_below, BladeTorsion, CoupledBlade, CoupledBranch,
     TorsionSection,
@@ -94,102 +94,6 @@ fn zero_offset_hub_torque_is_the_lag_flap_one() {
     }
 }
 
-/// Offsets of the mass axis from the elastic axis (m, positive towards the
-/// leading edge) at the stations of `models/uh60a/blade_yeo.csv`: 0 at the
-/// 0.381 m cuff, then the `xcg_m` column of the Yeo/Dymore section table
-/// (/work/shared/reference/uh60a/blade_sections_yeo_dymore.csv) at its 46
-/// stations.
-const UH60A_OFFSET: [f64; 47] = [
-    0.0,
-    0.0,
-    0.0,
-    -0.000995672,
-    -0.00267048,
-    -0.00434529,
-    -0.00692152,
-    -0.011652,
-    -0.0163825,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0208788,
-    -0.0199692,
-    -0.0184901,
-    -0.017011,
-    -0.0169408,
-    -0.0169408,
-    -0.0165009,
-    -0.0146447,
-    -0.0127885,
-    -0.0130202,
-    -0.0151716,
-    -0.0173229,
-    -0.00991819,
-    -0.000198702,
-    0.00747796,
-    0.00758416,
-    0.00769035,
-    0.00776161,
-    0.00782089,
-    0.00804565,
-    0.00870676,
-    0.0100795,
-    0.0319089,
-    0.052784,
-    0.0256786,
-    -0.02161,
-    -0.0963991,
-    -0.132414,
-];
-
-/// The UH-60A blade of `models/uh60a_elastic.toml` at zero pitch: flap
-/// hinged at 0.381 m without spring, lag hinged on its spring, torsion
-/// clamped at the hinge, offsets `offset` (or none).
-fn uh60a(offset: &[f64; 47]) -> CoupledBlade {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/uh60a/blade_yeo.csv");
-    let text = std::fs::read_to_string(path).unwrap();
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('r'))
-        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
-        .collect();
-    assert_eq!(rows.len(), 47);
-    let beam = |column: usize, root| {
-        let stations: Vec<Station> = rows
-            .iter()
-            .map(|r| Station {
-                radius: r[0],
-                mass: r[1],
-                stiffness: r[column],
-            })
-            .collect();
-        Blade::new(&stations, root).unwrap()
-    };
-    let lag = beam(3, Root::Hinged { spring: 20419.0 });
-    let flap = beam(2, Root::Hinged { spring: 0.0 });
-    let section = |k: usize| TorsionSection {
-        rigidity: rows[k][4],
-        polar: rows[k][5],
-        propeller: rows[k][6],
-        mass_offset: offset[k],
-    };
-    let sections = (0..46).map(|k| [section(k), section(k + 1)]).collect();
-    CoupledBlade::new(lag, flap, vec![[0.0; 2]; 46])
-        .unwrap()
-        .with_torsion(BladeTorsion {
-            sections,
-            root_spring: None,
-        })
-        .unwrap()
-}
-
 /// The flap-torsion frequencies (Hz) of the UH-60A blade at 27 rad/s: the
 /// held-hub spectrum without the lag family (at zero pitch lag does not
 /// couple; its frequencies from the scalar lag solver are removed).
@@ -224,9 +128,9 @@ fn uh60a_flap_torsion_matches_the_reference() {
     let without = [
         4.4476224, 12.2008795, 21.5661797, 21.6327907, 33.8816918, 49.2637653,
     ];
-    let blade = uh60a(&UH60A_OFFSET);
+    let blade = uh60a_offset_blade(1.0);
     let got_with = flap_torsion_hz(&blade, 6);
-    let got_without = flap_torsion_hz(&uh60a(&[0.0; 47]), 6);
+    let got_without = flap_torsion_hz(&uh60a_offset_blade(0.0), 6);
     for i in 0..6 {
         for (g, w) in [(got_with[i], with[i]), (got_without[i], without[i])] {
             assert!((g - w).abs() < 1e-6 * w, "mode {i}: {g} against {w}");
