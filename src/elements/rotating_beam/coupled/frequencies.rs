@@ -32,7 +32,7 @@ mod tests {
     use super::super::super::frequencies::{blade_frequencies, blade_root_number};
     use super::super::super::gauss::GaussRule;
     use super::super::super::sturm;
-    use super::super::fixtures::blade;
+    use super::super::fixtures::{blade, hermite};
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
@@ -158,32 +158,6 @@ mod tests {
             scalar(&uniform(ei_lag), Bending::Flap, OMEGA_ROT),
         );
         assert_spectrum(&b, OMEGA_ROT, &want, EXACT, "pi/2");
-    }
-
-    /// Cubic Hermite shape functions on [0, 1] of an element of length h,
-    /// dofs (f_a, f'_a, f_b, f'_b): values and first and second x-derivatives.
-    fn hermite(xi: f64, h: f64) -> [[f64; 4]; 3] {
-        let (x2, x3) = (xi * xi, xi * xi * xi);
-        [
-            [
-                1.0 - 3.0 * x2 + 2.0 * x3,
-                h * (xi - 2.0 * x2 + x3),
-                3.0 * x2 - 2.0 * x3,
-                h * (x3 - x2),
-            ],
-            [
-                (6.0 * x2 - 6.0 * xi) / h,
-                1.0 - 4.0 * xi + 3.0 * x2,
-                (6.0 * xi - 6.0 * x2) / h,
-                3.0 * x2 - 2.0 * xi,
-            ],
-            [
-                (12.0 * xi - 6.0) / (h * h),
-                (6.0 * xi - 4.0) / h,
-                (6.0 - 12.0 * xi) / (h * h),
-                (6.0 * xi - 2.0) / h,
-            ],
-        ]
     }
 
     /// Held-hub frequencies of the coupled blade by `elements` cubic-Hermite

@@ -371,6 +371,33 @@ pub(crate) mod fixtures {
         blade.with_torsion(torsion).unwrap()
     }
 
+    /// Cubic Hermite functions on [0, 1] of an element of length h, dofs
+    /// (f_a, f'_a, f_b, f'_b): values, first and second x-derivatives. For
+    /// the tests' own FEMs, written apart from the solvers' elements.
+    pub(crate) fn hermite(xi: f64, h: f64) -> [[f64; 4]; 3] {
+        let (x2, x3) = (xi * xi, xi * xi * xi);
+        [
+            [
+                1.0 - 3.0 * x2 + 2.0 * x3,
+                h * (xi - 2.0 * x2 + x3),
+                3.0 * x2 - 2.0 * x3,
+                h * (x3 - x2),
+            ],
+            [
+                (6.0 * x2 - 6.0 * xi) / h,
+                1.0 - 4.0 * xi + 3.0 * x2,
+                (6.0 * xi - 6.0 * x2) / h,
+                3.0 * x2 - 2.0 * xi,
+            ],
+            [
+                (12.0 * xi - 6.0) / (h * h),
+                (6.0 * xi - 4.0) / h,
+                (6.0 - 12.0 * xi) / (h * h),
+                (6.0 * xi - 2.0) / h,
+            ],
+        ]
+    }
+
     /// `blade` with torsion: GJ 1.2e5 -> 1.0e5 -> 0.8e5 N m^2, polar inertia
     /// 0.15 -> 0.125 -> 0.10 kg m, propeller coefficient 0.12 -> 0.10 -> 0.08
     /// kg m, the mass-axis offset `offset` (m) at the three stations, and

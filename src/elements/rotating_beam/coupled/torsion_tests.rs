@@ -4,7 +4,7 @@
 
 use super::super::blade::{Bending, Blade, Root};
 use super::super::frequencies::blade_frequencies;
-use super::fixtures::{blade, torsion_blade, uh60a_offset_blade};
+use super::fixtures::{blade, hermite, torsion_blade, uh60a_offset_blade};
 use super::{
     coupled_blade_frequencies, coupled_modes_below, BladeTorsion, CoupledBlade, CoupledBranch,
     TorsionSection,
@@ -171,32 +171,6 @@ fn uh60a_flap_torsion_matches_the_reference() {
 struct Fem {
     k: Vec<Vec<f64>>,
     m: Vec<Vec<f64>>,
-}
-
-/// Cubic Hermite functions on [0, 1] of an element of length h, dofs
-/// (f_a, f'_a, f_b, f'_b): values, first and second x-derivatives.
-fn hermite(xi: f64, h: f64) -> [[f64; 4]; 3] {
-    let (x2, x3) = (xi * xi, xi * xi * xi);
-    [
-        [
-            1.0 - 3.0 * x2 + 2.0 * x3,
-            h * (xi - 2.0 * x2 + x3),
-            3.0 * x2 - 2.0 * x3,
-            h * (x3 - x2),
-        ],
-        [
-            (6.0 * x2 - 6.0 * xi) / h,
-            1.0 - 4.0 * xi + 3.0 * x2,
-            (6.0 * xi - 6.0 * x2) / h,
-            3.0 * x2 - 2.0 * xi,
-        ],
-        [
-            (12.0 * xi - 6.0) / (h * h),
-            (6.0 * xi - 4.0) / h,
-            (6.0 - 12.0 * xi) / (h * h),
-            (6.0 * xi - 2.0) / h,
-        ],
-    ]
 }
 
 impl Fem {
