@@ -103,62 +103,18 @@ use crate::linalg::symmetric::{symmetric_definite_eigenvalues, Dense};
 use super::super::blade::Root;
 use super::super::fem::{element_nodes, hermite, BeamMatrices};
 use super::super::gauss::GaussRule;
+pub use super::element::{Component, CoupledElement};
+use super::element::{ELEMENT_DOFS, FLAP_SLOTS, LAG_SLOTS, NODE_DOFS};
 use super::fem_torsion::{add_torsion_terms, TorsionPoint};
 use super::CoupledBlade;
 
 /// Gauss points per station-interval piece of an element (see the module docs).
 const GAUSS_POINTS: usize = 6;
 
-/// Degrees of freedom per node: (v, v', w, w', phi, phi').
-const NODE_DOFS: usize = 6;
-/// Degrees of freedom of an element: its two nodes.
-pub(super) const ELEMENT_DOFS: usize = 2 * NODE_DOFS;
-
-/// Element slots of the four Hermite functions (w_a, w'_a, w_b, w'_b) for lag v.
-pub(super) const LAG_SLOTS: [usize; 4] = [0, 1, 6, 7];
-/// Element slots of the four Hermite functions for flap w.
-pub(super) const FLAP_SLOTS: [usize; 4] = [2, 3, 8, 9];
-/// Element slots of the four Hermite functions for torsion phi.
-pub(super) const TORSION_SLOTS: [usize; 4] = [4, 5, 10, 11];
-
 /// The element rule, built once (its Newton iteration costs more than an element).
 fn element_rule() -> &'static GaussRule {
     static RULE: OnceLock<GaussRule> = OnceLock::new();
     RULE.get_or_init(|| GaussRule::new(GAUSS_POINTS))
-}
-
-/// One nodal degree of freedom of the coupled element.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Component {
-    /// Lag displacement v (in the rotor plane), m.
-    Lag = 0,
-    /// Lag slope v'.
-    LagSlope = 1,
-    /// Flap displacement w (out of the rotor plane), m.
-    Flap = 2,
-    /// Flap slope w'.
-    FlapSlope = 3,
-    /// Torsion phi (nose up), rad; only for a blade that carries torsion.
-    Torsion = 4,
-    /// Torsion rate phi', rad/m.
-    TorsionSlope = 5,
-}
-
-/// Matrices of one coupled element, degrees of freedom
-/// (v_a, v'_a, w_a, w'_a, phi_a, phi'_a, v_b, v'_b, w_b, w'_b, phi_b, phi'_b);
-/// the torsion rows and columns are zero for a blade without torsion.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CoupledElement {
-    /// Consistent mass, kg (per unit of each DOF pair).
-    pub mass: [[f64; ELEMENT_DOFS]; ELEMENT_DOFS],
-    /// Bending (rotor-frame tensor) + tension stiffness, minus Omega^2 times
-    /// the lag mass; torsion and the centrifugal offset terms.
-    pub stiffness: [[f64; ELEMENT_DOFS]; ELEMENT_DOFS],
-    /// int m (r0 + x) N dx on the lag slots, -int m e (r0 + x) sin theta N dx
-    /// on the torsion slots (zero on the flap slots), kg m.
-    pub hub_coupling: [f64; ELEMENT_DOFS],
-    /// int m (r0 + x)^2 dx over the element, kg m^2.
-    pub hub_inertia: f64,
 }
 
 /// Matrices of the coupled element [x_a, x_b] (m from the root) of `blade`

@@ -2,7 +2,7 @@
 //! module docs of `coupled::fem` for the matrices and of `coupled` for the
 //! energies they come from).
 
-use super::fem::{CoupledElement, FLAP_SLOTS, LAG_SLOTS, TORSION_SLOTS};
+use super::element::{CoupledElement, FLAP_SLOTS, LAG_SLOTS, TORSION_SLOTS};
 use super::TorsionSection;
 
 /// What the torsion terms need at one quadrature point of an element.

@@ -45,9 +45,11 @@
 //! vacuum).
 
 pub mod branch;
+mod element;
 pub mod fem;
 mod fem_torsion;
 pub mod frequencies;
+mod segments;
 pub(crate) mod small;
 mod torsion_branch;
 #[cfg(test)]

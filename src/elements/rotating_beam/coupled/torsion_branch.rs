@@ -220,7 +220,7 @@ fn segment_ends(
     omega_rot: f64,
     omega_max: f64,
 ) -> Vec<f64> {
-    let bending = super::branch::segment_ends(envelope, omega_rot, omega_max);
+    let bending = super::segments::segment_ends(envelope, omega_rot, omega_max);
     let mut nodes = vec![0.0];
     for w in bending.windows(2) {
         let (a, b) = (w[0], w[1]);
