@@ -166,21 +166,24 @@ impl MotionSplit {
     }
 
     /// The held-hub mode nearest the eigenvalue `w2` (rad^2/s^2) and its
-    /// Rayleigh quotient, by inverse iteration.
+    /// Rayleigh quotient, by inverse iteration on one factorization.
     fn held_mode_near(&self, w2: f64) -> (Vec<f64>, f64) {
         let n = self.held.mass.len();
         // Shifted just below the eigenvalue: the system is regular and the
         // nearest mode dominates the solution by the ratio of the gaps.
-        let a = self.shifted(w2 * (1.0 - 1e-9));
+        let shift = w2 * (1.0 - 1e-9);
+        let a = Factored::new(n, |i, j| {
+            self.held.stiffness[i][j] - shift * self.held.mass[i][j]
+        });
         let mut x = vec![1.0; n];
         for _ in 0..INVERSE_STEPS {
             let rhs: Vec<f64> = (0..n)
                 .map(|i| (0..n).map(|j| self.held.mass[i][j] * x[j]).sum())
                 .collect();
-            match solve(&a, &Matrix::from_vec(n, 1, rhs)) {
+            match a.as_ref().and_then(|a| a.solve(rhs)) {
                 Some(y) => {
-                    let scale = y.max_abs();
-                    x = y.as_slice().iter().map(|v| v / scale).collect();
+                    let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    x = y.iter().map(|v| v / scale).collect();
                 }
                 // Exactly singular: x already spans the null space's neighbourhood.
                 None => break,
@@ -250,10 +253,121 @@ impl MotionSplit {
     }
 }
 
+/// LU factors of a dense n x n matrix with partial pivoting (row-major, L
+/// unit lower below the diagonal, U on and above it), kept for the repeated
+/// solves of inverse iteration.
+struct Factored {
+    n: usize,
+    lu: Vec<f64>,
+    /// Row of the original matrix at each pivot position.
+    rows: Vec<usize>,
+}
+
+impl Factored {
+    /// The factors of the matrix with entries `entry(i, j)`, or `None` for an
+    /// exactly singular one (a zero pivot).
+    fn new(n: usize, entry: impl Fn(usize, usize) -> f64) -> Option<Self> {
+        let mut lu: Vec<f64> = (0..n * n).map(|k| entry(k / n, k % n)).collect();
+        let mut rows: Vec<usize> = (0..n).collect();
+        for k in 0..n {
+            let p = (k..n)
+                .max_by(|&i, &j| lu[i * n + k].abs().total_cmp(&lu[j * n + k].abs()))
+                .unwrap_or(k);
+            if lu[p * n + k] == 0.0 {
+                return None;
+            }
+            if p != k {
+                let (upper, lower) = lu.split_at_mut(p * n);
+                upper[k * n..(k + 1) * n].swap_with_slice(&mut lower[..n]);
+                rows.swap(k, p);
+            }
+            let (top, rest) = lu.split_at_mut((k + 1) * n);
+            let pivot_row = &top[k * n..];
+            for row in rest.chunks_exact_mut(n) {
+                let f = row[k] / pivot_row[k];
+                row[k] = f;
+                if f != 0.0 {
+                    for (x, y) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                        *x -= f * y;
+                    }
+                }
+            }
+        }
+        Some(Factored { n, lu, rows })
+    }
+
+    /// The solution of A x = `b`, or `None` if it is not finite.
+    fn solve(&self, b: Vec<f64>) -> Option<Vec<f64>> {
+        let n = self.n;
+        let mut x: Vec<f64> = self.rows.iter().map(|&r| b[r]).collect();
+        for i in 0..n {
+            let row = &self.lu[i * n..i * n + i];
+            let sum: f64 = row.iter().zip(&x).map(|(l, v)| l * v).sum();
+            x[i] -= sum;
+        }
+        for i in (0..n).rev() {
+            let row = &self.lu[i * n..(i + 1) * n];
+            let sum: f64 = row[i + 1..]
+                .iter()
+                .zip(&x[i + 1..])
+                .map(|(u, v)| u * v)
+                .sum();
+            x[i] = (x[i] - sum) / row[i];
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+}
+
 /// x^T A x.
 fn quadratic(a: &[Vec<f64>], x: &[f64]) -> f64 {
     a.iter()
         .zip(x)
         .map(|(row, xi)| xi * row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>())
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elements::rotating_beam::blade::Root;
+    use crate::elements::rotating_beam::coupled::fixtures::{blade, torsion_blade};
+
+    /// The kept factorization solves the shifted held-hub system of an
+    /// offset blade as well as the dense solver (faer's LU) does: a normwise
+    /// backward error ||b - A x|| / (||A|| ||x|| + ||b||) (infinity norms)
+    /// below 1e-13 (n eps times a modest growth factor, n ~ 200), and the
+    /// same solution as the dense solver to 1e-8 of its largest entry (the
+    /// FEM matrix's condition, ~1e5 at these shifts, times that rounding).
+    #[test]
+    fn factored_solve_matches_the_dense_solver() {
+        let b = blade(
+            [[4.0e6, 2.5e6, 1.0e6], [6.0e5, 3.0e5, 1.5e5]],
+            [Root::Clamped, Root::Clamped],
+            [[0.35, 0.2], [0.2, -0.1]],
+        );
+        let b = torsion_blade(b, [0.04, -0.02, 0.06], None);
+        let split = MotionSplit::new(&b, 27.0);
+        let n = split.held.mass.len();
+        for w2 in [0.0, 900.0, 3600.0] {
+            let rhs: Vec<f64> = (0..n).map(|i| 1.0 + (i % 7) as f64).collect();
+            let a = split.shifted(w2);
+            let dense = solve(&a, &Matrix::from_vec(n, 1, rhs.clone())).expect("regular shift");
+            let kept = Factored::new(n, |i, j| a[(i, j)])
+                .and_then(|f| f.solve(rhs.clone()))
+                .expect("regular shift");
+            let norm = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let a_norm = (0..n)
+                .map(|i| (0..n).map(|j| a[(i, j)].abs()).sum::<f64>())
+                .fold(0.0f64, f64::max);
+            let residual: Vec<f64> = (0..n)
+                .map(|i| rhs[i] - (0..n).map(|j| a[(i, j)] * kept[j]).sum::<f64>())
+                .collect();
+            let backward = norm(&residual) / (a_norm * norm(&kept) + norm(&rhs));
+            assert!(backward <= 1e-13, "w2 {w2}: backward error {backward:e}");
+            let size = dense.max_abs();
+            for (d, k) in dense.as_slice().iter().zip(&kept) {
+                assert!((d - k).abs() <= 1e-8 * size, "w2 {w2}: {d} vs {k}");
+            }
+        }
+    }
 }
