@@ -209,8 +209,10 @@ impl TorsionIntegrator {
             for r in 0..STATES {
                 let row = STATES * si + r;
                 g[row * n + row] += 1.0;
-                for (sj, tab) in self.rule.tableau[si].iter().enumerate() {
-                    for (q, arq) in a[r].iter().enumerate() {
+                // Only A's nonzeros: an entry starts at +0 or 1, which
+                // subtracting a zero product leaves bit for bit.
+                for (q, arq) in a[r].iter().enumerate().filter(|(_, v)| **v != 0.0) {
+                    for (sj, tab) in self.rule.tableau[si].iter().enumerate() {
                         g[row * n + STATES * sj + q] -= h * tab * arq;
                     }
                 }
