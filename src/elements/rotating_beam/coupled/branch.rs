@@ -52,84 +52,33 @@
 
 use super::super::blade::{Blade, Root, Station};
 use super::super::branch::{dynamic_mass, Characteristic, HubContribution};
+use super::elimination::{Elimination, SegmentStiffness, SegmentTransfer};
 use super::segments::segment_ends;
-use super::small::{self, SymmetricEigen, M4};
+use super::small::{SymmetricEigen, M, M4};
 use super::torsion_branch::TorsionBranch;
 use super::transfer::{CoupledIntegrator, CoupledTransfer};
 use super::CoupledBlade;
 
-/// Exact dynamic stiffness of one coupled segment and its hub load; the
-/// coupled analogue of `branch::SegmentStiffness`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct SegmentStiffness {
-    aa: M4,
-    ab: M4,
-    bb: M4,
-    load_a: [f64; 4],
-    load_b: [f64; 4],
-    hub: f64,
-}
-
-/// (J X) for a 4x4 block X of rows V = (M_v, M_w, S_v, S_w): rows (S, -M).
-fn j_rows(x: &M4) -> M4 {
-    [x[2], x[3], x[0].map(|v| -v), x[1].map(|v| -v)]
-}
-
+/// J V for V = (M_v, M_w, S_v, S_w): the node loads (S_v, S_w, -M_v, -M_w).
 fn j_vec(v: &[f64; 4]) -> [f64; 4] {
     [v[2], v[3], -v[0], -v[1]]
 }
-
-fn negated(x: &M4) -> M4 {
-    x.map(|row| row.map(|v| -v))
-}
-
-impl SegmentStiffness {
-    /// From the transfer over [x_a, x_b], radii `r_a`, `r_b` from the axis.
-    fn from_transfer(t: &CoupledTransfer, r_a: f64, r_b: f64) -> Self {
-        let block = |r: usize, c: usize| -> M4 {
-            std::array::from_fn(|i| std::array::from_fn(|j| t.matrix[r + i][c + j]))
-        };
-        let (a, b, c, d) = (block(0, 0), block(0, 4), block(4, 0), block(4, 4));
-        let binv = small::inverse(&b);
-        let binv_a = small::mul(&binv, &a);
-        let d_binv = small::mul(&d, &binv);
-        let aa = negated(&j_rows(&binv_a));
-        let ab = j_rows(&binv);
-        let ba = negated(&j_rows(&small::sub(&c, &small::mul(&d_binv, &a))));
-        let bb = negated(&j_rows(&d_binv));
-        let pu: [f64; 4] = std::array::from_fn(|i| t.load[i]);
-        let pv: [f64; 4] = std::array::from_fn(|i| t.load[4 + i]);
-        let bp = small::mul_vec(&binv, &pu);
-        let load_a = j_vec(&bp).map(|v| -v);
-        let dbp = small::mul_vec(&d, &bp);
-        let load_b = j_vec(&std::array::from_fn(|i| dbp[i] - pv[i]));
-        let hub = r_a * load_a[0] + load_a[2] + r_b * load_b[0] + load_b[2];
-        let bat = small::transpose(&ba);
-        SegmentStiffness {
-            aa: small::symmetric_part(&aa),
-            ab: std::array::from_fn(|i| std::array::from_fn(|j| 0.5 * (ab[i][j] + bat[i][j]))),
-            bb: small::symmetric_part(&bb),
-            load_a,
-            load_b,
-            hub,
-        }
-    }
-}
-
-/// The blade's interior eliminated down to its root node (hub held).
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Elimination {
-    /// Root 4x4 dynamic stiffness: loads (S_v, S_w, -M_v, -M_w) per unit
-    /// root (v, w, v', w'), every other node free.
-    root: M4,
-    /// Coupling of the hub rotation with the root (v, w, v', w').
-    coupling: [f64; 4],
-    /// Hub torque per unit hub rotation with the root clamped to the hub.
-    hub: f64,
-    /// Negative pivot eigenvalues of the interior (tip included, root excluded).
-    negative: usize,
-    /// ln |det| of the interior dynamic stiffness.
-    log_det: f64,
+/// The segment stiffness of the transfer `t` over a segment at radii
+/// `r_a`, `r_b` from the axis.
+fn segment(t: &CoupledTransfer, r_a: f64, r_b: f64) -> SegmentStiffness<4> {
+    let block = |r: usize, c: usize| -> M<4> {
+        std::array::from_fn(|i| std::array::from_fn(|j| t.matrix[r + i][c + j]))
+    };
+    let transfer = SegmentTransfer {
+        blocks: [block(0, 0), block(0, 4), block(4, 0), block(4, 4)],
+        load: [
+            std::array::from_fn(|i| t.load[i]),
+            std::array::from_fn(|i| t.load[4 + i]),
+        ],
+        j: j_vec,
+        moment: 2,
+    };
+    SegmentStiffness::from_transfer(&transfer, r_a, r_b)
 }
 
 /// Reusable evaluator of one pitched blade at many frequencies; the
@@ -225,42 +174,17 @@ impl<'a> CoupledBranch<'a> {
     }
 
     /// Eliminate every node but the root at omega^2 = `omega2`.
-    fn eliminate(&mut self, omega2: f64) -> Elimination {
+    fn eliminate(&mut self, omega2: f64) -> Elimination<4> {
         self.ensure(omega2.abs().sqrt());
         let r0 = self.blade.lag().root_radius();
-        let mut z = [[0.0; 4]; 4];
-        let mut g = [0.0; 4];
-        let mut hub = 0.0;
-        let mut negative = 0;
-        let mut log_det = 0.0;
+        let mut e = Elimination::tip();
         for w in self.nodes.windows(2).rev() {
             let t =
                 self.integrator
                     .transfer_squared(self.blade, self.omega_rot, omega2, w[0], w[1]);
-            let s = SegmentStiffness::from_transfer(&t, r0 + w[0], r0 + w[1]);
-            let p: M4 = std::array::from_fn(|i| std::array::from_fn(|j| z[i][j] + s.bb[i][j]));
-            let pivot = SymmetricEigen::new(&p);
-            negative += pivot.negative();
-            log_det += pivot.log_abs_det();
-            let pinv = pivot.inverse();
-            let gb: [f64; 4] = std::array::from_fn(|i| g[i] + s.load_b[i]);
-            let x = small::mul(&s.ab, &pinv);
-            z = small::symmetric_part(&small::sub(
-                &s.aa,
-                &small::mul(&x, &small::transpose(&s.ab)),
-            ));
-            let xg = small::mul_vec(&x, &gb);
-            g = std::array::from_fn(|i| s.load_a[i] - xg[i]);
-            let pg = small::mul_vec(&pinv, &gb);
-            hub += s.hub - gb.iter().zip(pg).map(|(a, b)| a * b).sum::<f64>();
+            e.step(&segment(&t, r0 + w[0], r0 + w[1]));
         }
-        Elimination {
-            root: z,
-            coupling: g,
-            hub,
-            negative,
-            log_det,
-        }
+        e
     }
 
     /// The pivot of the hinged root slopes (v', w'): Z_ss + diag(K) for the

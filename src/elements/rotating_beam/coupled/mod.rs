@@ -46,6 +46,7 @@
 
 pub mod branch;
 mod element;
+mod elimination;
 pub mod fem;
 mod fem_torsion;
 pub mod frequencies;

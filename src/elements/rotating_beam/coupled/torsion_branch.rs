@@ -37,7 +37,8 @@
 
 use super::super::blade::{Blade, Root};
 use super::super::branch::{Characteristic, HubContribution};
-use super::small::{self, SymmetricEigen, M};
+use super::elimination::{Elimination, SegmentStiffness, SegmentTransfer};
+use super::small::{SymmetricEigen, M};
 use super::torsion_transfer::{TorsionIntegrator, TorsionTransfer};
 use super::CoupledBlade;
 
@@ -55,76 +56,26 @@ const SEGMENT_PHASE: f64 = 3.0;
 /// First clamped-clamped beam eigenvalue parameter (beta h).
 const CLAMPED_BEAM: f64 = 4.730_040_744_862_704;
 
-/// Exact dynamic stiffness of one segment and its hub load.
-struct SegmentStiffness {
-    aa: M5,
-    ab: M5,
-    bb: M5,
-    load_a: [f64; DOFS],
-    load_b: [f64; DOFS],
-    hub: f64,
-}
-
 /// J V for V = (M_v, M_w, Q, S_v, S_w): (S_v, S_w, -Q, -M_v, -M_w).
 fn j_vec(v: &[f64; DOFS]) -> [f64; DOFS] {
     [v[3], v[4], -v[2], -v[0], -v[1]]
 }
-
-/// J X row by row.
-fn j_rows(x: &M5) -> M5 {
-    [
-        x[3],
-        x[4],
-        x[2].map(|v| -v),
-        x[0].map(|v| -v),
-        x[1].map(|v| -v),
-    ]
-}
-
-fn negated(x: &M5) -> M5 {
-    x.map(|row| row.map(|v| -v))
-}
-
-impl SegmentStiffness {
-    /// From the transfer over a segment at radii `r_a`, `r_b` from the axis
-    /// (the formulas of `branch.rs`).
-    fn from_transfer(t: &TorsionTransfer, r_a: f64, r_b: f64) -> Self {
-        let block = |r: usize, c: usize| -> M5 {
-            std::array::from_fn(|i| std::array::from_fn(|j| t.matrix[r + i][c + j]))
-        };
-        let (a, b, c, d) = (block(0, 0), block(0, 5), block(5, 0), block(5, 5));
-        let binv = small::inverse(&b);
-        let d_binv = small::mul(&d, &binv);
-        let aa = negated(&j_rows(&small::mul(&binv, &a)));
-        let ab = j_rows(&binv);
-        let ba = negated(&j_rows(&small::sub(&c, &small::mul(&d_binv, &a))));
-        let bb = negated(&j_rows(&d_binv));
-        let pu: [f64; DOFS] = std::array::from_fn(|i| t.load[i]);
-        let pv: [f64; DOFS] = std::array::from_fn(|i| t.load[DOFS + i]);
-        let bp = small::mul_vec(&binv, &pu);
-        let load_a = j_vec(&bp).map(|v| -v);
-        let dbp = small::mul_vec(&d, &bp);
-        let load_b = j_vec(&std::array::from_fn(|i| dbp[i] - pv[i]));
-        let hub = r_a * load_a[0] + load_a[3] + r_b * load_b[0] + load_b[3];
-        let bat = small::transpose(&ba);
-        SegmentStiffness {
-            aa: small::symmetric_part(&aa),
-            ab: std::array::from_fn(|i| std::array::from_fn(|j| 0.5 * (ab[i][j] + bat[i][j]))),
-            bb: small::symmetric_part(&bb),
-            load_a,
-            load_b,
-            hub,
-        }
-    }
-}
-
-/// The interior eliminated down to the root node (hub held).
-struct Elimination {
-    root: M5,
-    coupling: [f64; DOFS],
-    hub: f64,
-    negative: usize,
-    log_det: f64,
+/// The segment stiffness of the transfer `t` over a segment at radii
+/// `r_a`, `r_b` from the axis.
+fn segment(t: &TorsionTransfer, r_a: f64, r_b: f64) -> SegmentStiffness<5> {
+    let block = |r: usize, c: usize| -> M<5> {
+        std::array::from_fn(|i| std::array::from_fn(|j| t.matrix[r + i][c + j]))
+    };
+    let transfer = SegmentTransfer {
+        blocks: [block(0, 0), block(0, 5), block(5, 0), block(5, 5)],
+        load: [
+            std::array::from_fn(|i| t.load[i]),
+            std::array::from_fn(|i| t.load[5 + i]),
+        ],
+        j: j_vec,
+        moment: 3,
+    };
+    SegmentStiffness::from_transfer(&transfer, r_a, r_b)
 }
 
 /// Evaluator of a blade with torsion at many frequencies (the torsion
@@ -275,40 +226,17 @@ impl<'a> TorsionBranch<'a> {
         }
     }
 
-    fn eliminate(&mut self, omega2: f64) -> Elimination {
+    fn eliminate(&mut self, omega2: f64) -> Elimination<5> {
         self.ensure(omega2.abs().sqrt());
         let r0 = self.blade.lag().root_radius();
-        let mut z = [[0.0; DOFS]; DOFS];
-        let mut g = [0.0; DOFS];
-        let (mut hub, mut negative, mut log_det) = (0.0, 0, 0.0);
+        let mut e = Elimination::tip();
         for w in self.nodes.windows(2).rev() {
             let t =
                 self.integrator
                     .transfer_squared(self.blade, self.omega_rot, omega2, w[0], w[1]);
-            let s = SegmentStiffness::from_transfer(&t, r0 + w[0], r0 + w[1]);
-            let p: M5 = std::array::from_fn(|i| std::array::from_fn(|j| z[i][j] + s.bb[i][j]));
-            let pivot = SymmetricEigen::new(&p);
-            negative += pivot.negative();
-            log_det += pivot.log_abs_det();
-            let pinv = pivot.inverse();
-            let gb: [f64; DOFS] = std::array::from_fn(|i| g[i] + s.load_b[i]);
-            let x = small::mul(&s.ab, &pinv);
-            z = small::symmetric_part(&small::sub(
-                &s.aa,
-                &small::mul(&x, &small::transpose(&s.ab)),
-            ));
-            let xg = small::mul_vec(&x, &gb);
-            g = std::array::from_fn(|i| s.load_a[i] - xg[i]);
-            let pg = small::mul_vec(&pinv, &gb);
-            hub += s.hub - gb.iter().zip(pg).map(|(a, b)| a * b).sum::<f64>();
+            e.step(&segment(&t, r0 + w[0], r0 + w[1]));
         }
-        Elimination {
-            root: z,
-            coupling: g,
-            hub,
-            negative,
-            log_det,
-        }
+        e
     }
 
     /// Spring on each possibly free root variable (phi, v', w'), `None`
