@@ -211,14 +211,7 @@ impl FieldIntegrator {
             };
             let limit = (self.phase / k).min(POLE_FRACTION * pole);
             let left = s1 - x;
-            // Two equal steps rather than a long and a sliver.
-            let h = if limit >= left {
-                left
-            } else if 2.0 * limit >= left {
-                0.5 * left
-            } else {
-                limit
-            };
+            let h = step_length(limit, left);
             total = mul5(&p.taylor_step(iv, x, h, k), &total);
             x = if h == left { s1 } else { x + h };
         }
@@ -602,6 +595,19 @@ fn mul5(a: &M5, b: &M5) -> M5 {
     }
     c[4][4] = 1.0;
     c
+}
+
+/// The next step over `left` (m) with at most `limit` (m) per step: the
+/// rest in one step when it fits, two equal halves when it fits in two,
+/// rather than a long step and a sliver.
+pub(super) fn step_length(limit: f64, left: f64) -> f64 {
+    if limit >= left {
+        left
+    } else if 2.0 * limit >= left {
+        0.5 * left
+    } else {
+        limit
+    }
 }
 
 #[cfg(test)]

@@ -162,14 +162,7 @@ impl TorsionIntegrator {
                 .min(self.phase / pitch_rate)
                 .min(POLE_FRACTION * self.phase * pole);
             let left = s1 - x;
-            // Two equal steps rather than a long one and a sliver.
-            let h = if limit >= left {
-                left
-            } else if 2.0 * limit >= left {
-                0.5 * left
-            } else {
-                limit
-            };
+            let h = super::super::transfer::step_length(limit, left);
             y = compose(&self.step(blade, p, i, &scale, x, h), &y);
             x = if h == left { s1 } else { x + h };
         }
