@@ -556,5 +556,6 @@ pub(crate) fn mode_at(
             .map(|b| system.blade_kinetic_energy2(b, &theta))
             .collect(),
         kind: ModeKind::default(),
+        tracking_shape: None,
     }
 }

@@ -82,6 +82,10 @@ pub struct Mode {
     pub rotor_inertia: Vec<f64>,
     /// What the mode is, for rotor models (filled in by [`super::rotor`]).
     pub kind: ModeKind,
+    /// The shape the fan plot and sweeps follow the mode by, where its
+    /// blades' shapes are known (coupled rotors: `rotor_coupled`); `None`
+    /// to follow it by its drive-train shape and label.
+    pub(crate) tracking_shape: Option<Vec<f64>>,
 }
 
 /// Which way the blades move in a mode.

@@ -28,9 +28,11 @@ use super::modes::{
     AnalysisError, BladeMotion, Method, ModalResult, Mode, ModeKind, RotorSymmetry, Selection,
 };
 use super::rotor_coupled::{
-    coupled_family, held_count, hub_stiffness, CollectiveMotion, MotionSplit,
+    blade_parts, coupled_family, held_count, hub_stiffness, CollectiveMotion, Deflection,
+    MotionSplit,
 };
 use super::sturm::Tridiagonal;
+use super::tracking::tracking_shape;
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::{
     assemble_blade, blade_frequencies, clamped_modes_below, Bending, Blade,
@@ -189,9 +191,12 @@ pub(crate) fn complete_with(
                     index_of[motion_index(family)] += 1;
                     continue;
                 }
-                let motion = match (split, family) {
-                    (Some(s), BladeMotion::Lag) => s.held(*omega),
-                    _ => family,
+                let (motion, held_mode) = match (split, family) {
+                    (Some(s), BladeMotion::Lag) => {
+                        let (motion, x) = s.held(*omega);
+                        (motion, Some(x))
+                    }
+                    _ => (family, None),
                 };
                 let k = &mut index_of[motion_index(motion)];
                 *k += 1;
@@ -202,7 +207,7 @@ pub(crate) fn complete_with(
                     } else {
                         RotorSymmetry::Cyclic
                     };
-                    extra.push(blade_mode(
+                    let mut mode = blade_mode(
                         model,
                         *omega,
                         ModeKind {
@@ -211,7 +216,12 @@ pub(crate) fn complete_with(
                             symmetry: Some(symmetry),
                             label: format!("{letter}{k}"),
                         },
-                    ));
+                    );
+                    if let Some(x) = &held_mode {
+                        let motions = blade_only(model.rotors.len(), index, x);
+                        mode.tracking_shape = Some(mode_tracking(model, &splits, &motions, None));
+                    }
+                    extra.push(mode);
                 }
             }
         }
@@ -338,6 +348,44 @@ fn blade_mode(model: &Model, omega: f64, kind: ModeKind) -> Mode {
         // The drive train is at rest: nothing of the modal inertia is referred to it.
         rotor_inertia: vec![0.0; model.rotors.len()],
         kind,
+        tracking_shape: None,
+    }
+}
+
+/// What the blades of each rotor do in a mode in which only rotor `r`'s
+/// blades move, in the held-hub mode `x` (shape FEM degrees of freedom).
+fn blade_only(rotors: usize, r: usize, x: &[f64]) -> Vec<Option<CollectiveMotion>> {
+    (0..rotors)
+        .map(|i| {
+            (i == r).then(|| CollectiveMotion {
+                motion: BladeMotion::Lag,
+                drive_train_at_rest: true,
+                deflection: Deflection::Held(x.to_vec()),
+            })
+        })
+        .collect()
+}
+
+/// The tracking shape of a mode of a model with coupled rotors: its
+/// drive-train shape (`None` where the drive train is at rest) and what
+/// each coupled rotor's blades do (see [`super::rotor_coupled::blade_parts`]).
+fn mode_tracking(
+    model: &Model,
+    splits: &[Option<MotionSplit>],
+    motions: &[Option<CollectiveMotion>],
+    mode: Option<&Mode>,
+) -> Vec<f64> {
+    let refs: Vec<Option<&CollectiveMotion>> = motions.iter().map(Option::as_ref).collect();
+    let hub_angle = |r: usize| mode.map_or(0.0, |m| m.shape_own_speed[model.rotors[r].hub]);
+    let (parts, drive) = blade_parts(model, splits, &refs, hub_angle);
+    match mode.filter(|_| drive) {
+        Some(m) => tracking_shape(model, &m.shape, &m.rotor_inertia, &parts),
+        None => tracking_shape(
+            model,
+            &vec![0.0; model.nodes.len()],
+            &vec![0.0; model.rotors.len()],
+            &parts,
+        ),
     }
 }
 
@@ -348,17 +396,23 @@ fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [
     // What the blades of rotor r do in a collective mode at omega.
     let motion_of = |r: usize, omega: f64, held: bool| -> CollectiveMotion {
         match &splits[r] {
-            Some(s) if held => CollectiveMotion {
-                motion: s.held(omega),
-                drive_train_at_rest: false,
-            },
+            Some(s) if held => {
+                let (motion, x) = s.held(omega);
+                CollectiveMotion {
+                    motion,
+                    drive_train_at_rest: false,
+                    deflection: Deflection::Held(x),
+                }
+            }
             Some(s) => s.collective(omega),
             None => CollectiveMotion {
                 motion: BladeMotion::Lag,
                 drive_train_at_rest: false,
+                deflection: Deflection::PerHubRotation(Vec::new()),
             },
         }
     };
+    let coupled = splits.iter().any(Option::is_some);
     // The next number of a collective mode of rotor r with this motion.
     let mut number = |r: usize, motion: BladeMotion| -> usize {
         let k = &mut index[r][motion_index(motion)];
@@ -377,9 +431,12 @@ fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [
             // pole) the tree is at rest and its inverse-iteration vector is
             // meaningless; the mode is the rotor's collective lag (or flap, pitched).
             let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
-            let motion = motion_of(r, omega, true).motion;
-            let k = number(r, motion);
-            drive_train_at_rest(mode, r, motion, k);
+            let blades = motion_of(r, omega, true);
+            let k = number(r, blades.motion);
+            drive_train_at_rest(mode, r, blades.motion, k);
+            let mut motions = vec![None; model.rotors.len()];
+            motions[r] = Some(blades);
+            mode.tracking_shape = Some(mode_tracking(model, splits, &motions, None));
             continue;
         }
         let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
@@ -398,10 +455,14 @@ fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [
         if let Some((r, m)) = motions
             .iter()
             .enumerate()
-            .find_map(|(r, m)| m.filter(|m| m.drive_train_at_rest).map(|m| (r, m)))
+            .find_map(|(r, m)| m.as_ref().filter(|m| m.drive_train_at_rest).map(|m| (r, m)))
         {
             let k = number(r, m.motion);
             drive_train_at_rest(mode, r, m.motion, k);
+            let only: Vec<Option<CollectiveMotion>> = (0..motions.len())
+                .map(|i| if i == r { Some(m.clone()) } else { None })
+                .collect();
+            mode.tracking_shape = Some(mode_tracking(model, splits, &only, None));
             continue;
         }
         let total = mode.modal_inertia.abs().max(f64::MIN_POSITIVE);
@@ -416,7 +477,9 @@ fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [
             Some((r, share)) if share >= BLADE_SHARE => {
                 let hub = model.rotors[r].hub;
                 let held = model.nodes[hub].fixed;
-                let blades = motions[r].unwrap_or_else(|| motion_of(r, omega, held));
+                let blades = motions[r]
+                    .clone()
+                    .unwrap_or_else(|| motion_of(r, omega, held));
                 // A flap- or torsion-dominated mode is a blade mode even when
                 // its blades' in-plane inertia is nearly rigid (weak coupling).
                 let flap = blades.motion == BladeMotion::Flap;
@@ -452,6 +515,10 @@ fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [
                 }
             }
         };
+        if coupled {
+            let shape = mode_tracking(model, splits, &motions, Some(&*mode));
+            mode.tracking_shape = Some(shape);
+        }
     }
 }
 

@@ -22,10 +22,10 @@ use crate::elements::rotating_beam::coupled::fem::{
     assemble_coupled_blade, assemble_coupled_collective, coupled_fem_frequencies, CoupledMatrices,
 };
 use crate::elements::rotating_beam::coupled::{
-    coupled_blade_frequencies, coupled_modes_below, CoupledBlade, CoupledBranch,
+    coupled_blade_frequencies, coupled_modes_below, Component, CoupledBlade, CoupledBranch,
 };
 use crate::elements::rotating_beam::{clamped_modes_below, Bending};
-use crate::model::Rotor;
+use crate::model::{Model, Rotor};
 
 /// Elements of the FEM that tells lag from flap (the share is read to a few
 /// per cent; 40 cubic elements put the lowest modes within 1e-6).
@@ -64,13 +64,26 @@ const MAX_RESHIFTS: usize = 5;
 const AT_REST: f64 = 1e-9;
 
 /// What the blades do in a collective mode.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) struct CollectiveMotion {
     /// Lag or flap.
     pub(crate) motion: BladeMotion,
     /// The mode is a held-hub blade mode that leaves the drive train at
     /// rest (to rounding): the solvers' drive-train shape is meaningless.
     pub(crate) drive_train_at_rest: bool,
+    /// The blade's degrees of freedom in the mode (shape FEM).
+    pub(crate) deflection: Deflection,
+}
+
+/// A blade's degrees of freedom in a mode of the shape FEM.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Deflection {
+    /// The response to a unit hub rotation (relative to the turning hub):
+    /// scaled by the mode's hub angle, it is the blades' part of the mode.
+    PerHubRotation(Vec<f64>),
+    /// A held-hub mode, of no scale relative to the drive train: the blades
+    /// carry (nearly) all of the mode.
+    Held(Vec<f64>),
 }
 
 /// Held-hub coupled bending frequencies (rad/s): every one below `limit`,
@@ -136,6 +149,16 @@ pub(crate) struct MotionSplit {
     /// Lower and upper bandwidths of the held-hub stiffness and mass
     /// together (node-major DOFs: two nodes' worth).
     band: (usize, usize),
+    /// Per node of the shape FEM: its radius from the rotor axis (m) and
+    /// the square roots of its lumped mass (kg) and polar inertia (kg m^2).
+    nodes: Vec<NodeWeight>,
+}
+
+/// Weights of one node of the shape FEM in [`MotionSplit::weighted`].
+struct NodeWeight {
+    radius: f64,
+    sqrt_mass: f64,
+    sqrt_polar: f64,
 }
 
 impl MotionSplit {
@@ -152,13 +175,41 @@ impl MotionSplit {
                 held.stiffness[i][j]
             }
         });
+        let nodes = node_weights(blade, &held.nodes);
         MotionSplit {
             held,
             coupling,
             axis_inertia: one.mass[n][n],
             held_frequencies: Vec::new(),
             band,
+            nodes,
         }
+    }
+
+    /// Length of [`Self::weighted`]: three entries per node.
+    pub(crate) fn weighted_len(&self) -> usize {
+        3 * self.nodes.len()
+    }
+
+    /// One blade's part of a mode shape for following modes by their
+    /// shape: per node sqrt(m) (v + r hub), sqrt(m) w and sqrt(I_p) phi,
+    /// with m and I_p lumped (trapezoidal), so that dot products approximate
+    /// the kinetic inner product of the blade's total motion. `q` is in the
+    /// shape FEM's degrees of freedom, `hub` the hub's rotation (rad).
+    pub(crate) fn weighted(&self, q: &[f64], hub: f64) -> Vec<f64> {
+        let [v, w, phi] =
+            [Component::Lag, Component::Flap, Component::Torsion].map(|c| self.held.nodal(q, c));
+        self.nodes
+            .iter()
+            .enumerate()
+            .flat_map(|(i, n)| {
+                [
+                    n.sqrt_mass * (v[i] + n.radius * hub),
+                    n.sqrt_mass * w[i],
+                    n.sqrt_polar * phi[i],
+                ]
+            })
+            .collect()
     }
 
     /// The split that knows the solver's held-hub frequencies (rad/s) of
@@ -168,9 +219,11 @@ impl MotionSplit {
         self
     }
 
-    /// The dominant motion of the held-hub mode at `omega` (rad/s).
-    pub(crate) fn held(&self, omega: f64) -> BladeMotion {
-        self.motion(&self.held_mode(omega).0)
+    /// The dominant motion of the held-hub mode at `omega` (rad/s), and
+    /// the mode (shape FEM degrees of freedom, any scale).
+    pub(crate) fn held(&self, omega: f64) -> (BladeMotion, Vec<f64>) {
+        let x = self.held_mode(omega).0;
+        (self.motion(&x), x)
     }
 
     /// The held-hub mode nearest `omega` (rad/s) and its eigenvalue (the
@@ -255,6 +308,7 @@ impl MotionSplit {
             return CollectiveMotion {
                 motion: self.motion(&x),
                 drive_train_at_rest: load.abs() <= AT_REST * (mass * self.axis_inertia).sqrt(),
+                deflection: Deflection::Held(x),
             };
         }
         let rhs: Vec<f64> = self.coupling.iter().map(|c| w2 * c).collect();
@@ -262,13 +316,14 @@ impl MotionSplit {
             self.held.stiffness[i][j] - w2 * self.held.mass[i][j]
         })
         .and_then(|a| a.solve(&rhs));
-        let motion = match response {
-            Some(q) => self.motion(&q),
-            None => self.motion(&x),
+        let (motion, deflection) = match response {
+            Some(q) => (self.motion(&q), Deflection::PerHubRotation(q)),
+            None => (self.motion(&x), Deflection::Held(x)),
         };
         CollectiveMotion {
             motion,
             drive_train_at_rest: false,
+            deflection,
         }
     }
 
@@ -284,6 +339,69 @@ impl MotionSplit {
             BladeMotion::Torsion
         }
     }
+}
+
+/// Each rotor's blade part of a mode's tracking shape
+/// ([`super::tracking::tracking_shape`]): `motions[r]` is what the blades of
+/// coupled rotor r do (`None` for a rotor without a split), `hub_angle(r)`
+/// its hub's rotation in the mode. All N blades move alike, so a part is
+/// sqrt(N) times [`MotionSplit::weighted`]. The flag says whether the drive
+/// train's shape belongs to the mode's tracking shape: not where a rotor's
+/// blades are in a held-hub mode, whose scale relative to the drive train is
+/// unknown (and whose drive train is at rest or nearly so), so that the
+/// blades alone then say what the mode is.
+pub(crate) fn blade_parts(
+    model: &Model,
+    splits: &[Option<MotionSplit>],
+    motions: &[Option<&CollectiveMotion>],
+    hub_angle: impl Fn(usize) -> f64,
+) -> (Vec<Option<Vec<f64>>>, bool) {
+    let held = motions
+        .iter()
+        .any(|m| m.is_some_and(|m| matches!(m.deflection, Deflection::Held(_))));
+    let parts = splits
+        .iter()
+        .enumerate()
+        .map(|(r, split)| {
+            let split = split.as_ref()?;
+            let scale = (model.rotors[r].blades as f64).sqrt();
+            let part = match motions[r].map(|m| &m.deflection) {
+                Some(Deflection::Held(x)) => split.weighted(x, 0.0),
+                Some(Deflection::PerHubRotation(q)) if !held => {
+                    let angle = hub_angle(r);
+                    let moved: Vec<f64> = q.iter().map(|v| v * angle).collect();
+                    split.weighted(&moved, angle)
+                }
+                _ => vec![0.0; split.weighted_len()],
+            };
+            Some(part.into_iter().map(|v| scale * v).collect())
+        })
+        .collect();
+    (parts, !held)
+}
+
+/// The weights of the shape FEM's nodes at `nodes` (m from the root):
+/// mass and polar inertia per length times half the adjoining elements'
+/// lengths.
+fn node_weights(blade: &CoupledBlade, nodes: &[f64]) -> Vec<NodeWeight> {
+    let lag = blade.lag();
+    let r0 = lag.root_radius();
+    (0..nodes.len())
+        .map(|i| {
+            let x = nodes[i];
+            let before = if i > 0 { x - nodes[i - 1] } else { 0.0 };
+            let after = nodes.get(i + 1).map_or(0.0, |next| next - x);
+            let length = 0.5 * (before + after);
+            let interval = lag.interval_index(x);
+            let mass = lag.intervals()[interval].mass_at(x);
+            let polar = blade.torsion_in(interval, x).map_or(0.0, |s| s.polar);
+            NodeWeight {
+                radius: r0 + x,
+                sqrt_mass: (mass.max(0.0) * length).sqrt(),
+                sqrt_polar: (polar.max(0.0) * length).sqrt(),
+            }
+        })
+        .collect()
 }
 
 /// A x for A zero outside `band` (lower, upper bandwidths); the nonzero

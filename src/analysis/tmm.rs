@@ -589,5 +589,6 @@ fn make_mode(
         planet_spin: Vec::new(),
         rotor_inertia,
         kind: ModeKind::default(),
+        tracking_shape: None,
     }
 }

@@ -7,10 +7,12 @@
 //! loads the hub, but so weakly that its drive-train shape is small beside
 //! its blades' share, and every such mode would look alike to the MAC; its
 //! label (numbered by frequency within its motion) follows it.
-//! Where a pitched blade's lag and flap veer, a line follows the dominant
-//! motion.
+//! Where the blades' shapes are known (rotors whose pitch or mass-axis
+//! offset couples lag, flap and torsion: the mode's tracking shape), the
+//! MAC takes them with the drive train's, so that a line follows its mode
+//! through a veering, where the dominant motion changes.
 
-use super::modes::{BladeMotion, ModalResult, Mode, RotorSymmetry};
+use super::modes::{BladeMotion, ModalResult, RotorSymmetry};
 use crate::model::Model;
 
 /// A distinct mode of one solution: repeated modes listed once.
@@ -30,6 +32,9 @@ pub struct Entry {
     pub multiplicity: usize,
     /// Mass-weighted shape: sqrt(J_red) phi per node, then sqrt(blade inertia) per rotor.
     weighted: Vec<f64>,
+    /// The same with the blades' shapes in place of their inertia, where
+    /// they are known (models with coupled rotors: the mode's tracking shape).
+    with_blades: Option<Vec<f64>>,
 }
 
 /// A tracked mode across the sequence.
@@ -72,25 +77,43 @@ pub fn entries(model: &Model, result: &ModalResult) -> Vec<Entry> {
             symmetry: m.kind.symmetry,
             rotor: m.kind.rotor,
             multiplicity: 1,
-            weighted: weighted_shape(model, m),
+            weighted: tracking_shape(model, &m.shape, &m.rotor_inertia, &[]),
+            with_blades: m.tracking_shape.clone(),
         });
     }
     out
 }
 
-fn weighted_shape(model: &Model, m: &Mode) -> Vec<f64> {
+/// The shape a mode is followed by: sqrt(J_red) phi per node, then for each
+/// rotor its blades' part `blades[r]` where given (coupled rotors, see
+/// `rotor_coupled::blade_parts`), else the square root of the blades'
+/// share of the modal inertia.
+pub(crate) fn tracking_shape(
+    model: &Model,
+    shape: &[f64],
+    rotor_inertia: &[f64],
+    blades: &[Option<Vec<f64>>],
+) -> Vec<f64> {
     let mut v: Vec<f64> = model
         .nodes
         .iter()
         .enumerate()
-        .map(|(i, n)| (n.inertia.max(0.0)).sqrt() * model.speed_ratio[i].abs() * m.shape[i])
+        .map(|(i, n)| (n.inertia.max(0.0)).sqrt() * model.speed_ratio[i].abs() * shape[i])
         .collect();
-    v.extend(m.rotor_inertia.iter().map(|x| x.max(0.0).sqrt()));
+    for (r, inertia) in rotor_inertia.iter().enumerate() {
+        match blades.get(r) {
+            Some(Some(part)) => v.extend(part),
+            _ => v.push(inertia.max(0.0).sqrt()),
+        }
+    }
     v
 }
 
 /// How alike two modes of neighbouring steps are, in [0, 1].
 fn similarity(a: &Entry, b: &Entry) -> f64 {
+    if let (Some(x), Some(y)) = (&a.with_blades, &b.with_blades) {
+        return shape_similarity(a, b, x, y);
+    }
     if a.blade_motion != b.blade_motion || a.symmetry != b.symmetry || a.rotor != b.rotor {
         return 0.0;
     }
@@ -110,7 +133,34 @@ fn similarity(a: &Entry, b: &Entry) -> f64 {
             0.0
         };
     }
-    let dot: f64 = a.weighted.iter().zip(&b.weighted).map(|(x, y)| x * y).sum();
+    mac(&a.weighted, &b.weighted)
+}
+
+/// [`similarity`] of two modes whose blades' shapes are known: the MAC of
+/// their whole shapes, drive train and blades, whatever motion dominates
+/// (where a pitched blade's lag and flap veer, the dominant motion changes
+/// along one mode). Cyclic modes are followed among the cyclic modes of
+/// their rotor; collective and drive-train modes among each other (one
+/// coupled system).
+fn shape_similarity(a: &Entry, b: &Entry, x: &[f64], y: &[f64]) -> f64 {
+    let class = |e: &Entry| match e.symmetry {
+        Some(RotorSymmetry::Cyclic) => Some(e.rotor),
+        _ => None,
+    };
+    if class(a) != class(b) {
+        return 0.0;
+    }
+    mac(x, y)
+}
+
+/// Modal assurance criterion of two weighted shapes (0 if either is zero).
+fn mac(a: &[f64], b: &[f64]) -> f64 {
+    let na: f64 = a.iter().map(|x| x * x).sum();
+    let nb: f64 = b.iter().map(|x| x * x).sum();
+    if na == 0.0 || nb == 0.0 {
+        return 0.0;
+    }
+    let dot: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
     dot * dot / (na * nb)
 }
 
@@ -152,6 +202,9 @@ pub fn track(steps: &[Vec<Entry>], nominal: usize) -> Vec<Line> {
             line.multiplicity = line.multiplicity.max(e.multiplicity);
             if s.abs_diff(nominal) < label_step[l].abs_diff(nominal) {
                 line.label = e.label.clone();
+                line.blade_motion = e.blade_motion;
+                line.symmetry = e.symmetry;
+                line.rotor = e.rotor;
                 label_step[l] = s;
             }
             lines[l].1 = Some(j);

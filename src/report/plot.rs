@@ -1203,6 +1203,7 @@ stiffness = 100.0
             planet_spin: Vec::new(),
             rotor_inertia: Vec::new(),
             kind: Default::default(),
+            tracking_shape: None,
         }
     }
 
