@@ -334,34 +334,6 @@ fn a_mass_offset_needs_torsion_data_and_a_polar_inertia_above_m_e_squared() {
 }
 
 #[test]
-fn simulate_refuses_an_offset_rotor_and_names_the_coupling() {
-    use std::path::Path;
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/models/scenarios");
-    let text = std::fs::read_to_string(format!("{dir}/uh60a_elastic_pulse.toml")).unwrap();
-    // The pulse scenario of the elastic UH-60A on the blades with the offset.
-    let (model, scenario) = rotordrive::simulate::load_scenario_text(
-        &format!("{dir}/offset.toml"),
-        &text,
-        &mut |p: &Path| {
-            let t = std::fs::read_to_string(p)?;
-            Ok(t.replace("uh60a/blade_yeo.csv", "uh60a/blade_yeo_offset.csv"))
-        },
-    )
-    .unwrap();
-    assert!(model.rotors[0].beams.coupled.is_some());
-    let err = rotordrive::simulate::prepare(&model, &scenario)
-        .err()
-        .expect("an offset rotor must be refused")
-        .to_string();
-    assert!(
-        err.contains("main rotor")
-            && err.contains("its mass-axis offset couples torsion with bending")
-            && err.contains("no mass_offset"),
-        "{err}"
-    );
-}
-
-#[test]
 fn a_mass_offset_sweep_starts_at_the_uncoupled_spectrum() {
     let dir = std::env::temp_dir().join("rotordrive_offset_sweep");
     std::fs::create_dir_all(&dir).unwrap();

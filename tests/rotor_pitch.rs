@@ -376,45 +376,6 @@ fn the_coupling_vanishes_continuously_with_the_pitch() {
     assert!(moved > 1e-3, "{moved}");
 }
 
-/// The time-domain blade model carries lag only: a pitched UH-60A rotor (lag and
-/// flap coupled) is refused before anything runs, with what to do instead; the
-/// same scenario on the shipped, unpitched rotor prepares.
-#[test]
-fn simulate_refuses_a_pitched_rotor_and_says_what_takes_the_coupling() {
-    use std::path::Path;
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/models/scenarios");
-    let text = std::fs::read_to_string(format!("{dir}/uh60a_elastic_pulse.toml")).unwrap();
-    let load = |pitch: bool| {
-        rotordrive::simulate::load_scenario_text(
-            &format!("{dir}/pitched.toml"),
-            &text,
-            &mut |p: &Path| {
-                let t = std::fs::read_to_string(p)?;
-                Ok(if pitch && p.ends_with("uh60a_elastic.toml") {
-                    t.replace("blades = 4\n", "blades = 4\npitch = \"8 deg\"\n")
-                } else {
-                    t
-                })
-            },
-        )
-        .unwrap()
-    };
-    let (model, scenario) = load(true);
-    assert!(model.rotors[0].beams.coupled.is_some());
-    let err = rotordrive::simulate::prepare(&model, &scenario)
-        .err()
-        .expect("a pitched rotor must be refused")
-        .to_string();
-    assert!(
-        err.contains("main rotor")
-            && err.contains("couples lag and flap")
-            && err.contains("pitch = 0"),
-        "{err}"
-    );
-    let (model, scenario) = load(false);
-    assert!(rotordrive::simulate::prepare(&model, &scenario).is_ok());
-}
-
 /// `campbell` on a pitched rotor takes the reduced path with one held-hub
 /// family of coupled blades, and says so; a fan of 3 speeds has every TMM root
 /// solved exactly at every speed (runs under 10 speeds are not interpolated), so

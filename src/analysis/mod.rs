@@ -7,7 +7,6 @@
 //! - [`critical_speeds`]: bending critical speeds of bearing-supported drive shafts;
 //! - [`fan`], [`ritz`]: the fast fan plot on reduced parametric models with error bounds.
 
-mod band_lu;
 pub mod campbell;
 pub mod condense;
 pub mod critical_speeds;

@@ -14,7 +14,6 @@
 //! for a collective mode on a free hub), whichever method gave the frequency:
 //! a share needs no more accuracy than that.
 
-use super::band_lu::{bandwidths, BandLu};
 use super::modes::{AnalysisError, BladeMotion, Method};
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::branch::hub_dynamic_stiffness;
@@ -25,6 +24,7 @@ use crate::elements::rotating_beam::coupled::{
     coupled_blade_frequencies, coupled_modes_below, Component, CoupledBlade, CoupledBranch,
 };
 use crate::elements::rotating_beam::{clamped_modes_below, Bending};
+use crate::linalg::band_lu::{bandwidths, BandLu};
 use crate::model::{Model, Rotor};
 
 /// Elements of the FEM that tells lag from flap (the share is read to a few

@@ -76,8 +76,9 @@
 //! speed and fourth order in the amplitude for free vibration about rest. Flap and
 //! torsion do not enter: in this linear model they take no torque about the rotor axis
 //! (the torsional drive train does not load them), so they are not simulated. A
-//! pitched blade whose lag and flap are coupled (`RotorBeams::coupled`) would load the
-//! hub through flap as well: such rotors are refused here.
+//! pitched blade whose lag and flap are coupled, or whose mass-axis offset couples
+//! torsion (`RotorBeams::coupled`), loads the hub through flap and torsion as well: its
+//! basis is built on the coupled FEM instead ([`super::blades_coupled`]).
 
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::fem::{
@@ -88,6 +89,7 @@ use crate::model::{Model, Rotor};
 
 use super::band_modes::{lowest_eigenpairs, PencilError};
 use super::banded::{BandLu, SymmetricBand};
+use super::blades_coupled::reduce_coupled;
 use super::SimulateError;
 
 /// Held-hub lag modes in the Ritz basis (the static correction comes on top).
@@ -116,7 +118,7 @@ pub struct ReducedBlade {
     pub coupling: Vec<f64>,
     /// N (int m r^2 over the elastic span + inboard rigid part), kg m^2, on the hub.
     pub rigid_inertia: f64,
-    /// Tip lag deflection per coordinate, m.
+    /// Tip lag (in-plane) deflection per coordinate, m.
     pub tip: Vec<f64>,
     /// Blade length from the lag hinge (or clamped root) to the tip, m.
     pub length: f64,
@@ -127,8 +129,9 @@ pub struct ReducedBlade {
     pub reference_speed: f64,
     /// Held-hub frequencies of the basis at the reference speed, Hz (ascending).
     pub basis_hz: Vec<f64>,
-    /// The Ritz basis on the DOFs of the [`BLADE_ELEMENTS`]-element blade mesh, one vector
-    /// per coordinate: the blade's FE deflection is `sum_j shapes[j] eta_j`.
+    /// The Ritz basis on the DOFs of the [`BLADE_ELEMENTS`]-element blade mesh (the lag
+    /// mesh, or the coupled one of a coupled rotor), one vector per coordinate: the
+    /// blade's FE deflection is `sum_j shapes[j] eta_j`.
     pub shapes: Vec<Vec<f64>>,
 }
 
@@ -224,20 +227,7 @@ impl LagMesh {
 
 fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, SimulateError> {
     if let Some(coupled) = &rotor.beams.coupled {
-        // A pitched blade's collective flap (or an offset blade's torsion)
-        // loads the hub through the coupling; a lag-only basis would drop
-        // that path silently.
-        let cause = match coupled.torsion() {
-            Some(_) => "its mass-axis offset couples torsion with bending",
-            None => "its structural pitch couples lag and flap",
-        };
-        return Err(SimulateError::setup(
-            format!(
-                "rotor `{}` ({}): {cause}, and the time-domain blade model carries lag only",
-                rotor.name, rotor.origin
-            ),
-            "simulate a copy of the model with pitch = 0, no section twist and no mass_offset (the modal analyses `modes`, `campbell` and `sweep` take the coupling)",
-        ));
+        return reduce_coupled(model, index, rotor, coupled);
     }
     let blade = &rotor.beams.lag;
     let speed = model.node_speed(rotor.hub).abs();
@@ -282,11 +272,12 @@ fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, Si
             .for_each(|(v, mp)| *v -= share * mp);
     }
     lu.solve(&mut correction);
-    let before = norm_m(&full, m);
-    orthogonalize(&mut correction, &basis, m);
+    let mass = |x: &[f64]| m.apply(x);
+    let before = norm_m(&full, &mass);
+    orthogonalize(&mut correction, &basis, &mass);
     // Drop the correction when the modes already span it (to 1e-8).
-    if norm_m(&correction, m) > 1e-8 * before {
-        normalize(&mut correction, m);
+    if norm_m(&correction, &mass) > 1e-8 * before {
+        normalize(&mut correction, &mass);
         basis.push(correction);
     }
     let project = |a: &SymmetricBand| -> Vec<Vec<f64>> {
@@ -330,24 +321,27 @@ fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, Si
     })
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+/// The product M x of a basis's mass matrix.
+pub(super) type MassProduct<'a> = dyn Fn(&[f64]) -> Vec<f64> + 'a;
+
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-fn norm_m(x: &[f64], m: &SymmetricBand) -> f64 {
-    dot(x, &m.apply(x)).sqrt()
+pub(super) fn norm_m(x: &[f64], m: &MassProduct<'_>) -> f64 {
+    dot(x, &m(x)).sqrt()
 }
 
-fn normalize(x: &mut [f64], m: &SymmetricBand) {
+pub(super) fn normalize(x: &mut [f64], m: &MassProduct<'_>) {
     let s = norm_m(x, m);
     x.iter_mut().for_each(|v| *v /= s);
 }
 
 /// Remove the M-projection of x on each (unit-mass) basis vector (twice, for rounding).
-fn orthogonalize(x: &mut [f64], basis: &[Vec<f64>], m: &SymmetricBand) {
+pub(super) fn orthogonalize(x: &mut [f64], basis: &[Vec<f64>], m: &MassProduct<'_>) {
     for _ in 0..2 {
         for p in basis {
-            let a = dot(p, &m.apply(x));
+            let a = dot(p, &m(x));
             x.iter_mut().zip(p).for_each(|(v, q)| *v -= a * q);
         }
     }

@@ -44,6 +44,7 @@ pub mod alpha;
 mod band_modes;
 mod banded;
 pub mod blades;
+mod blades_coupled;
 pub mod command_notch;
 pub mod controller;
 pub mod controller_gains;

@@ -1,6 +1,7 @@
 //! LU factors with partial pivoting of a dense-stored matrix that is zero
 //! outside a band, kept for the repeated solves of inverse iteration
-//! (`rotor_coupled::MotionSplit`: the coupled blade FEM shifted by omega^2,
+//! (`analysis::rotor_coupled::MotionSplit` and `simulate::blades_coupled`:
+//! the coupled blade FEM shifted by omega^2,
 //! node-major cubic-Hermite DOFs, so a half-bandwidth of two nodes' DOFs).
 //!
 //! The elimination is the dense one with its loops cut to where entries can
