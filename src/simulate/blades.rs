@@ -78,7 +78,7 @@
 //! (the torsional drive train does not load them), so they are not simulated. A
 //! pitched blade whose lag and flap are coupled, or whose mass-axis offset couples
 //! torsion (`RotorBeams::coupled`), loads the hub through flap and torsion as well: its
-//! basis is built on the coupled FEM instead ([`super::blades_coupled`]).
+//! basis is built on the coupled FEM instead (`simulate::blades_coupled`).
 
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::fem::{
