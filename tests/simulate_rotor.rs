@@ -46,18 +46,24 @@ fn undamped(t: String) -> String {
     t.replace("damper = 672.0", "damper = 0.0")
 }
 
-/// Coupled rotor-drivetrain frequencies (Hz) of `analysis::modes`: every non-rigid mode
-/// that is not a cyclic, flap or torsion blade mode.
-fn coupled_frequencies(model: &Model, below_hz: f64) -> Vec<f64> {
+/// The non-rigid, non-cyclic modes of `analysis::modes` (TMM) below `below_hz`.
+fn collective_modes(model: &Model, below_hz: f64) -> Vec<analysis::Mode> {
     let params = ModalParams {
         selection: Selection::MaxFrequency(below_hz),
         ..ModalParams::default()
     };
     let r = analysis::modes(model, Method::Tmm, &params).unwrap();
     r.modes
+        .into_iter()
+        .filter(|m| !m.rigid && m.kind.symmetry != Some(RotorSymmetry::Cyclic))
+        .collect()
+}
+
+/// Coupled rotor-drivetrain frequencies (Hz) of `analysis::modes`: every non-rigid mode
+/// that is not a cyclic, flap or torsion blade mode.
+fn coupled_frequencies(model: &Model, below_hz: f64) -> Vec<f64> {
+    collective_modes(model, below_hz)
         .iter()
-        .filter(|m| !m.rigid)
-        .filter(|m| m.kind.symmetry != Some(RotorSymmetry::Cyclic))
         .filter(|m| {
             !matches!(
                 m.kind.blade_motion,
@@ -71,14 +77,8 @@ fn coupled_frequencies(model: &Model, below_hz: f64) -> Vec<f64> {
 /// Every collective and drive-train frequency (Hz) of `analysis::modes`, flap and
 /// torsion included: on a pitched rotor collective flap loads the hub.
 fn collective_frequencies(model: &Model, below_hz: f64) -> Vec<f64> {
-    let params = ModalParams {
-        selection: Selection::MaxFrequency(below_hz),
-        ..ModalParams::default()
-    };
-    let r = analysis::modes(model, Method::Tmm, &params).unwrap();
-    r.modes
+    collective_modes(model, below_hz)
         .iter()
-        .filter(|m| !m.rigid && m.kind.symmetry != Some(RotorSymmetry::Cyclic))
         .map(|m| m.frequency_hz)
         .collect()
 }

@@ -282,18 +282,12 @@ fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, Si
     }
     let project = |a: &SymmetricBand| -> Vec<Vec<f64>> {
         let ap: Vec<Vec<f64>> = basis.iter().map(|p| a.apply(p)).collect();
-        basis
-            .iter()
-            .map(|p| ap.iter().map(|q| nb * dot(p, q)).collect())
-            .collect()
+        project_on(&basis, &ap, nb)
     };
-    // Hinge slope per coordinate (the damper acts on the slope relative to the hub).
-    let mut hinge = vec![0.0; basis.len()];
-    let mut damper = 0.0;
-    if let (Root::Hinged { .. }, Some(s)) = (blade.root(), mesh.dofs[0][1]) {
-        damper = rotor.lag_hinge.map_or(0.0, |h| h.damper);
-        hinge = basis.iter().map(|p| p[s]).collect();
-    }
+    let slope = match blade.root() {
+        Root::Hinged { .. } => mesh.dofs[0][1],
+        Root::Clamped => None,
+    };
     let tip_dof = mesh.dofs.last().and_then(|d| d[0]).unwrap_or(n - 1);
     let coupling: Vec<f64> = basis.iter().map(|p| nb * dot(p, c)).collect();
     Ok(ReducedBlade {
@@ -302,10 +296,7 @@ fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, Si
         mass: project(m),
         elastic: project(&mesh.at_rest),
         centrifugal: project(&k_cf),
-        damping: hinge
-            .iter()
-            .map(|a| hinge.iter().map(|b| nb * damper * a * b).collect())
-            .collect(),
+        damping: hinge_damping(&basis, slope, rotor, nb),
         load: coupling.iter().map(|x| x / mesh.inertia).collect(),
         coupling,
         rigid_inertia: nb * (mesh.inertia + rotor.beams.inboard_inertia),
@@ -319,6 +310,30 @@ fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, Si
             .collect(),
         shapes: basis,
     })
+}
+
+/// N p_i^T A p_j for a basis p and its products `ap` (A p_j).
+pub(super) fn project_on(basis: &[Vec<f64>], ap: &[Vec<f64>], nb: f64) -> Vec<Vec<f64>> {
+    basis
+        .iter()
+        .map(|p| ap.iter().map(|q| nb * dot(p, q)).collect())
+        .collect()
+}
+
+/// N C_h s s^T, s the lag hinge slope (DOF `slope`, `None` without a hinge) of each
+/// basis vector: the lag damper acts on the slope relative to the hub.
+pub(super) fn hinge_damping(
+    basis: &[Vec<f64>],
+    slope: Option<usize>,
+    rotor: &Rotor,
+    nb: f64,
+) -> Vec<Vec<f64>> {
+    let damper = rotor.lag_hinge.map_or(0.0, |h| h.damper);
+    let hinge: Vec<f64> = basis.iter().map(|p| slope.map_or(0.0, |s| p[s])).collect();
+    hinge
+        .iter()
+        .map(|a| hinge.iter().map(|b| nb * damper * a * b).collect())
+        .collect()
 }
 
 /// The product M x of a basis's mass matrix.

@@ -38,7 +38,9 @@ use crate::elements::rotating_beam::Root;
 use crate::linalg::band_lu::{bandwidths, BandLu};
 use crate::model::{Model, Rotor};
 
-use super::blades::{dot, norm_m, normalize, orthogonalize, ReducedBlade, RITZ_MODES};
+use super::blades::{
+    dot, hinge_damping, norm_m, normalize, orthogonalize, project_on, ReducedBlade, RITZ_MODES,
+};
 use super::SimulateError;
 
 /// Held-hub modes the basis is chosen from (the lowest ones at the reference speed).
@@ -155,17 +157,12 @@ pub(super) fn reduce_coupled(
                     .collect()
             })
             .collect();
-        basis
-            .iter()
-            .map(|p| ap.iter().map(|q| nb * dot(p, q)).collect())
-            .collect()
+        project_on(&basis, &ap, nb)
     };
-    let mut hinge = vec![0.0; basis.len()];
-    let mut damper = 0.0;
-    if let (Root::Hinged { .. }, Some(s)) = (blade.lag().root(), rest.dof(0, Component::LagSlope)) {
-        damper = rotor.lag_hinge.map_or(0.0, |h| h.damper);
-        hinge = basis.iter().map(|p| p[s]).collect();
-    }
+    let slope = match blade.lag().root() {
+        Root::Hinged { .. } => rest.dof(0, Component::LagSlope),
+        Root::Clamped => None,
+    };
     let last = rest.nodes.len() - 1;
     let tip = rest
         .dof(last, Component::Lag)
@@ -177,10 +174,7 @@ pub(super) fn reduce_coupled(
         mass: project(&|i, j| m[i][j]),
         elastic: project(&|i, j| rest.stiffness[i][j]),
         centrifugal: project(&|i, j| centrifugal[i][j]),
-        damping: hinge
-            .iter()
-            .map(|a| hinge.iter().map(|b| nb * damper * a * b).collect())
-            .collect(),
+        damping: hinge_damping(&basis, slope, rotor, nb),
         load: coupling.iter().map(|x| x / axis_inertia).collect(),
         coupling,
         rigid_inertia: nb * (axis_inertia + rotor.beams.inboard_inertia),
