@@ -293,12 +293,14 @@ fn lag_damper_decays_lag_one_as_the_rigid_blade_closed_form() {
 
 #[test]
 fn undamped_free_vibration_about_rest_conserves_energy() {
-    // The lag basis, and the coupled one of the offset blade (torsion with flap; its
-    // flap and torsion do not load the hub at zero pitch, so the basis is lag with the
-    // offset's torsion terms). The pitched blade's basis is not checked here: at rest
-    // its energy drifted by 1.6e-10 to 1e-9 relative, above this bound, and the cause
-    // (the parametric term is far smaller) is not established.
-    for file in ["uh60a_elastic.toml", "uh60a_elastic_offset.toml"] {
+    // The lag basis, and the coupled ones of the offset blade (torsion with flap; at
+    // zero pitch its flap and torsion do not load the hub) and of the pitched blade
+    // (eleven held-hub modes, seven of them flap).
+    for file in [
+        "uh60a_elastic.toml",
+        "uh60a_elastic_offset.toml",
+        "uh60a_elastic_hover_pitch.toml",
+    ] {
         energy_is_conserved(file);
     }
 }
@@ -308,8 +310,10 @@ fn energy_is_conserved(file: &str) {
     // At rest the centrifugal stiffness Omega^2 K_cf (Omega the hub's vibration speed,
     // about 1e-5 rad/s here) changes the energy by a parametric term of relative size
     // Omega^2 / (K_el / K_cf) < 1e-12; rho_inf = 1 (trapezoidal) conserves the energy
-    // of a linear undamped system exactly, so the energy after the pulse must stay
-    // constant to rounding (1e-10 relative of the total).
+    // of a linear undamped system with symmetric matrices exactly, so the energy after
+    // the pulse must stay constant to that and rounding: 2e-12 relative of the total
+    // (measured 1.7e-13 at most). With the reduced matrices' rounding asymmetry left
+    // in (`blades::project_on`), the drift was 1.2e-11 (lag) and 1e-9 (pitched).
     let text = r#"model = "../MODEL"
         [simulation]
         duration = 4.0
@@ -333,7 +337,7 @@ fn energy_is_conserved(file: &str) {
     let e0 = e[20];
     assert!(e0 > 0.0);
     for (k, x) in e.iter().enumerate().skip(20) {
-        assert!((x / e0 - 1.0).abs() < 1e-10, "{file} step {k}: {x} vs {e0}");
+        assert!((x / e0 - 1.0).abs() < 2e-12, "{file} step {k}: {x} vs {e0}");
     }
     // The lag damper removes energy (not a conservation check: it must act).
     let (model, s) = scenario(text, &|t| t);

@@ -312,11 +312,24 @@ fn reduce(model: &Model, index: usize, rotor: &Rotor) -> Result<ReducedBlade, Si
     })
 }
 
-/// N p_i^T A p_j for a basis p and its products `ap` (A p_j).
+/// N p_i^T A p_j for a basis p and its products `ap` (A p_j), made exactly symmetric:
+/// the mean of the two triangles. A is symmetric, but the products cancel against
+/// entries far larger than the result (up to 1e10 in the blade FEMs against modal
+/// stiffnesses of 1e2), and on the pitched UH-60A's coupled blade the two triangles
+/// differed by up to 2e-7 relative; a reduced stiffness that asymmetric made the
+/// undamped energy at rest drift by 1e-9 relative, where the trapezoidal rule conserves
+/// it exactly (1.7e-13 with the mean, tests/simulate_rotor.rs).
 pub(super) fn project_on(basis: &[Vec<f64>], ap: &[Vec<f64>], nb: f64) -> Vec<Vec<f64>> {
-    basis
+    let raw: Vec<Vec<f64>> = basis
         .iter()
         .map(|p| ap.iter().map(|q| nb * dot(p, q)).collect())
+        .collect();
+    (0..raw.len())
+        .map(|i| {
+            (0..raw.len())
+                .map(|j| 0.5 * (raw[i][j] + raw[j][i]))
+                .collect()
+        })
         .collect()
 }
 
