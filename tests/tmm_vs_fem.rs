@@ -126,34 +126,124 @@ fn to_toml(t: &Tree) -> String {
     s
 }
 
+/// A tree proptest found on 2026-12-24 (shrunk): its first elastic mode (0.356 Hz,
+/// lambda = 5.0) sits under stiffnesses of up to 1e9 N m/rad, so the FEM's inverse
+/// iteration, shifted a relative 1e-10 below lambda, met an exactly zero pivot below
+/// the factorization's rounding and returned an infinite vector ("a non-finite value
+/// appeared in an FEM mode"). The TMM is the reference, to 1e-9 as in the proptest.
+#[test]
+fn fem_shapes_survive_a_shift_below_the_rounding_of_a_stiff_tree() {
+    use Link::{Gear, Mesh, Shaft};
+    let tree = Tree {
+        inertia: vec![
+            0.6612932858175992,
+            41.92562293570057,
+            0.2666517697546312,
+            86.6147641066493,
+            0.2943755201730888,
+            34.80995444531659,
+            20.79618782091186,
+            0.11944172479106249,
+            0.5513506910865305,
+            5.805590285043748,
+            2.3476141385644036,
+            0.10236721159794053,
+            0.12433463491703195,
+            97.53744430574558,
+            0.8869415051688458,
+            23.324278337760994,
+            1.5127473966993357,
+            15.480003571893324,
+            0.2140747495456387,
+            0.606572130655444,
+        ],
+        links: vec![
+            (0, Gear(0.1551875338239395)),
+            (0, Shaft(12137.606205339764)),
+            (2, Mesh(0.10053906368284814, 175117.47456512938)),
+            (1, Gear(0.658866496698445)),
+            (0, Shaft(218460.14983591315)),
+            (3, Shaft(424946.46442474076)),
+            (4, Shaft(8788134.964745821)),
+            (3, Gear(0.15326988197777966)),
+            (2, Shaft(6867612.9404319795)),
+            (2, Shaft(99351.64135783563)),
+            (4, Gear(0.6237760920651603)),
+            (3, Gear(1.551922202785977)),
+            (6, Gear(1.3861251941815784)),
+            (2, Mesh(1.473402071913234, 33933.78600847987)),
+            (7, Gear(2.153590425533333)),
+            (0, Shaft(82870.35839483344)),
+            (14, Gear(0.26527099155780776)),
+            (4, Gear(0.3750476136820636)),
+            (16, Shaft(3426080.6577427164)),
+        ],
+        branch: Some((
+            11,
+            2,
+            vec![0.9327191482246945, 2.282401263857776, 1.4319858309959963],
+            vec![2907915.8439841326, 46694.845914523925, 41475.87167741715],
+        )),
+    };
+    if let Err(e) = tmm_matches_fem(&tree) {
+        panic!("{e}");
+    }
+}
+
+/// The TMM and FEM spectra of `tree` agree (see the proptest below).
+fn tmm_matches_fem(tree: &Tree) -> Result<(), TestCaseError> {
+    let m = model(&to_toml(tree));
+    let all = m.nodes.len();
+    let params = ModalParams {
+        selection: Selection::Count(all),
+        ..ModalParams::default()
+    };
+    let tmm = analysis::modes(&m, Method::Tmm, &params).unwrap();
+    let fem = analysis::modes(&m, Method::Fem, &params).unwrap();
+    prop_assert_eq!(tmm.modes.len(), fem.modes.len());
+    let top = fem.modes.last().map_or(1.0, |m| m.frequency_hz);
+    for (a, b) in tmm.modes.iter().zip(&fem.modes) {
+        prop_assert_eq!(a.rigid, b.rigid);
+        let err = (a.frequency_hz - b.frequency_hz).abs() / b.frequency_hz.max(1e-300);
+        // Rigid modes are exactly 0 in both.
+        prop_assert!(
+            a.rigid || err < 1e-9,
+            "TMM {} Hz vs FEM {} Hz (rel {:e}, top {} Hz)",
+            a.frequency_hz,
+            b.frequency_hz,
+            err,
+            top
+        );
+    }
+    if let Some((_, copies, _, _)) = &tree.branch {
+        // Identical branches: at least one frequency repeated copies-1 times.
+        let f: Vec<f64> = tmm.modes.iter().map(|m| m.frequency_hz).collect();
+        let max_run = f
+            .windows(2)
+            .fold((1, 1), |(run, best), w| {
+                let r = if (w[1] - w[0]).abs() <= 1e-9 * w[1] {
+                    run + 1
+                } else {
+                    1
+                };
+                (r, best.max(r))
+            })
+            .1;
+        prop_assert!(
+            max_run >= copies - 1,
+            "expected a frequency repeated {} times",
+            copies - 1
+        );
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 1200, ..ProptestConfig::default() })]
 
     #[test]
     fn tmm_and_fem_agree_on_random_geared_trees(tree in tree_strategy()) {
-        let m = model(&to_toml(&tree));
-        let all = m.nodes.len();
-        let params = ModalParams { selection: Selection::Count(all), ..ModalParams::default() };
-        let tmm = analysis::modes(&m, Method::Tmm, &params).unwrap();
-        let fem = analysis::modes(&m, Method::Fem, &params).unwrap();
-        prop_assert_eq!(tmm.modes.len(), fem.modes.len());
-        let top = fem.modes.last().map_or(1.0, |m| m.frequency_hz);
-        for (a, b) in tmm.modes.iter().zip(&fem.modes) {
-            prop_assert_eq!(a.rigid, b.rigid);
-            let err = (a.frequency_hz - b.frequency_hz).abs() / b.frequency_hz.max(1e-300);
-            // Rigid modes are exactly 0 in both.
-            prop_assert!(a.rigid || err < 1e-9,
-                "TMM {} Hz vs FEM {} Hz (rel {:e}, top {} Hz)", a.frequency_hz, b.frequency_hz, err, top);
-        }
-        if let Some((_, copies, _, _)) = &tree.branch {
-            // Identical branches: at least one frequency repeated copies-1 times.
-            let f: Vec<f64> = tmm.modes.iter().map(|m| m.frequency_hz).collect();
-            let max_run = f.windows(2).fold((1, 1), |(run, best), w| {
-                let r = if (w[1] - w[0]).abs() <= 1e-9 * w[1] { run + 1 } else { 1 };
-                (r, best.max(r))
-            }).1;
-            prop_assert!(max_run >= copies - 1, "expected a frequency repeated {} times", copies - 1);
-        }
+        tmm_matches_fem(&tree)?;
     }
 }
 

@@ -371,23 +371,47 @@ fn inverse_iteration(
         {
             end += 1;
         }
-        let sigma = lambda - 1e-10 * lambda.abs().max(1e-12 * scale);
-        let mut shifted = k.clone();
-        shifted.extend(m.triplets().map(|(r, c, v)| (r, c, -sigma * v)));
-        let lu = SparseLu::new(n, &shifted).map_err(|_| AnalysisError::EigenSolver { dofs: n })?;
-        let mut block = start_vectors(0x853c_49e6_748f_ea9b_u64 ^ lambda.to_bits(), end - start, n);
-        for _ in 0..3 {
-            for x in block.iter_mut() {
-                let mut y = m.apply(x);
-                lu.solve_in_place(&mut y);
-                *x = y;
+        // The shift sits a relative 1e-10 below lambda. Where the stiffness is far
+        // stiffer than lambda M (a drive train with 1e9 N m/rad next to a 0.36 Hz
+        // mode), that gap is below the rounding of the factorization, a pivot can come
+        // out exactly zero and the solve infinite: the gap then grows by 1e3 (each
+        // growth keeps the convergence factor gap / (distance to the next mode) small).
+        let mut offset = 1e-10 * lambda.abs().max(1e-12 * scale);
+        let block = loop {
+            let block = shifted_iterations((&k, &m), n, lambda, lambda - offset, end - start)?;
+            if block.iter().flatten().all(|v| v.is_finite()) || offset > 1e-4 * scale {
+                break block;
             }
-            m_orthonormalise(&m, &mut block);
-        }
+            offset *= 1e3;
+        };
         out.extend(block);
         start = end;
     }
     Ok(out)
+}
+
+/// `count` M-orthonormal vectors of the cluster at `lambda` (K, M of `n` DOFs) by
+/// three steps of inverse iteration shifted to `sigma`.
+fn shifted_iterations(
+    (k, m): (&[(usize, usize, f64)], &SparseSymmetric),
+    n: usize,
+    lambda: f64,
+    sigma: f64,
+    count: usize,
+) -> Result<Vec<Vec<f64>>, AnalysisError> {
+    let mut shifted = k.to_vec();
+    shifted.extend(m.triplets().map(|(r, c, v)| (r, c, -sigma * v)));
+    let lu = SparseLu::new(n, &shifted).map_err(|_| AnalysisError::EigenSolver { dofs: n })?;
+    let mut block = start_vectors(0x853c_49e6_748f_ea9b_u64 ^ lambda.to_bits(), count, n);
+    for _ in 0..3 {
+        for x in block.iter_mut() {
+            let mut y = m.apply(x);
+            lu.solve_in_place(&mut y);
+            *x = y;
+        }
+        m_orthonormalise(m, &mut block);
+    }
+    Ok(block)
 }
 
 /// Modified Gram-Schmidt in the M inner product, twice.
