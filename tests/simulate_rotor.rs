@@ -383,3 +383,30 @@ fn unknown_rotors_are_reported_with_their_line() {
     let e = error_of(&format!("{base}[[blade_load]]\nrotor = \"main rotor\"\n"));
     assert!(e.contains("no torque given"), "{e}");
 }
+
+/// A controller on a rotor with coupled blades is refused before anything runs, with
+/// the rotor and what to do instead (its design on the full coupled blade mesh ran for
+/// minutes); the same scenario on the unpitched rotor prepares.
+#[test]
+fn a_controller_on_coupled_blades_is_refused_with_what_to_do() {
+    let text = std::fs::read_to_string(format!(
+        "{MODELS}/scenarios/uh60a_closed_loop_speed_change.toml"
+    ))
+    .unwrap();
+    let pitched = text.replace(
+        "\"../uh60a_elastic.toml\"",
+        "\"../uh60a_elastic_hover_pitch.toml\"",
+    );
+    assert_ne!(pitched, text);
+    let (model, s) = scenario(&pitched, &|t| t);
+    let err = prepare(&model, &s)
+        .err()
+        .expect("a controller on a pitched rotor must be refused")
+        .to_string();
+    assert!(
+        err.contains("[controller]") && err.contains("main rotor") && err.contains("pitch = 0"),
+        "{err}"
+    );
+    let (model, s) = scenario(&text, &|t| t);
+    assert!(prepare(&model, &s).is_ok());
+}
