@@ -38,7 +38,7 @@ use crate::elements::rotating_beam::Root;
 use crate::linalg::band_lu::{bandwidths, BandLu};
 use crate::model::{Model, Rotor};
 
-use super::blades::{
+use super::reduced_blade::{
     dot, hinge_damping, norm_m, normalize, orthogonalize, project_on, ReducedBlade, RITZ_MODES,
 };
 use super::SimulateError;

@@ -58,6 +58,7 @@ pub mod integrate;
 pub mod planetary;
 pub mod profile;
 pub mod read;
+mod reduced_blade;
 pub mod run;
 pub mod scenario;
 mod speed_modes;
