@@ -218,7 +218,12 @@ pub(crate) fn complete_with(
                         },
                     );
                     if let Some(x) = &held_mode {
-                        let motions = blade_only(model.rotors.len(), index, x);
+                        let blades = CollectiveMotion {
+                            motion,
+                            drive_train_at_rest: true,
+                            deflection: Deflection::Held(x.clone()),
+                        };
+                        let motions = only_rotor(model.rotors.len(), index, &blades);
                         mode.tracking_shape = Some(mode_tracking(model, &splits, &motions, None));
                     }
                     extra.push(mode);
@@ -352,17 +357,11 @@ fn blade_mode(model: &Model, omega: f64, kind: ModeKind) -> Mode {
     }
 }
 
-/// What the blades of each rotor do in a mode in which only rotor `r`'s
-/// blades move, in the held-hub mode `x` (shape FEM degrees of freedom).
-fn blade_only(rotors: usize, r: usize, x: &[f64]) -> Vec<Option<CollectiveMotion>> {
+/// What the blades of each of `rotors` rotors do in a mode in which only
+/// rotor `r`'s blades move, as `blades`.
+fn only_rotor(rotors: usize, r: usize, blades: &CollectiveMotion) -> Vec<Option<CollectiveMotion>> {
     (0..rotors)
-        .map(|i| {
-            (i == r).then(|| CollectiveMotion {
-                motion: BladeMotion::Lag,
-                drive_train_at_rest: true,
-                deflection: Deflection::Held(x.to_vec()),
-            })
-        })
+        .map(|i| (i == r).then(|| blades.clone()))
         .collect()
 }
 
@@ -434,8 +433,7 @@ fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [
             let blades = motion_of(r, omega, true);
             let k = number(r, blades.motion);
             drive_train_at_rest(mode, r, blades.motion, k);
-            let mut motions = vec![None; model.rotors.len()];
-            motions[r] = Some(blades);
+            let motions = only_rotor(model.rotors.len(), r, &blades);
             mode.tracking_shape = Some(mode_tracking(model, splits, &motions, None));
             continue;
         }
@@ -459,9 +457,7 @@ fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [
         {
             let k = number(r, m.motion);
             drive_train_at_rest(mode, r, m.motion, k);
-            let only: Vec<Option<CollectiveMotion>> = (0..motions.len())
-                .map(|i| if i == r { Some(m.clone()) } else { None })
-                .collect();
+            let only = only_rotor(motions.len(), r, m);
             mode.tracking_shape = Some(mode_tracking(model, splits, &only, None));
             continue;
         }
