@@ -384,29 +384,98 @@ fn unknown_rotors_are_reported_with_their_line() {
     assert!(e.contains("no torque given"), "{e}");
 }
 
-/// A controller on a rotor with coupled blades is refused before anything runs, with
-/// the rotor and what to do instead (its design on the full coupled blade mesh ran for
-/// minutes); the same scenario on the unpitched rotor prepares.
+/// Decay rate and damped angular frequency of the positive peaks of `y` in (from, to)
+/// (log amplitude fitted by least squares against time; period from the first and last
+/// peak).
+fn decay(t: &[f64], y: &[f64], from: f64, to: f64) -> (f64, f64) {
+    let peaks: Vec<(f64, f64)> = (1..y.len() - 1)
+        .filter(|&i| t[i] > from && t[i] < to && y[i] > 0.0 && y[i] >= y[i - 1] && y[i] > y[i + 1])
+        .map(|i| (t[i], y[i].ln()))
+        .collect();
+    let n = peaks.len() as f64;
+    let (mt, ml) = peaks
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(ti, l)| (a + ti / n, b + l / n));
+    let (num, den) = peaks.iter().fold((0.0, 0.0), |(p, q), &(ti, l)| {
+        (p + (ti - mt) * (l - ml), q + (ti - mt).powi(2))
+    });
+    let period = (peaks[peaks.len() - 1].0 - peaks[0].0) / (n - 1.0);
+    (-num / den, 2.0 * PI / period)
+}
+
+/// A `[controller]` on the pitched UH-60A (lag, flap and torsion coupled): the simulated
+/// free decay of RD_L1 after a blade pulse has the closed-loop pole of the design, which
+/// `control::drive_train::design` computes independently on the full FEM blade mesh
+/// (20 elements, the simulation integrates an 11-mode Ritz basis of 80). The lag damper
+/// is removed: the design model has no hinge damper (docs/control.md), and without it
+/// the open loop rings undamped (checked).
 #[test]
-fn a_controller_on_coupled_blades_is_refused_with_what_to_do() {
-    let text = std::fs::read_to_string(format!(
-        "{MODELS}/scenarios/uh60a_closed_loop_speed_change.toml"
+fn a_controller_on_coupled_blades_damps_rd_l1_as_designed() {
+    use rotordrive::assembly::linear::{linearize, LinearParams};
+    use rotordrive::control::drive_train::{design, DesignSpec};
+    use rotordrive::signal::{butter, sosfiltfilt, Band};
+    use rotordrive::simulate::controller_gains::design_model;
+    let base = std::fs::read_to_string(format!(
+        "{MODELS}/scenarios/uh60a_elastic_hover_pitch_pulse.toml"
     ))
+    .unwrap()
+    .replace("duration = 40.0", "duration = 10.0");
+    let controller = "[controller]\nname = \"damper\"\ninputs = [\"main_gearbox\"]\n\
+                      speeds = [0.9, 1.0, 1.1]\ninput_weight = 0.1\n";
+    let fit = |text: &str| {
+        let (model, s) = scenario(text, &undamped);
+        let r = run(&model, &s);
+        let t = r.column("time").unwrap();
+        let y = r.column("mast.torque").unwrap();
+        let fs = 1.0 / (t[1] - t[0]);
+        // RD_TR (5.0 Hz) and the undamped flap modes (12 Hz up) out; RD_L1 at 2.29 Hz.
+        // A wide band: a narrow one's own ringing biased the fit by 1 % (1.6-3.0 Hz).
+        let sos = butter(4, Band::Bandpass(1.2, 3.5), fs).unwrap();
+        let filtered = sosfiltfilt(&sos, y).unwrap();
+        // From 1 s (the filter's and the pulse's transients have died away) to 1 s
+        // before the end (the forward-backward filter's end transient).
+        let (sigma, omega) = decay(t, &filtered, 1.0, 9.0);
+        (model, s, sigma / sigma.hypot(omega), omega)
+    };
+    let (model, s, zeta, omega) = fit(&format!("{base}{controller}"));
+    let dm = design_model(&model, &s, 1.0);
+    let lin = linearize(
+        &dm,
+        &LinearParams {
+            inputs: vec!["main_gearbox".into()],
+            blade_elements: 20,
+            ..LinearParams::default()
+        },
+    )
     .unwrap();
-    let pitched = text.replace(
-        "\"../uh60a_elastic.toml\"",
-        "\"../uh60a_elastic_hover_pitch.toml\"",
-    );
-    assert_ne!(pitched, text);
-    let (model, s) = scenario(&pitched, &|t| t);
-    let err = prepare(&model, &s)
-        .err()
-        .expect("a controller on a pitched rotor must be refused")
-        .to_string();
+    let spec = DesignSpec {
+        target_mode: 1,
+        target_weight: 1.0,
+        other_weight: 1e-3,
+        speed_weight: 1e-2,
+        input_weight: 0.1,
+        equal_inputs: true,
+        tracked: vec![model.reference.node],
+        max_frequency_ratio: 10.0,
+    };
+    let d = design(&lin, &spec).unwrap();
+    let p = d.closed_target;
+    let zeta_ref = -p.re / p.re.hypot(p.im);
+    // 1 % as in tests/closed_loop.rs (the 1 ms hold moves the damping to second order);
+    // the Ritz model's RD_L1 is 7e-4 from the full mesh's (docs/simulate.md), and the
+    // fit moved by 0.3 % between windows (1-5, 2-6, 3-9 s) in a scipy check.
     assert!(
-        err.contains("[controller]") && err.contains("main rotor") && err.contains("pitch = 0"),
-        "{err}"
+        (zeta / zeta_ref - 1.0).abs() < 1e-2,
+        "zeta {zeta} against the design's {zeta_ref}"
     );
-    let (model, s) = scenario(&text, &|t| t);
-    assert!(prepare(&model, &s).is_ok());
+    assert!(zeta_ref > 0.03, "the design damps RD_L1: zeta {zeta_ref}");
+    // Frequency: the hold's delay and the Ritz model's 7e-4, and the fit's period over
+    // 18 cycles sampled at 1 ms (3e-4).
+    assert!(
+        (omega / p.im - 1.0).abs() < 2e-3,
+        "{omega} against {}",
+        p.im
+    );
+    let (_, _, zeta_open, _) = fit(&format!("{base}{controller}enabled = false\n"));
+    assert!(zeta_open.abs() < 1e-3, "open loop zeta {zeta_open}");
 }

@@ -111,24 +111,6 @@ impl Controller {
                  models/scenarios/uh60a_compound_split_closed_loop.toml",
             ));
         }
-        if let (Some(r), true) = (
-            model.rotors.iter().find(|r| r.beams.coupled.is_some()),
-            spec.enabled,
-        ) {
-            // The design model carries every blade DOF of the simulation's mesh: for a
-            // coupled blade twice the lag one's, and the pitched UH-60A's design had not
-            // finished after 5 minutes (the lag rotor's takes about a second).
-            return Err(SimulateError::setup(
-                format!(
-                    "[controller] at {}: rotor `{}` ({}) has blades whose pitch or mass-axis \
-                     offset couples lag, flap and torsion, and the controller design on \
-                     their full blade mesh is not supported (it runs for minutes)",
-                    spec.origin, r.name, r.origin
-                ),
-                "simulate this scenario without [controller] (or with enabled = false), or \
-                 on a copy of the model with pitch = 0, no section twist and no mass_offset",
-            ));
-        }
         let (gains, sensors, summary, maps) = if spec.enabled {
             let s = scheduled_gains(model, scenario, spec, system)?;
             (Some(s.controller), s.sensors, s.summary, s.maps)

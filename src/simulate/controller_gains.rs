@@ -26,7 +26,7 @@
 use crate::assembly::constrained::{ConstrainedSystem, BLADE_ELEMENTS};
 use crate::assembly::linear::{linearize, LinearParams};
 use crate::control::drive_train::{
-    damping_ratio, design, Design, DesignSpec, SchedulePoint, ScheduledController,
+    damping_ratio, design_gains, Design, DesignSpec, SchedulePoint, ScheduledController,
 };
 use crate::linalg::dense;
 use crate::linalg::matrix::Matrix;
@@ -521,7 +521,7 @@ pub(crate) fn scheduled_gains(
             },
             max_frequency_ratio: spec.max_frequency_ratio,
         };
-        let d = design(&lin, &dspec).map_err(|e| {
+        let d = design_gains(&lin, &dspec).map_err(|e| {
             fail(
                 format!("the design at speed {sigma} failed: {e}"),
                 "change the weights (target_mode, input_weight, max_frequency_ratio)",

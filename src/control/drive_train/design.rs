@@ -139,9 +139,10 @@ pub struct Design {
     pub pre_gain: Vec<Vec<f64>>,
     /// Feed-forward F (m x disturbances).
     pub feed_forward: Vec<Vec<f64>>,
-    /// Eigenvalues of A - B K on the full state (the rigid angle's 0 included).
+    /// Eigenvalues of A - B K on the full state (the rigid angle's 0
+    /// included); empty from the crate's gain-only design of `simulate`.
     pub closed_poles: Vec<Eigenvalue>,
-    /// Eigenvalues of A.
+    /// Eigenvalues of A; empty like `closed_poles`.
     pub open_poles: Vec<Eigenvalue>,
     /// Targeted mode: open-loop pole (upper half plane).
     pub open_target: Eigenvalue,
@@ -230,12 +231,34 @@ fn eig(m: &Matrix) -> Result<Vec<Eigenvalue>, DesignError> {
     Ok(v)
 }
 
-/// Design the regulator for `lin` (see the module doc).
+/// Design the regulator for `lin` (see the module doc), with every pole of
+/// the full linear model open and closed loop.
 ///
 /// # Errors
 /// [`DesignError`]: bad weights, missing or uncontrollable target, tracked
 /// speeds that do not match the inputs, CARE failures.
 pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignError> {
+    let mut d = design_gains(lin, spec)?;
+    let n = lin.dofs();
+    let a = Matrix::from_rows(&lin.a, 2 * n);
+    let b = Matrix::from_rows(&lin.b, lin.input_forces.first().map_or(0, Vec::len));
+    let k = Matrix::from_rows(&d.k, 2 * n);
+    d.open_poles = eig(&a)?;
+    d.closed_poles = eig(&a.sub(&b.mul(&k)))?;
+    Ok(d)
+}
+
+/// [`design`] without the full model's poles (`open_poles` and
+/// `closed_poles` are left empty): the gains, the targeted mode's poles (from
+/// the reduced model) and the left-out modes. For `simulate`, whose design
+/// model carries every DOF of the simulation's blade mesh and which reads
+/// none of those poles: on the pitched UH-60A that is a state matrix of 766
+/// rows, whose general eigenvalues took 4 s per speed and, at 85 % speed,
+/// did not finish in 10 minutes (faer's QR in aggressive early deflation).
+///
+/// # Errors
+/// As [`design`].
+pub(crate) fn design_gains(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignError> {
     check_weight("--target-weight", spec.target_weight, true)?;
     check_weight("--other-weight", spec.other_weight, true)?;
     check_weight("--speed-weight", spec.speed_weight, true)?;
@@ -406,10 +429,6 @@ pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignErro
         }
     };
     let k_full = expand(&kz.mul(&pz));
-    let a = Matrix::from_rows(&lin.a, 2 * n);
-    let b = Matrix::from_rows(&lin.b, m_inputs);
-    let open_poles = eig(&a)?;
-    let closed_poles = eig(&a.sub(&b.mul(&k_full)))?;
     // The targeted mode's pole: the eigenvector of the reduced model whose
     // modal energy lies most in the targeted mode (the full matrices' poles
     // carry rounding of order eps |A|, which the stiff blade modes make large).
@@ -440,8 +459,8 @@ pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignErro
         k: k_full.to_rows(),
         pre_gain: expand(&pre_gain).to_rows(),
         feed_forward: expand(&feed_forward).to_rows(),
-        closed_poles,
-        open_poles,
+        closed_poles: Vec::new(),
+        open_poles: Vec::new(),
         open_target,
         closed_target,
         uncontrollable_modes,

@@ -10,6 +10,7 @@ mod expm;
 mod modal;
 mod schedule;
 
+pub(crate) use design::design_gains;
 pub use design::{damping_ratio, design, poles, Design, DesignError, DesignSpec, ReducedModel};
 pub use schedule::{schedule, SchedulePoint, ScheduledController};
 
