@@ -3,6 +3,7 @@
 //! formulas, equal machine torques against the penalty limit, and the speed
 //! schedule on the UH-60A elastic-blade model.
 
+use rotordrive::analysis::{self, BladeMotion, Method, ModalParams, RotorSymmetry, Selection};
 use rotordrive::assembly::linear::{linearize, LinearModel, LinearParams};
 use rotordrive::control::drive_train::{
     closed_loop_step, damping_ratio, design, poles, schedule, Design, DesignSpec,
@@ -236,4 +237,86 @@ fn scheduled_design_damps_the_collective_lag_mode_at_every_speed() {
             assert!(damping_ratio(p) > 0.1, "speed {mid}: {p:?}");
         }
     }
+}
+
+/// Every pole of the full model (the `control-design` JSON's `open_poles` and
+/// `closed_poles`) on the UH-60A elastic model with 80 blade elements, where
+/// the blade mesh's modes reach 4e6 rad/s. The model is dissipative, so no
+/// open-loop pole may lie right of the axis, and the design stabilizes what it
+/// keeps and leaves the rest at their open-loop poles: no closed-loop pole
+/// either. The bound is rounding of the modal state matrix, 1e-14 of the
+/// largest |pole| (eigenvalues of raw A put open poles at Re = +2e4 /s here).
+/// The low open poles (undamped: +-i w) against the TMM's collective modes
+/// (`analysis::modes`), and the design's targeted closed-loop pole (from the
+/// reduced model) among the full ones.
+#[test]
+fn full_poles_of_a_fine_blade_mesh_stay_left_of_the_axis() {
+    let m = load("models/uh60a_elastic.toml");
+    let l = linearize(
+        &m,
+        &LinearParams {
+            inputs: vec!["main_gearbox".into()],
+            blade_elements: 80,
+            ..LinearParams::default()
+        },
+    )
+    .unwrap();
+    let d = design(&l, &spec(&m, true)).unwrap();
+    let big = d
+        .open_poles
+        .iter()
+        .fold(0.0_f64, |s, p| s.max(p.re.hypot(p.im)));
+    assert!(big > 1e6, "the mesh is fine: largest |pole| {big}");
+    for (name, set) in [("open", &d.open_poles), ("closed", &d.closed_poles)] {
+        let worst = set.iter().fold(f64::MIN, |s, p| s.max(p.re));
+        assert!(worst < 1e-14 * big, "{name} loop: a pole at Re = {worst}");
+    }
+    let low = |p: &[Eigenvalue]| -> Vec<f64> {
+        let mut w: Vec<f64> = p
+            .iter()
+            .filter(|p| p.im > 0.0)
+            .map(|p| p.re.hypot(p.im))
+            .collect();
+        w.sort_by(f64::total_cmp);
+        w.truncate(20);
+        w
+    };
+    // The TMM's exact blade against the linear model's 80 cubic elements on the
+    // 46-station blade: 2e-5 (measured 5e-6 on RD_L3). The eigenvalues of raw A
+    // were 0.8 % off on RD_L1 (14.302 rad/s against 14.419).
+    let params = ModalParams {
+        selection: Selection::MaxFrequency(50.0),
+        ..ModalParams::default()
+    };
+    let tmm: Vec<f64> = analysis::modes(&m, Method::Tmm, &params)
+        .unwrap()
+        .modes
+        .iter()
+        .filter(|x| !x.rigid && x.kind.symmetry != Some(RotorSymmetry::Cyclic))
+        .filter(|x| {
+            !matches!(
+                x.kind.blade_motion,
+                Some(BladeMotion::Flap | BladeMotion::Torsion)
+            )
+        })
+        .map(|x| 2.0 * std::f64::consts::PI * x.frequency_hz)
+        .collect();
+    assert_eq!(
+        tmm.len(),
+        6,
+        "RD_L1, RD_TR, RD_L2, RD_E, RD_L3, RD_main_gearbox"
+    );
+    for (a, b) in low(&d.open_poles).iter().zip(&tmm) {
+        assert!((a / b - 1.0).abs() < 2e-5, "{a} against the TMM's {b}");
+    }
+    let t = d.closed_target;
+    let nearest = d
+        .closed_poles
+        .iter()
+        .map(|p| (p.re - t.re).hypot(p.im - t.im))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        nearest < 1e-9 * t.re.hypot(t.im),
+        "targeted pole {t:?}: {nearest}"
+    );
 }

@@ -254,19 +254,76 @@ pub(crate) fn complex_min_singular_value(re: &Matrix, im: &Matrix) -> Option<f64
 /// Eigenvalues `(re, im)` and right eigenvectors (one per eigenvalue, as
 /// `(re, im)` components) of a general real square matrix.
 pub(crate) fn eigen(m: &Matrix) -> Option<EigenPairs> {
-    let evd = to_faer(m).eigen().ok()?;
+    let (values, v) = real_eigen(m)?;
     let n = m.rows();
-    let s = evd.S();
-    let u = evd.U();
-    let values: Vec<(f64, f64)> = (0..n).map(|i| (s[i].re, s[i].im)).collect();
-    let vectors: Vec<Vec<(f64, f64)>> = (0..n)
-        .map(|j| (0..n).map(|i| (u[(i, j)].re, u[(i, j)].im)).collect())
-        .collect();
-    let finite = values
+    let mut vectors = Vec::with_capacity(n);
+    let mut k = 0;
+    while k < n {
+        if values[k].1 == 0.0 {
+            vectors.push((0..n).map(|i| (v[(i, k)], 0.0)).collect());
+            k += 1;
+        } else {
+            // The pair k, k + 1: V[:, k] +- i V[:, k + 1].
+            let column = |sign: f64| -> Vec<(f64, f64)> {
+                (0..n).map(|i| (v[(i, k)], sign * v[(i, k + 1)])).collect()
+            };
+            vectors.push(column(1.0));
+            vectors.push(column(-1.0));
+            k += 2;
+        }
+    }
+    Some((values, vectors))
+}
+
+/// faer's real Schur iteration without its blocked path: the blocked
+/// multishift QR with aggressive early deflation ran for more than 10 minutes
+/// on a 766 x 766 closed-loop state matrix (a coupled-blade UH-60A at 85 %
+/// speed) where the unblocked double-shift QR took 0.6 s. The unblocked
+/// iteration stops with an error after its iteration limit, so a hard matrix
+/// fails instead of hanging; it is about 2x slower at that size.
+fn unblocked() -> Spec<faer::linalg::evd::EvdParams, f64> {
+    let mut params: Spec<faer::linalg::evd::EvdParams, f64> = Default::default();
+    params.schur.blocking_threshold = usize::MAX;
+    params
+}
+
+/// Eigenvalues of a general real square matrix, and its real right
+/// eigenvectors when `vectors` is given (`evd_real`, unblocked).
+fn real_evd(m: &Matrix, vectors: Option<&mut Mat<f64>>) -> Option<Vec<(f64, f64)>> {
+    use faer::linalg::evd::{evd_real, evd_scratch, ComputeEigenvectors};
+    let n = m.rows();
+    let params = unblocked();
+    let right = if vectors.is_some() {
+        ComputeEigenvectors::Yes
+    } else {
+        ComputeEigenvectors::No
+    };
+    let mut s_re = Diag::<f64>::zeros(n);
+    let mut s_im = Diag::<f64>::zeros(n);
+    let mut mem = MemBuffer::new(evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::No,
+        right,
+        Par::Seq,
+        params,
+    ));
+    evd_real(
+        m.view(),
+        s_re.as_mut(),
+        s_im.as_mut(),
+        None,
+        vectors.map(|u| u.as_mut()),
+        Par::Seq,
+        MemStack::new(&mut mem),
+        params,
+    )
+    .ok()?;
+    let (re, im) = (s_re.column_vector(), s_im.column_vector());
+    let values: Vec<(f64, f64)> = (0..n).map(|i| (re[i], im[i])).collect();
+    values
         .iter()
-        .chain(vectors.iter().flatten())
-        .all(|(r, i)| r.is_finite() && i.is_finite());
-    finite.then_some((values, vectors))
+        .all(|(r, i)| r.is_finite() && i.is_finite())
+        .then_some(values)
 }
 
 /// Real eigendecomposition of a general real square matrix, LAPACK
@@ -276,35 +333,11 @@ pub(crate) fn eigen(m: &Matrix) -> Option<EigenPairs> {
 /// real and imaginary parts of the eigenvector of eigenvalue `k`. `None` if
 /// the iteration fails or anything is not finite.
 pub(crate) fn real_eigen(m: &Matrix) -> Option<(Vec<(f64, f64)>, Matrix)> {
-    use faer::linalg::evd::{evd_real, evd_scratch, ComputeEigenvectors, EvdParams};
     let n = m.rows();
-    let params: Spec<EvdParams, f64> = Default::default();
-    let mut s_re = Diag::<f64>::zeros(n);
-    let mut s_im = Diag::<f64>::zeros(n);
     let mut u = Mat::<f64>::zeros(n, n);
-    let mut mem = MemBuffer::new(evd_scratch::<f64>(
-        n,
-        ComputeEigenvectors::No,
-        ComputeEigenvectors::Yes,
-        Par::Seq,
-        params,
-    ));
-    evd_real(
-        m.view(),
-        s_re.as_mut(),
-        s_im.as_mut(),
-        None,
-        Some(u.as_mut()),
-        Par::Seq,
-        MemStack::new(&mut mem),
-        params,
-    )
-    .ok()?;
-    let (re, im) = (s_re.column_vector(), s_im.column_vector());
-    let values: Vec<(f64, f64)> = (0..n).map(|i| (re[i], im[i])).collect();
+    let values = real_evd(m, Some(&mut u))?;
     let vectors = from_faer(&u);
-    (values.iter().all(|(r, i)| r.is_finite() && i.is_finite()) && vectors.max_abs().is_finite())
-        .then_some((values, vectors))
+    vectors.max_abs().is_finite().then_some((values, vectors))
 }
 
 /// Eigenvalues and eigenvectors of [`eigen`].
@@ -312,11 +345,7 @@ pub(crate) type EigenPairs = (Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>);
 
 /// Eigenvalues `(re, im)` of a general real square matrix.
 pub(crate) fn eigenvalues(m: &Matrix) -> Option<Vec<(f64, f64)>> {
-    let ev = to_faer(m).eigenvalues().ok()?;
-    let out: Vec<(f64, f64)> = ev.iter().map(|z| (z.re, z.im)).collect();
-    out.iter()
-        .all(|(r, i)| r.is_finite() && i.is_finite())
-        .then_some(out)
+    real_evd(m, None)
 }
 
 #[cfg(test)]

@@ -210,7 +210,9 @@ fn check_weight(name: &'static str, value: f64, positive: bool) -> Result<(), De
 }
 
 /// Eigenvalues of a square matrix given by rows, sorted by real then
-/// imaginary part (the poles of a [`LinearModel`]'s `a`).
+/// imaginary part (the poles of a [`LinearModel`]'s `a`). For a fine blade
+/// mesh the raw state matrix is ill-conditioned (RD_L1 of the UH-60A 0.8 %
+/// off at 80 elements): [`design`] computes its poles in modal coordinates.
 ///
 /// # Errors
 /// [`DesignError::Numerical`] if the eigen solver fails or `a` is not square.
@@ -239,13 +241,69 @@ fn eig(m: &Matrix) -> Result<Vec<Eigenvalue>, DesignError> {
 /// speeds that do not match the inputs, CARE failures.
 pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignError> {
     let mut d = design_gains(lin, spec)?;
-    let n = lin.dofs();
-    let a = Matrix::from_rows(&lin.a, 2 * n);
-    let b = Matrix::from_rows(&lin.b, lin.input_forces.first().map_or(0, Vec::len));
-    let k = Matrix::from_rows(&d.k, 2 * n);
-    d.open_poles = eig(&a)?;
-    d.closed_poles = eig(&a.sub(&b.mul(&k)))?;
+    let (open, closed) = full_poles(lin, &Matrix::from_rows(&d.k, 2 * lin.dofs()))?;
+    d.open_poles = open;
+    d.closed_poles = closed;
     Ok(d)
+}
+
+/// Every pole of the linear model, open loop and under u = -K x, computed in
+/// the modal coordinates y = [S eta; eta'] (eta = Phi^T M q, S = w_j for an
+/// elastic mode and 1 for a rigid one), where A_y = [[0, S], [-S', -Phi^T D
+/// Phi]] (S' = S with the rigid entries 0) is skew up to the damping. The
+/// poles are those of `lin.a`; there, M^-1 K of a fine blade mesh (w up to
+/// 4e6 rad/s) made faer's general eigenvalues put open-loop poles of a
+/// dissipative model at Re = +2e4 /s (the UH-60A elastic model on 80 blade
+/// elements), which these coordinates bring to rounding of |A_y| ~ w_max.
+fn full_poles(
+    lin: &LinearModel,
+    k: &Matrix,
+) -> Result<(Vec<Eigenvalue>, Vec<Eigenvalue>), DesignError> {
+    let n = lin.dofs();
+    let rigid = lin.rigid_body_modes;
+    let mass = Matrix::from_rows(&lin.mass, n);
+    let stiffness = Matrix::from_rows(&lin.stiffness, n);
+    let damping = Matrix::from_rows(&lin.damping, n);
+    let ModalBasis { omega2, phi, .. } =
+        modal_basis(&mass, &stiffness, rigid).ok_or(DesignError::Numerical("modes"))?;
+    let scale: Vec<f64> = (0..n)
+        .map(|j| {
+            if j < rigid {
+                1.0
+            } else {
+                omega2[j].max(0.0).sqrt()
+            }
+        })
+        .collect();
+    let dtilde = phi.t().mul(&damping).mul(&phi);
+    let mut a = Matrix::zeros(2 * n, 2 * n);
+    for j in 0..n {
+        a[(j, n + j)] = scale[j];
+        if j >= rigid {
+            a[(n + j, j)] = -scale[j];
+        }
+        for c in 0..n {
+            a[(n + j, n + c)] = -dtilde[(j, c)];
+        }
+    }
+    // B_y = [0; Phi^T F_u] and x = T y with T = diag(Phi S^-1, Phi).
+    let inputs = lin.input_forces.first().map_or(0, Vec::len);
+    let modal_inputs = phi.t().mul(&Matrix::from_rows(&lin.input_forces, inputs));
+    let t = Matrix::from_fn(2 * n, 2 * n, |i, c| match (i < n, c < n) {
+        (true, true) => phi[(i, c)] / scale[c],
+        (false, false) => phi[(i - n, c - n)],
+        _ => 0.0,
+    });
+    let kt = k.mul(&t);
+    let mut closed = a.clone();
+    for r in 0..n {
+        for c in 0..2 * n {
+            closed[(n + r, c)] -= (0..inputs)
+                .map(|i| modal_inputs[(r, i)] * kt[(i, c)])
+                .sum::<f64>();
+        }
+    }
+    Ok((eig(&a)?, eig(&closed)?))
 }
 
 /// [`design`] without the full model's poles (`open_poles` and
