@@ -142,7 +142,8 @@ pub struct Design {
     /// Eigenvalues of A - B K on the full state (the rigid angle's 0
     /// included); empty from the crate's gain-only design of `simulate`.
     pub closed_poles: Vec<Eigenvalue>,
-    /// Eigenvalues of A; empty like `closed_poles`.
+    /// Eigenvalues of A (both in modal coordinates, see [`design`]); empty
+    /// like `closed_poles`.
     pub open_poles: Vec<Eigenvalue>,
     /// Targeted mode: open-loop pole (upper half plane).
     pub open_target: Eigenvalue,
@@ -308,11 +309,12 @@ fn full_poles(
 
 /// [`design`] without the full model's poles (`open_poles` and
 /// `closed_poles` are left empty): the gains, the targeted mode's poles (from
-/// the reduced model) and the left-out modes. For `simulate`, whose design
-/// model carries every DOF of the simulation's blade mesh and which reads
-/// none of those poles: on the pitched UH-60A that is a state matrix of 766
-/// rows, whose general eigenvalues took 4 s per speed and, at 85 % speed,
-/// did not finish in 10 minutes (faer's QR in aggressive early deflation).
+/// the reduced model) and the left-out modes. For `simulate`, which reads
+/// none of those poles: its design model carries every DOF of the
+/// simulation's blade mesh (766 states on the pitched UH-60A), where the two
+/// full eigenvalue solves per scheduled speed were most of the set-up (on raw
+/// A, 4 s per speed, and at 85 % speed faer's blocked QR did not finish in
+/// 10 minutes).
 ///
 /// # Errors
 /// As [`design`].
