@@ -14,9 +14,13 @@ Every run goes through `rotordrive simulate`. Writes docs/figures/uh60a_closed_l
 prints the Markdown tables of docs/control.md.
 
 Usage: /work/main/bench/.venv/bin/python bench/closed_loop_study.py [path/to/rotordrive]
+Another scenario of the same layout (e.g. the pitched rotor's,
+models/scenarios/uh60a_elastic_hover_pitch_closed_loop.toml): STUDY=that file and
+FIG_PREFIX=the figures' name prefix (default uh60a_closed_loop).
 """
 import csv
 import json
+import os
 import re
 import subprocess
 import sys
@@ -33,7 +37,8 @@ from scipy.signal import butter, filtfilt  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 BIN = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "target" / "release" / "rotordrive"
 SCEN = ROOT / "models" / "scenarios"
-STUDY = SCEN / "uh60a_closed_loop_speed_change.toml"
+STUDY = Path(os.environ.get("STUDY", SCEN / "uh60a_closed_loop_speed_change.toml")).resolve()
+PREFIX = os.environ.get("FIG_PREFIX", "uh60a_closed_loop")
 FIG = ROOT / "docs" / "figures"
 RATIO = 22.3014293310387
 TORQUE = "mast.torque"
@@ -158,7 +163,7 @@ def main():
             ax.legend()
         axes[-1].set_xlabel("frequency [Hz]")
         fig.tight_layout()
-        fig.savefig(FIG / "uh60a_closed_loop_fft.svg")
+        fig.savefig(FIG / f"{PREFIX}_fft.svg")
         print("\n| speed | loop | strongest mast-torque lines [Hz: N m] |")
         print("|---|---|---|")
         for name, label, top in spec_rows:
@@ -194,7 +199,7 @@ def main():
         axes[3].set_ylabel("electric power [kW]")
         axes[3].set_xlabel("time [s]")
         fig.tight_layout()
-        fig.savefig(FIG / "uh60a_closed_loop_time.svg")
+        fig.savefig(FIG / f"{PREFIX}_time.svg")
 
         # Per scheduled speed: constant ratio, pulse, no aero load.
         print("\n| speed | design open f [Hz] | design open zeta | design closed f [Hz] | design closed zeta | sim open zeta | sim closed zeta | sim closed f_d [Hz] |")
