@@ -28,6 +28,12 @@ fn every_shipped_scenario_prepares_and_its_controller_damps() {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        // Hidden files are scratch copies (bench/closed_loop_study.py writes its variants
+        // here while it runs), not shipped.
+        .filter(|p| {
+            p.file_name()
+                .is_some_and(|n| !n.to_string_lossy().starts_with('.'))
+        })
         .collect();
     files.sort();
     assert!(files.len() >= 15, "{files:?}");

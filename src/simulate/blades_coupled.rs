@@ -90,12 +90,18 @@ pub(super) fn reduce_coupled(
             "give the lag and flap hinges springs or offsets from the axis, or check the blade sections",
         )
     };
-    let band = bandwidths(n, |i, j| if m[i][j] != 0.0 { m[i][j] } else { k_ref(i, j) });
+    // Every entry of M, K(0) and K(1) lies in this band (the FEM's element coupling).
+    let band = bandwidths(n, |i, j| {
+        [m[i][j], rest.stiffness[i][j], unit.stiffness[i][j]]
+            .into_iter()
+            .find(|a| *a != 0.0)
+            .unwrap_or(0.0)
+    });
     let omegas = coupled_fem_frequencies(blade, speed, BLADE_ELEMENTS, CANDIDATES);
     if omegas.len() < RITZ_MODES.min(n) || omegas.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
         return Err(unusable("the held-hub stiffness is not positive"));
     }
-    let mass = |x: &[f64]| apply(m, x);
+    let mass = |x: &[f64]| apply(m, band, x);
     let start: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * (i as f64).sin()).collect();
     let mut modes: Vec<(f64, Vec<f64>)> = Vec::new();
     for &omega in &omegas {
@@ -106,13 +112,13 @@ pub(super) fn reduce_coupled(
         let mut x = start.clone();
         for _ in 0..INVERSE_STEPS {
             let mut y = lu
-                .solve(&apply(m, &x))
+                .solve(&apply(m, band, &x))
                 .ok_or_else(|| unusable("non-finite inverse iteration"))?;
             orthogonalize(&mut y, &found, &mass);
             normalize(&mut y, &mass);
             x = y;
         }
-        if dot(&x, &apply(m, &start)) < 0.0 {
+        if dot(&x, &apply(m, band, &start)) < 0.0 {
             x.iter_mut().for_each(|v| *v = -*v);
         }
         modes.push((omega, x));
@@ -136,7 +142,7 @@ pub(super) fn reduce_coupled(
     for p in &basis {
         let share = dot(p, &c);
         load.iter_mut()
-            .zip(apply(m, p))
+            .zip(apply(m, band, p))
             .for_each(|(v, mp)| *v -= share * mp);
     }
     let full = lu.solve(&c).ok_or_else(|| unusable("singular stiffness"))?;
@@ -153,7 +159,7 @@ pub(super) fn reduce_coupled(
             .iter()
             .map(|p| {
                 (0..n)
-                    .map(|i| (0..n).map(|j| a(i, j) * p[j]).sum())
+                    .map(|i| band_columns(i, n, band).map(|j| a(i, j) * p[j]).sum())
                     .collect()
             })
             .collect();
@@ -186,15 +192,18 @@ pub(super) fn reduce_coupled(
     })
 }
 
-/// A x for a dense-stored A (zero entries skipped: the FEM is banded).
-fn apply(a: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
-    a.iter()
-        .map(|row| {
-            row.iter()
-                .zip(x)
-                .filter(|(r, _)| **r != 0.0)
-                .map(|(r, v)| r * v)
-                .sum()
-        })
+/// A x for a dense-stored A whose entries lie in `band` (lower, upper): the coupled
+/// mesh of 80 elements has a few hundred DOFs in a narrow band, and the set-up's inverse
+/// iterations and orthogonalizations take a few hundred products (the dense loop was
+/// most of the set-up).
+fn apply(a: &[Vec<f64>], band: (usize, usize), x: &[f64]) -> Vec<f64> {
+    let n = a.len();
+    (0..n)
+        .map(|i| band_columns(i, n, band).map(|j| a[i][j] * x[j]).sum())
         .collect()
+}
+
+/// The columns of row `i` inside `band`.
+fn band_columns(i: usize, n: usize, (lower, upper): (usize, usize)) -> std::ops::Range<usize> {
+    i.saturating_sub(lower)..(i + upper + 1).min(n)
 }
