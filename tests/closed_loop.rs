@@ -4,8 +4,11 @@
 
 use std::path::Path;
 
+mod common;
+use common::decay::decay;
+
 use rotordrive::assembly::linear::{linearize, LinearParams};
-use rotordrive::control::drive_train::{design, DesignSpec};
+use rotordrive::control::drive_train::design;
 use rotordrive::simulate::controller_gains::design_model;
 use rotordrive::simulate::{self, load_scenario_text, SimulateError};
 
@@ -78,31 +81,6 @@ speeds = [0.9, 1.1]
 input_weight = 1.0e-3
 "#;
 
-/// Decay rate and damped angular frequency of the positive peaks of `y` after `from`
-/// (peaks refined by a parabola through three samples; log amplitude fitted by least
-/// squares against time).
-fn decay(t: &[f64], y: &[f64], from: f64) -> (f64, f64) {
-    let h = t[1] - t[0];
-    let mut peaks = Vec::new();
-    for i in 1..y.len() - 1 {
-        if t[i] > from && y[i] > 0.0 && y[i] >= y[i - 1] && y[i] > y[i + 1] {
-            let (a, b, c) = (y[i - 1], y[i], y[i + 1]);
-            let d = 0.5 * (a - c) / (a - 2.0 * b + c);
-            peaks.push((t[i] + d * h, b - 0.25 * (a - c) * d));
-        }
-    }
-    let n = peaks.len() as f64;
-    let (st, sl) = peaks
-        .iter()
-        .fold((0.0, 0.0), |(s1, s2), &(ti, a)| (s1 + ti, s2 + a.ln()));
-    let (mt, ml) = (st / n, sl / n);
-    let (num, den) = peaks.iter().fold((0.0, 0.0), |(p, q), &(ti, a)| {
-        (p + (ti - mt) * (a.ln() - ml), q + (ti - mt).powi(2))
-    });
-    let period = (peaks[peaks.len() - 1].0 - peaks[0].0) / (n - 1.0);
-    (-num / den, 2.0 * std::f64::consts::PI / period)
-}
-
 #[test]
 fn free_decay_has_the_designed_closed_loop_pole() {
     let (model, sc) = scenario(&format!("{PULSE}{CONTROLLER}")).unwrap();
@@ -120,22 +98,13 @@ fn free_decay_has_the_designed_closed_loop_pole() {
         },
     )
     .unwrap();
-    let spec = DesignSpec {
-        target_mode: 1,
-        target_weight: 1.0,
-        other_weight: 1e-3,
-        speed_weight: 1e-2,
-        input_weight: 1e-3,
-        equal_inputs: true,
-        tracked: vec![],
-        max_frequency_ratio: 10.0,
-    };
+    let spec = sc.controller.as_ref().unwrap().design_spec(vec![]);
     let d = design(&lin, &spec).unwrap();
     let t = result.column("time").unwrap();
     let y = result.column("mast.torque").unwrap();
     // From 0.3 s after the pulse: the 55 Hz mode (zeta 0.09 from the input damper) has
     // decayed by e^-9 there.
-    let (sigma, omega) = decay(t, y, 0.8);
+    let (sigma, omega) = decay(t, y, 0.8, f64::INFINITY);
     let (s_ref, w_ref) = (-d.closed_target.re, d.closed_target.im);
     let zeta = sigma / sigma.hypot(omega);
     let zeta_ref = s_ref / s_ref.hypot(w_ref);
@@ -162,7 +131,7 @@ fn free_decay_has_the_designed_closed_loop_pole() {
         .unwrap()
         .run(&mut |_| {})
         .unwrap();
-    let (sigma_o, omega_o) = decay(t, open.column("mast.torque").unwrap(), 0.8);
+    let (sigma_o, omega_o) = decay(t, open.column("mast.torque").unwrap(), 0.8, f64::INFINITY);
     let zeta_o = sigma_o / sigma_o.hypot(omega_o);
     // Open loop: the same fit against the open-loop pole (no sampling: 1e-3 on zeta).
     assert!(
@@ -534,16 +503,7 @@ fn study_schedule_damps_the_target_mode_at_every_speed() {
             },
         )
         .unwrap();
-        let spec = DesignSpec {
-            target_mode: c.target_mode,
-            target_weight: c.target_weight,
-            other_weight: c.other_weight,
-            speed_weight: c.speed_weight,
-            input_weight: c.input_weight,
-            equal_inputs: c.equal_torques,
-            tracked: vec![],
-            max_frequency_ratio: c.max_frequency_ratio,
-        };
+        let spec = c.design_spec(vec![]);
         let d = design(&lin, &spec).unwrap();
         let zeta = |p: rotordrive::control::Eigenvalue| -p.re / p.re.hypot(p.im);
         // The model has no drive-train dampers: open loop 0 (to rounding); closed > 0.1.
@@ -655,6 +615,7 @@ fn a_command_notch_leaves_the_rotor_order_to_the_open_loop() {
             r.column("time").unwrap(),
             r.column("mast.torque").unwrap(),
             0.8,
+            f64::INFINITY,
         );
         s / s.hypot(w)
     };

@@ -3,8 +3,11 @@
 //! and the state map against the linear model's energies (the design's coordinates are
 //! node angles picked by the elimination; a ring's angle is a combination of them).
 
+mod common;
+use common::decay::decay;
+
 use rotordrive::assembly::linear::{linearize, LinearParams};
-use rotordrive::control::drive_train::{design, DesignSpec};
+use rotordrive::control::drive_train::design;
 use rotordrive::simulate::controller_gains::design_model;
 use rotordrive::simulate::{self, load_scenario_text, SimResult};
 
@@ -128,31 +131,6 @@ fn run(text: &str) -> SimResult {
         .unwrap()
 }
 
-/// Decay rate and damped angular frequency of the positive peaks of `y` after `from`
-/// (as tests/closed_loop.rs: parabola-refined peaks, log amplitude fitted by least
-/// squares).
-fn decay(t: &[f64], y: &[f64], from: f64) -> (f64, f64) {
-    let h = t[1] - t[0];
-    let mut peaks = Vec::new();
-    for i in 1..y.len() - 1 {
-        if t[i] > from && y[i] > 0.0 && y[i] >= y[i - 1] && y[i] > y[i + 1] {
-            let (a, b, c) = (y[i - 1], y[i], y[i + 1]);
-            let d = 0.5 * (a - c) / (a - 2.0 * b + c);
-            peaks.push((t[i] + d * h, b - 0.25 * (a - c) * d));
-        }
-    }
-    let n = peaks.len() as f64;
-    let (st, sl) = peaks
-        .iter()
-        .fold((0.0, 0.0), |(s1, s2), &(ti, a)| (s1 + ti, s2 + a.ln()));
-    let (mt, ml) = (st / n, sl / n);
-    let (num, den) = peaks.iter().fold((0.0, 0.0), |(p, q), &(ti, a)| {
-        (p + (ti - mt) * (a.ln() - ml), q + (ti - mt).powi(2))
-    });
-    let period = (peaks[peaks.len() - 1].0 - peaks[0].0) / (n - 1.0);
-    (-num / den, 2.0 * std::f64::consts::PI / period)
-}
-
 fn zeta(sigma: f64, omega: f64) -> f64 {
     sigma / sigma.hypot(omega)
 }
@@ -171,16 +149,7 @@ fn free_decay_through_the_planetary_has_the_designed_closed_loop_pole() {
         },
     )
     .unwrap();
-    let spec = DesignSpec {
-        target_mode: 1,
-        target_weight: 1.0,
-        other_weight: 1e-3,
-        speed_weight: 1e-2,
-        input_weight: 0.1,
-        equal_inputs: true,
-        tracked: vec![],
-        max_frequency_ratio: 10.0,
-    };
+    let spec = sc.controller.as_ref().unwrap().design_spec(vec![]);
     let d = design(&lin, &spec).unwrap();
     let zeta_ref = zeta(-d.closed_target.re, d.closed_target.im);
     let zeta_open = zeta(-d.open_target.re, d.open_target.im);
@@ -188,7 +157,7 @@ fn free_decay_through_the_planetary_has_the_designed_closed_loop_pole() {
     // From 0.5 s after the pulse, the target being the 5 Hz rotor-on-mast mode: the
     // lightly damped 14 Hz mode (engine on the input shaft) still pulls the fitted
     // frequency by 1e-3 from 0.1 s after it, by 1e-4 from 0.5 s.
-    let (sigma, omega) = decay(t, result.column("mast.torque").unwrap(), 1.0);
+    let (sigma, omega) = decay(t, result.column("mast.torque").unwrap(), 1.0, f64::INFINITY);
     // The 1 ms zero-order hold lags the command by h/2: at 5 Hz a phase of 1.6e-2 rad,
     // which shifts the frequency to first order and the damping to second; 1 % on zeta.
     assert!(
@@ -208,7 +177,7 @@ fn free_decay_through_the_planetary_has_the_designed_closed_loop_pole() {
     // the speed loop's damper through the planetary).
     assert!(zeta_ref > 3.0 * zeta_open && zeta_open > 0.0);
     let open = run(&pulse(&format!("{CONTROLLER}enabled = false\n")));
-    let (sigma_o, omega_o) = decay(t, open.column("mast.torque").unwrap(), 1.0);
+    let (sigma_o, omega_o) = decay(t, open.column("mast.torque").unwrap(), 1.0, f64::INFINITY);
     // No sampling in the open loop: the fit against the open-loop pole to 1e-3.
     assert!(
         (zeta(sigma_o, omega_o) / zeta_open - 1.0).abs() < 1e-3,
@@ -335,16 +304,7 @@ fn the_compound_split_study_damps_the_drive_train_mode_at_every_scheduled_speed(
             },
         )
         .unwrap();
-        let spec = DesignSpec {
-            target_mode: c.target_mode,
-            target_weight: c.target_weight,
-            other_weight: c.other_weight,
-            speed_weight: c.speed_weight,
-            input_weight: c.input_weight,
-            equal_inputs: c.equal_torques,
-            tracked: vec![],
-            max_frequency_ratio: c.max_frequency_ratio,
-        };
+        let spec = c.design_spec(vec![]);
         let d = design(&lin, &spec).unwrap();
         // No drive-train damper in the model: open loop 0 to rounding; closed 0.062.
         assert!(

@@ -8,6 +8,7 @@ mod common;
 use std::f64::consts::PI;
 use std::path::Path;
 
+use common::decay::decay;
 use common::spectrum::peaks;
 
 use rotordrive::analysis::{self, BladeMotion, Method, ModalParams, RotorSymmetry, Selection};
@@ -384,25 +385,6 @@ fn unknown_rotors_are_reported_with_their_line() {
     assert!(e.contains("no torque given"), "{e}");
 }
 
-/// Decay rate and damped angular frequency of the positive peaks of `y` in (from, to)
-/// (log amplitude fitted by least squares against time; period from the first and last
-/// peak).
-fn decay(t: &[f64], y: &[f64], from: f64, to: f64) -> (f64, f64) {
-    let peaks: Vec<(f64, f64)> = (1..y.len() - 1)
-        .filter(|&i| t[i] > from && t[i] < to && y[i] > 0.0 && y[i] >= y[i - 1] && y[i] > y[i + 1])
-        .map(|i| (t[i], y[i].ln()))
-        .collect();
-    let n = peaks.len() as f64;
-    let (mt, ml) = peaks
-        .iter()
-        .fold((0.0, 0.0), |(a, b), &(ti, l)| (a + ti / n, b + l / n));
-    let (num, den) = peaks.iter().fold((0.0, 0.0), |(p, q), &(ti, l)| {
-        (p + (ti - mt) * (l - ml), q + (ti - mt).powi(2))
-    });
-    let period = (peaks[peaks.len() - 1].0 - peaks[0].0) / (n - 1.0);
-    (-num / den, 2.0 * PI / period)
-}
-
 /// A `[controller]` on the pitched UH-60A (lag, flap and torsion coupled): the simulated
 /// free decay of RD_L1 after a blade pulse has the closed-loop pole of the design, which
 /// `control::drive_train::design` computes independently on the full FEM blade mesh
@@ -412,7 +394,7 @@ fn decay(t: &[f64], y: &[f64], from: f64, to: f64) -> (f64, f64) {
 #[test]
 fn a_controller_on_coupled_blades_damps_rd_l1_as_designed() {
     use rotordrive::assembly::linear::{linearize, LinearParams};
-    use rotordrive::control::drive_train::{design, DesignSpec};
+    use rotordrive::control::drive_train::design;
     use rotordrive::signal::{butter, sosfiltfilt, Band};
     use rotordrive::simulate::controller_gains::design_model;
     let base = std::fs::read_to_string(format!(
@@ -448,16 +430,11 @@ fn a_controller_on_coupled_blades_damps_rd_l1_as_designed() {
         },
     )
     .unwrap();
-    let spec = DesignSpec {
-        target_mode: 1,
-        target_weight: 1.0,
-        other_weight: 1e-3,
-        speed_weight: 1e-2,
-        input_weight: 0.1,
-        equal_inputs: true,
-        tracked: vec![model.reference.node],
-        max_frequency_ratio: 10.0,
-    };
+    let spec = s
+        .controller
+        .as_ref()
+        .unwrap()
+        .design_spec(vec![model.reference.node]);
     let d = design(&lin, &spec).unwrap();
     let p = d.closed_target;
     let zeta_ref = -p.re / p.re.hypot(p.im);

@@ -26,7 +26,7 @@
 use crate::assembly::constrained::{ConstrainedSystem, BLADE_ELEMENTS};
 use crate::assembly::linear::{linearize, LinearParams};
 use crate::control::drive_train::{
-    damping_ratio, design_gains, Design, DesignSpec, SchedulePoint, ScheduledController,
+    damping_ratio, design_gains, Design, SchedulePoint, ScheduledController,
 };
 use crate::linalg::dense;
 use crate::linalg::matrix::Matrix;
@@ -507,20 +507,11 @@ pub(crate) fn scheduled_gains(
             )
         })?;
         let clamped = lin.rigid_body_modes == 0;
-        let dspec = DesignSpec {
-            target_mode: spec.target_mode,
-            target_weight: spec.target_weight,
-            other_weight: spec.other_weight,
-            speed_weight: spec.speed_weight,
-            input_weight: spec.input_weight,
-            equal_inputs: spec.equal_torques,
-            tracked: if clamped {
-                Vec::new()
-            } else {
-                vec![model.reference.node]
-            },
-            max_frequency_ratio: spec.max_frequency_ratio,
-        };
+        let dspec = spec.design_spec(if clamped {
+            Vec::new()
+        } else {
+            vec![model.reference.node]
+        });
         let d = design_gains(&lin, &dspec).map_err(|e| {
             fail(
                 format!("the design at speed {sigma} failed: {e}"),

@@ -2,6 +2,7 @@
 //! and the machines' limits, validated and in SI. The controller built from it runs in
 //! [`super::controller`]; the scenario holds this plain description.
 
+use crate::control::drive_train::DesignSpec;
 use crate::model::{NodeId, Origin};
 
 use super::command_notch::DEFAULT_NOTCH_QUALITY;
@@ -58,6 +59,21 @@ impl ControllerSpec {
     /// The controller period, s: `sample`, or the scenario's output step `step`.
     pub fn period(&self, step: f64) -> f64 {
         self.sample.unwrap_or(step)
+    }
+
+    /// The LQR weights and structure of this block, tracking the speeds of `tracked`
+    /// (none on a clamped design model: a pure regulator).
+    pub fn design_spec(&self, tracked: Vec<NodeId>) -> DesignSpec {
+        DesignSpec {
+            target_mode: self.target_mode,
+            target_weight: self.target_weight,
+            other_weight: self.other_weight,
+            speed_weight: self.speed_weight,
+            input_weight: self.input_weight,
+            equal_inputs: self.equal_torques,
+            tracked,
+            max_frequency_ratio: self.max_frequency_ratio,
+        }
     }
 
     /// The defaults of `rotordrive control-design` on these input nodes.

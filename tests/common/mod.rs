@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod decay;
 pub mod jacobi;
 pub mod planetary;
 pub mod spectrum;
