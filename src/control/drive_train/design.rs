@@ -241,11 +241,36 @@ fn eig(m: &Matrix) -> Result<Vec<Eigenvalue>, DesignError> {
 /// [`DesignError`]: bad weights, missing or uncontrollable target, tracked
 /// speeds that do not match the inputs, CARE failures.
 pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignError> {
-    let mut d = design_gains(lin, spec)?;
-    let (open, closed) = full_poles(lin, &Matrix::from_rows(&d.k, 2 * lin.dofs()))?;
+    check_spec(lin, spec)?;
+    let modal = ModalModel::of(lin)?;
+    let mut d = design_on(lin, spec, &modal)?;
+    let (open, closed) = full_poles(lin, &modal, &Matrix::from_rows(&d.k, 2 * lin.dofs()))?;
     d.open_poles = open;
     d.closed_poles = closed;
     Ok(d)
+}
+
+/// The modes of (K, M) and the damping in their coordinates, Phi^T D Phi: what the
+/// design and the full poles both work in.
+struct ModalModel {
+    basis: ModalBasis,
+    damping: Matrix,
+}
+
+impl ModalModel {
+    fn of(lin: &LinearModel) -> Result<Self, DesignError> {
+        let n = lin.dofs();
+        let mass = Matrix::from_rows(&lin.mass, n);
+        let stiffness = Matrix::from_rows(&lin.stiffness, n);
+        let basis = modal_basis(&mass, &stiffness, lin.rigid_body_modes)
+            .ok_or(DesignError::Numerical("modes"))?;
+        let damping = basis
+            .phi
+            .t()
+            .mul(&Matrix::from_rows(&lin.damping, n))
+            .mul(&basis.phi);
+        Ok(ModalModel { basis, damping })
+    }
 }
 
 /// Every pole of the linear model, open loop and under u = -K x, computed in
@@ -258,15 +283,13 @@ pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignErro
 /// elements), which these coordinates bring to rounding of |A_y| ~ w_max.
 fn full_poles(
     lin: &LinearModel,
+    modal: &ModalModel,
     k: &Matrix,
 ) -> Result<(Vec<Eigenvalue>, Vec<Eigenvalue>), DesignError> {
     let n = lin.dofs();
     let rigid = lin.rigid_body_modes;
-    let mass = Matrix::from_rows(&lin.mass, n);
-    let stiffness = Matrix::from_rows(&lin.stiffness, n);
-    let damping = Matrix::from_rows(&lin.damping, n);
-    let ModalBasis { omega2, phi, .. } =
-        modal_basis(&mass, &stiffness, rigid).ok_or(DesignError::Numerical("modes"))?;
+    let ModalBasis { omega2, phi, .. } = &modal.basis;
+    let dtilde = &modal.damping;
     let scale: Vec<f64> = (0..n)
         .map(|j| {
             if j < rigid {
@@ -276,7 +299,6 @@ fn full_poles(
             }
         })
         .collect();
-    let dtilde = phi.t().mul(&damping).mul(&phi);
     let mut a = Matrix::zeros(2 * n, 2 * n);
     for j in 0..n {
         a[(j, n + j)] = scale[j];
@@ -319,6 +341,13 @@ fn full_poles(
 /// # Errors
 /// As [`design`].
 pub(crate) fn design_gains(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignError> {
+    check_spec(lin, spec)?;
+    design_on(lin, spec, &ModalModel::of(lin)?)
+}
+
+/// The checks of `spec` against `lin` that need no modes: weights, the frequency
+/// limit, and the tracked speeds against the inputs and the rigid spin.
+fn check_spec(lin: &LinearModel, spec: &DesignSpec) -> Result<(), DesignError> {
     check_weight("--target-weight", spec.target_weight, true)?;
     check_weight("--other-weight", spec.other_weight, true)?;
     check_weight("--speed-weight", spec.speed_weight, true)?;
@@ -334,7 +363,6 @@ pub(crate) fn design_gains(lin: &LinearModel, spec: &DesignSpec) -> Result<Desig
     if lin.rigid_body_modes == 0 && !spec.tracked.is_empty() {
         return Err(DesignError::NoRigidSpin);
     }
-    let n = lin.dofs();
     let rigid = lin.rigid_body_modes;
     let m_inputs = lin.input_forces.first().map_or(0, Vec::len);
     let effective = if spec.equal_inputs { 1 } else { m_inputs };
@@ -344,15 +372,24 @@ pub(crate) fn design_gains(lin: &LinearModel, spec: &DesignSpec) -> Result<Desig
             inputs: effective,
         });
     }
-    let mass = Matrix::from_rows(&lin.mass, n);
-    let stiffness = Matrix::from_rows(&lin.stiffness, n);
-    let damping = Matrix::from_rows(&lin.damping, n);
-    let basis = modal_basis(&mass, &stiffness, rigid).ok_or(DesignError::Numerical("modes"))?;
+    Ok(())
+}
+
+/// [`design_gains`] in the modal model of `lin`, `spec` checked.
+fn design_on(
+    lin: &LinearModel,
+    spec: &DesignSpec,
+    modal: &ModalModel,
+) -> Result<Design, DesignError> {
+    let n = lin.dofs();
+    let rigid = lin.rigid_body_modes;
+    let m_inputs = lin.input_forces.first().map_or(0, Vec::len);
+    let effective = if spec.equal_inputs { 1 } else { m_inputs };
     let ModalBasis {
         omega2,
         phi,
         projector,
-    } = &basis;
+    } = &modal.basis;
     let elastic = n - rigid;
     let frequencies_hz: Vec<f64> = omega2[rigid..]
         .iter()
@@ -405,7 +442,7 @@ pub(crate) fn design_gains(lin: &LinearModel, spec: &DesignSpec) -> Result<Desig
     let (ne, nk) = (kept_elastic.len(), kept.len());
     let nz = ne + nk;
     // z = [w eta_e (kept elastic); eta' (kept)].
-    let dtilde = phi.t().mul(&damping).mul(phi);
+    let dtilde = &modal.damping;
     let mut az = Matrix::zeros(nz, nz);
     let mut bz = Matrix::zeros(nz, effective);
     let mut ez = Matrix::zeros(nz, n_dist);
