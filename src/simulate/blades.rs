@@ -291,18 +291,6 @@ mod tests {
             Lu::new(&a).unwrap()
         };
         let m_times = |x: &[f64]| -> Vec<f64> { m.iter().map(|row| dot(row, x)).collect() };
-        let orthogonalize = |x: &mut Vec<f64>, basis: &[Vec<f64>]| {
-            for _ in 0..2 {
-                for p in basis {
-                    let a = dot(p, &m_times(x));
-                    x.iter_mut().zip(p).for_each(|(v, q)| *v -= a * q);
-                }
-            }
-        };
-        let normalize = |x: &mut Vec<f64>| {
-            let s = dot(x, &m_times(x)).sqrt();
-            x.iter_mut().for_each(|v| *v /= s);
-        };
         let mut basis: Vec<Vec<f64>> = Vec::new();
         for &lambda in &values[..RITZ_MODES] {
             let shifted = lu(-lambda * (1.0 - 1e-7));
@@ -310,8 +298,8 @@ mod tests {
             for _ in 0..3 {
                 let mut y = m_times(&x);
                 shifted.solve(&mut y);
-                orthogonalize(&mut y, &basis);
-                normalize(&mut y);
+                orthogonalize(&mut y, &basis, &m_times);
+                normalize(&mut y, &m_times);
                 x = y;
             }
             basis.push(x);
@@ -324,8 +312,8 @@ mod tests {
             load.iter_mut().zip(mp).for_each(|(v, q)| *v -= share * q);
         }
         lu(0.0).solve(&mut load);
-        orthogonalize(&mut load, &basis);
-        normalize(&mut load);
+        orthogonalize(&mut load, &basis, &m_times);
+        normalize(&mut load, &m_times);
         basis.push(load);
         (values[..RITZ_MODES].to_vec(), values[n - 1], basis)
     }
