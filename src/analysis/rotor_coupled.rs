@@ -24,7 +24,7 @@ use crate::elements::rotating_beam::coupled::{
     coupled_blade_frequencies, coupled_modes_below, Component, CoupledBlade, CoupledBranch,
 };
 use crate::elements::rotating_beam::{clamped_modes_below, Bending};
-use crate::linalg::band_lu::{bandwidths, BandLu};
+use crate::linalg::band_lu::{band_product as product, bandwidths, BandLu};
 use crate::model::{Model, Rotor};
 
 /// Elements of the FEM that tells lag from flap (the share is read to a few
@@ -400,19 +400,6 @@ fn node_weights(blade: &CoupledBlade, nodes: &[f64]) -> Vec<NodeWeight> {
                 sqrt_mass: (mass.max(0.0) * length).sqrt(),
                 sqrt_polar: (polar.max(0.0) * length).sqrt(),
             }
-        })
-        .collect()
-}
-
-/// A x for A zero outside `band` (lower, upper bandwidths); the nonzero
-/// terms are summed in column order, as over the full row.
-fn product(a: &[Vec<f64>], band: (usize, usize), x: &[f64]) -> Vec<f64> {
-    let n = x.len();
-    a.iter()
-        .enumerate()
-        .map(|(i, row)| {
-            let columns = i.saturating_sub(band.0)..(i + band.1 + 1).min(n);
-            columns.map(|j| row[j] * x[j]).sum()
         })
         .collect()
 }

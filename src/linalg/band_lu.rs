@@ -41,6 +41,20 @@ pub(crate) fn bandwidths(n: usize, entry: impl Fn(usize, usize) -> f64) -> (usiz
     (lower, upper)
 }
 
+/// A x for a dense-stored A that is zero outside `band` (lower, upper
+/// bandwidths); the nonzero terms are summed in column order, as over the
+/// full row.
+pub(crate) fn band_product(a: &[Vec<f64>], band: (usize, usize), x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    a.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let columns = i.saturating_sub(band.0)..(i + band.1 + 1).min(n);
+            columns.map(|j| row[j] * x[j]).sum()
+        })
+        .collect()
+}
+
 impl BandLu {
     /// The factors of the n x n matrix with entries `entry(i, j)` inside
     /// `band` (lower and upper bandwidths, as from [`bandwidths`]; entries

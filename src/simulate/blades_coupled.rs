@@ -35,7 +35,7 @@ use crate::elements::rotating_beam::coupled::fem::{
 };
 use crate::elements::rotating_beam::coupled::{Component, CoupledBlade};
 use crate::elements::rotating_beam::Root;
-use crate::linalg::band_lu::{bandwidths, BandLu};
+use crate::linalg::band_lu::{band_product, bandwidths, BandLu};
 use crate::model::{Model, Rotor};
 
 use super::reduced_blade::{
@@ -101,7 +101,7 @@ pub(super) fn reduce_coupled(
     if omegas.len() < RITZ_MODES.min(n) || omegas.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
         return Err(unusable("the held-hub stiffness is not positive"));
     }
-    let mass = |x: &[f64]| apply(m, band, x);
+    let mass = |x: &[f64]| band_product(m, band, x);
     let start: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * (i as f64).sin()).collect();
     let mut modes: Vec<(f64, Vec<f64>)> = Vec::new();
     for &omega in &omegas {
@@ -112,13 +112,13 @@ pub(super) fn reduce_coupled(
         let mut x = start.clone();
         for _ in 0..INVERSE_STEPS {
             let mut y = lu
-                .solve(&apply(m, band, &x))
+                .solve(&band_product(m, band, &x))
                 .ok_or_else(|| unusable("non-finite inverse iteration"))?;
             orthogonalize(&mut y, &found, &mass);
             normalize(&mut y, &mass);
             x = y;
         }
-        if dot(&x, &apply(m, band, &start)) < 0.0 {
+        if dot(&x, &band_product(m, band, &start)) < 0.0 {
             x.iter_mut().for_each(|v| *v = -*v);
         }
         modes.push((omega, x));
@@ -142,7 +142,7 @@ pub(super) fn reduce_coupled(
     for p in &basis {
         let share = dot(p, &c);
         load.iter_mut()
-            .zip(apply(m, band, p))
+            .zip(band_product(m, band, p))
             .for_each(|(v, mp)| *v -= share * mp);
     }
     let full = lu.solve(&c).ok_or_else(|| unusable("singular stiffness"))?;
@@ -154,15 +154,8 @@ pub(super) fn reduce_coupled(
         normalize(&mut correction, &mass);
         basis.push(correction);
     }
-    let project = |a: &dyn Fn(usize, usize) -> f64| -> Vec<Vec<f64>> {
-        let ap: Vec<Vec<f64>> = basis
-            .iter()
-            .map(|p| {
-                (0..n)
-                    .map(|i| band_columns(i, n, band).map(|j| a(i, j) * p[j]).sum())
-                    .collect()
-            })
-            .collect();
+    let project = |a: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        let ap: Vec<Vec<f64>> = basis.iter().map(|p| band_product(a, band, p)).collect();
         project_on(&basis, &ap, nb)
     };
     let slope = match blade.lag().root() {
@@ -177,9 +170,9 @@ pub(super) fn reduce_coupled(
     Ok(ReducedBlade {
         rotor: index,
         hub: rotor.hub,
-        mass: project(&|i, j| m[i][j]),
-        elastic: project(&|i, j| rest.stiffness[i][j]),
-        centrifugal: project(&|i, j| centrifugal[i][j]),
+        mass: project(m),
+        elastic: project(&rest.stiffness),
+        centrifugal: project(&centrifugal),
         damping: hinge_damping(&basis, slope, rotor, nb),
         load: coupling.iter().map(|x| x / axis_inertia).collect(),
         coupling,
@@ -190,20 +183,4 @@ pub(super) fn reduce_coupled(
         basis_hz,
         shapes: basis,
     })
-}
-
-/// A x for a dense-stored A whose entries lie in `band` (lower, upper): the coupled
-/// mesh of 80 elements has a few hundred DOFs in a narrow band, and the set-up's inverse
-/// iterations and orthogonalizations take a few hundred products (the dense loop was
-/// most of the set-up).
-fn apply(a: &[Vec<f64>], band: (usize, usize), x: &[f64]) -> Vec<f64> {
-    let n = a.len();
-    (0..n)
-        .map(|i| band_columns(i, n, band).map(|j| a[i][j] * x[j]).sum())
-        .collect()
-}
-
-/// The columns of row `i` inside `band`.
-fn band_columns(i: usize, n: usize, (lower, upper): (usize, usize)) -> std::ops::Range<usize> {
-    i.saturating_sub(lower)..(i + upper + 1).min(n)
 }
