@@ -1,9 +1,9 @@
 //! How much the Bo105 blade's precone moves its lag modes: seed 001's rotor
-//! has 2.5 deg of precone, `models/bo105_elastic.toml` has none (the model
-//! file does not take it). The blades of the model on the drive train
-//! condensed by `rotordrive condense` (J_DT, k_DT fitted to RD_L1 and RD_L2
+//! has 2.5 deg of precone, `models/bo105_elastic.toml` has none. The blades
+//! of the model on the drive train condensed by `rotordrive fit-drivetrain`
+//! (J_DT, k_DT fitted to RD_L1 and RD_L2
 //! of the full model), solved with and without precone by the library's
-//! preconed FEM (docs/rotor.md, "Precone (library)").
+//! preconed FEM (docs/rotor.md, "Precone").
 //!
 //! Prints one row per mode: its label at zero precone, the frequency (/rev)
 //! without and with precone and the change. Modes are paired by order (the

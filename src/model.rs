@@ -155,6 +155,9 @@ pub struct Rotor {
     pub pitch_link_stiffness: Option<f64>,
     /// Collective pitch angle, rad (propeller moment only).
     pub pitch: f64,
+    /// Precone, rad: the blade axis turned up out of the rotor plane
+    /// (`coupled::precone`; `beams.coupled` is then the coned blade).
+    pub precone: f64,
     /// The blade's lag, flap and torsion beams, built from the above.
     pub beams: RotorBeams,
     /// Tags such as `main rotor`, `tail rotor`.

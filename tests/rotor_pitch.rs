@@ -117,16 +117,21 @@ fn pitch_of_a_round_section_changes_no_bending_frequency() {
 }
 
 /// A rotor-level `twist` or `mass_offset` is refused at its line with the
-/// per-section form; precone stays refused.
+/// per-section form; precone on this blade with torsion data is refused at
+/// the rotor (tests/precone_model.rs has the pitched case).
 #[test]
 fn misplaced_twist_and_unmodelled_couplings_are_refused() {
     let base = pitched_rotor(0.0, [0.0, 0.0], [6.0e5, 2.0e5], 2, 20.0);
+    let text = base.replace("pitch = 0", "pitch = 0\n        precone = \"2 deg\"");
+    let err = rotordrive::input::load_str("rotor.toml", &text)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("precone on a blade with torsion data") && err.contains("rotor.toml:9:"),
+        "{err}"
+    );
     for (key, expect) in [
         ("twist = \"-8 deg\"", "`twist` belongs to the sections"),
-        (
-            "precone = \"2 deg\"",
-            "`precone`: the analyses of a model file do not take precone yet",
-        ),
         (
             "mass_offset = 0.01",
             "`mass_offset` belongs to the sections",

@@ -1,7 +1,7 @@
 //! The preconed rotor of the library on a shipped model: at zero precone it
 //! is the TMM's rotor, at the Bo105's 2.5 deg it meets an independent FEM of
 //! the whole rotor and moves the lag modes by less than a per cent
-//! (docs/rotor.md, "Precone (library)").
+//! (docs/rotor.md, "Precone").
 
 mod common;
 

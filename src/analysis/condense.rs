@@ -56,6 +56,10 @@ pub enum FitError {
 
 /// Fit the condensed drive train of rotor `rotor` of `model`.
 pub fn fit_condensed(model: &Model, rotor: usize) -> Result<CondensedFit, FitError> {
+    super::modes::refuse_precone(
+        model,
+        "the condensed drive-train fit (it solves by the TMM)",
+    )?;
     let r = model
         .rotors
         .get(rotor)

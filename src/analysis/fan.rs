@@ -151,6 +151,11 @@ pub fn fast_steps(
             "the model has planetary gear sets (its TMM check needs a tree)".into(),
         ));
     }
+    if model.rotors.iter().any(|r| r.precone != 0.0) {
+        return Ok(Err(
+            "a rotor has precone (the reduced models have no Coriolis terms)".into(),
+        ));
+    }
     let limit = 2.0 * std::f64::consts::PI * f;
     let models: Vec<Model> = speed_ratio
         .iter()

@@ -12,7 +12,8 @@
 //! Degrees of freedom without inertia are condensed statically (exact for
 //! massless nodes).
 
-use super::fem_residual::Pencil;
+use super::fem_gyroscopic;
+use super::fem_residual::{Pencil, RESIDUAL_TOLERANCE};
 use super::lanczos::lowest_eigenpairs;
 use super::modes::{
     check_frequency_limit, lumped_torques, normalise, start_vectors, AnalysisError, Method,
@@ -46,6 +47,9 @@ struct Solution {
     /// Eigenvectors when the solver produced them (sparse path); the dense
     /// path computes only the wanted ones, by inverse iteration.
     vectors: Option<Vec<Vec<f64>>>,
+    /// The real-form Coriolis triplets S of a preconed model
+    /// (`fem_gyroscopic`): its dynamic stiffness is K - w^2 M + w S.
+    coriolis: Option<Vec<(usize, usize, f64)>>,
 }
 
 /// Natural modes of `model` by the FEM.
@@ -132,7 +136,15 @@ pub fn modes(model: &Model, params: &ModalParams) -> Result<ModalResult, Analysi
     let modes = wanted
         .iter()
         .zip(&vectors)
-        .map(|(&i, x)| make_mode(model, &solution.system, x, i < rigid))
+        .map(|(&i, x)| {
+            make_mode(
+                model,
+                &solution.system,
+                solution.coriolis.as_deref(),
+                x,
+                i < rigid,
+            )
+        })
         .collect::<Vec<_>>();
     if modes
         .iter()
@@ -140,6 +152,20 @@ pub fn modes(model: &Model, params: &ModalParams) -> Result<ModalResult, Analysi
     {
         return Err(AnalysisError::NonFinite {
             what: "an FEM mode",
+        });
+    }
+    if let Some(coriolis) = &solution.coriolis {
+        check_gyroscopic(&solution.system, coriolis, &modes, &vectors)?;
+        return Ok(ModalResult {
+            method: Method::Fem,
+            modes,
+            warnings,
+            info: SolverInfo {
+                dofs: solution.system.n,
+                count_evaluations: 0,
+                elements_per_shaft: elements,
+                refinements,
+            },
         });
     }
     let pencil = Pencil::new(
@@ -177,6 +203,22 @@ pub fn modes(model: &Model, params: &ModalParams) -> Result<ModalResult, Analysi
 /// Assemble with the given mesh and solve, densely up to [`DENSE_LIMIT`].
 fn solve(model: &Model, elements: &[usize], want: Want) -> Result<Solution, AnalysisError> {
     let system = ConstrainedSystem::new(model, elements);
+    if system.is_gyroscopic() {
+        if system.n > DENSE_LIMIT {
+            return Err(AnalysisError::GyroscopicTooLarge {
+                dofs: system.n,
+                limit: DENSE_LIMIT,
+            });
+        }
+        let values = fem_gyroscopic::frequencies_squared(model, &system)?;
+        let coriolis = Some(fem_gyroscopic::real_coriolis(&system));
+        return Ok(Solution {
+            system,
+            values,
+            vectors: None,
+            coriolis,
+        });
+    }
     if system.n > DENSE_LIMIT {
         return solve_sparse(model, system, want);
     }
@@ -226,6 +268,7 @@ fn solve_sparse(
         system,
         values: all_values,
         vectors: Some(all_vectors),
+        coriolis: None,
     })
 }
 
@@ -324,6 +367,7 @@ fn solve_dense(model: &Model, system: ConstrainedSystem) -> Result<Solution, Ana
         system,
         values,
         vectors: None,
+        coriolis: None,
     })
 }
 
@@ -378,7 +422,19 @@ fn inverse_iteration(
         // growth keeps the convergence factor gap / (distance to the next mode) small).
         let mut offset = 1e-10 * lambda.abs().max(1e-12 * scale);
         let block = loop {
-            let block = shifted_iterations((&k, &m), n, lambda, lambda - offset, end - start)?;
+            let sigma = lambda - offset;
+            // A gyroscopic mode is a null vector of K + w S - w^2 M (`fem_gyroscopic`).
+            let k = match &sol.coriolis {
+                None => k.clone(),
+                Some(s) => {
+                    let w = sigma.max(0.0).sqrt();
+                    k.iter()
+                        .copied()
+                        .chain(s.iter().map(|&(i, j, v)| (i, j, w * v)))
+                        .collect()
+                }
+            };
+            let block = shifted_iterations((&k, &m), n, lambda, sigma, end - start)?;
             if block.iter().flatten().all(|v| v.is_finite()) || offset > 1e-4 * scale {
                 break block;
             }
@@ -440,8 +496,7 @@ fn m_orthonormalise(m: &SparseSymmetric, block: &mut [Vec<f64>]) {
     }
 }
 
-/// Eigenvalues with the massless DOFs condensed statically:
-/// K_c = K_mm - K_m0 K_00^-1 K_0m (exact for DOFs without inertia).
+/// Eigenvalues with the massless DOFs condensed statically.
 fn condensed_eigenvalues(
     model: &Model,
     system: &ConstrainedSystem,
@@ -451,6 +506,26 @@ fn condensed_eigenvalues(
     massless: &[usize],
 ) -> Result<Vec<f64>, AnalysisError> {
     let n = system.n;
+    let kc = condensed_stiffness(model, system, k, massive, massless)?;
+    let nm = massive.len();
+    let kc = Dense::from_fn(nm, |a, b| kc[a][b]);
+    let mc = Dense::from_fn(nm, |a, b| m.get(massive[a], massive[b]));
+    symmetric_definite_eigenvalues(&kc, &mc).map_err(|e| match e {
+        LinalgError::NotPositiveDefinite => AnalysisError::MassNotPositive { dofs: n },
+        LinalgError::NoConvergence => AnalysisError::EigenSolver { dofs: n },
+    })
+}
+
+/// The stiffness on the `massive` DOFs with the `massless` ones condensed
+/// statically: K_c = K_mm - K_m0 K_00^-1 K_0m (exact for DOFs without
+/// inertia).
+pub(super) fn condensed_stiffness(
+    model: &Model,
+    system: &ConstrainedSystem,
+    k: &Dense,
+    massive: &[usize],
+    massless: &[usize],
+) -> Result<Vec<Vec<f64>>, AnalysisError> {
     let k00 = k.select(massless, massless);
     let k0m_cols: Vec<Vec<f64>> = massive
         .iter()
@@ -466,26 +541,23 @@ fn condensed_eigenvalues(
     };
     // X = K_00^-1 K_0m, column by column.
     let x = solve_spd(&k00, &k0m_cols).map_err(|_| massless_node())?;
-    let nm = massive.len();
-    let mut triplets = Vec::with_capacity(nm * nm);
-    let mut mass = Vec::with_capacity(nm * nm);
-    for (a, &ia) in massive.iter().enumerate() {
-        for (b, &ib) in massive.iter().enumerate() {
-            let coupling: f64 = massless
+    Ok(massive
+        .iter()
+        .map(|&ia| {
+            massive
                 .iter()
                 .enumerate()
-                .map(|(r, &ir)| k.get(ia, ir) * x[b][r])
-                .sum();
-            triplets.push((a, b, k.get(ia, ib) - coupling));
-            mass.push((a, b, m.get(ia, ib)));
-        }
-    }
-    let kc = Dense::from_triplets(nm, &triplets);
-    let mc = Dense::from_triplets(nm, &mass);
-    symmetric_definite_eigenvalues(&kc, &mc).map_err(|e| match e {
-        LinalgError::NotPositiveDefinite => AnalysisError::MassNotPositive { dofs: n },
-        LinalgError::NoConvergence => AnalysisError::EigenSolver { dofs: n },
-    })
+                .map(|(b, &ib)| {
+                    let coupling: f64 = massless
+                        .iter()
+                        .enumerate()
+                        .map(|(r, &ir)| k.get(ia, ir) * x[b][r])
+                        .sum();
+                    k.get(ia, ib) - coupling
+                })
+                .collect()
+        })
+        .collect())
 }
 
 /// lambda = 2U / (2T/w^2) = sum k (S theta)^2 / theta^T M theta.
@@ -499,16 +571,65 @@ fn rayleigh_quotient(system: &ConstrainedSystem, theta: &[f64]) -> Option<f64> {
     (lambda.is_finite() && kinetic > 0.0).then_some(lambda)
 }
 
-fn make_mode(model: &Model, system: &ConstrainedSystem, q: &[f64], rigid: bool) -> Mode {
-    let omega = if rigid {
-        0.0
-    } else {
-        rayleigh_quotient(system, &system.physical(q))
+/// The mode of the eigenvector `q`, its frequency from the vector (the
+/// gyroscopic quotient with the real-form Coriolis triplets `coriolis`).
+fn make_mode(
+    model: &Model,
+    system: &ConstrainedSystem,
+    coriolis: Option<&[(usize, usize, f64)]>,
+    q: &[f64],
+    rigid: bool,
+) -> Mode {
+    let theta = system.physical(q);
+    let omega = match (rigid, coriolis) {
+        (true, _) => 0.0,
+        (false, None) => rayleigh_quotient(system, &theta)
             .unwrap_or(0.0)
             .max(0.0)
-            .sqrt()
+            .sqrt(),
+        (false, Some(s)) => fem_gyroscopic::frequency_of(
+            system.strain_energy2(&theta),
+            system.kinetic_energy2(&theta),
+            s,
+            q,
+        )
+        .unwrap_or(0.0),
     };
     mode_at(model, system, q, rigid, omega)
+}
+
+/// The backward-error check of the gyroscopic pairs: each elastic mode's
+/// relative residual in K + w S - w^2 M (the modes are not M-orthogonal,
+/// so the cosine tests of [`Pencil::check`] do not apply).
+fn check_gyroscopic(
+    system: &ConstrainedSystem,
+    coriolis: &[(usize, usize, f64)],
+    modes: &[Mode],
+    vectors: &[Vec<f64>],
+) -> Result<(), AnalysisError> {
+    let (k, m) = (system.stiffness_triplets(), system.mass_triplets());
+    for (index, (mode, x)) in modes.iter().zip(vectors).enumerate() {
+        if mode.rigid {
+            continue;
+        }
+        let w = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+        let k_eff: Vec<(usize, usize, f64)> = k
+            .iter()
+            .copied()
+            .chain(coriolis.iter().map(|&(i, j, v)| (i, j, w * v)))
+            .collect();
+        let residual = Pencil::new(system.n, &k_eff, &m).relative_residual(w * w, x);
+        if residual.is_nan() || residual > RESIDUAL_TOLERANCE {
+            return Err(AnalysisError::InaccurateMode {
+                mode: index + 1,
+                frequency_hz: mode.frequency_hz,
+                detail: format!(
+                    "relative residual {residual:.2e} in K + w S - w^2 M (tolerance {RESIDUAL_TOLERANCE:e})"
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The mode of generalized vector `q` at natural frequency `omega` (rad/s).

@@ -13,6 +13,7 @@ pub mod critical_speeds;
 pub mod fan;
 pub mod fan_correction;
 pub mod fem;
+mod fem_gyroscopic;
 mod fem_residual;
 mod hub_branch;
 mod lanczos;

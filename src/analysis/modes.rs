@@ -227,6 +227,21 @@ pub enum AnalysisError {
         /// Problem size.
         dofs: usize,
     },
+    /// The preconed system without its rigid-body motions has a
+    /// stiffness that is not positive definite.
+    #[error("the stiffness of the preconed model ({dofs} DOFs), its rigid-body motion taken out, is not positive definite: a free hinge without spring on the axis, a mechanism other than the drive train's rotation, or a rotor speed beyond a static instability; give the hinges springs or offsets")]
+    GyroscopicNotDefinite {
+        /// Problem size.
+        dofs: usize,
+    },
+    /// A preconed model too large for the dense gyroscopic solve.
+    #[error("the preconed model has {dofs} DOFs, more than the {limit} the dense gyroscopic FEM solve takes: give fewer shaft elements (--fem-elements) or lump the long shafts")]
+    GyroscopicTooLarge {
+        /// Problem size.
+        dofs: usize,
+        /// The dense limit.
+        limit: usize,
+    },
     /// The mass matrix is not positive definite.
     #[error("the FEM mass matrix is not positive definite ({dofs} DOFs); check for nodes with zero inertia")]
     MassNotPositive {
@@ -238,6 +253,16 @@ pub enum AnalysisError {
     NonFinite {
         /// Where.
         what: &'static str,
+    },
+    /// A preconed rotor in an analysis that does not take its Coriolis terms.
+    #[error("{origin}: rotor `{rotor}` has precone, which {analysis} does not take (the Coriolis coupling of lag, flap and the hub that precone brings is solved by the FEM modal analysis only): use `rotordrive modes FILE --method fem`, or remove `precone` for this analysis")]
+    Precone {
+        /// The first preconed rotor.
+        rotor: String,
+        /// Where it was defined.
+        origin: String,
+        /// The analysis that refuses it.
+        analysis: &'static str,
     },
     /// The TMM was asked to solve a model with planetary gear sets.
     #[error("{origin}: the model has a planetary gear (`{planetary}`); the transfer-matrix method needs a tree: use --method fem")]
@@ -323,4 +348,17 @@ pub fn lumped_torques(model: &Model, own: &[f64]) -> (Vec<[f64; 2]>, Vec<Option<
         })
         .collect();
     (shaft, gear)
+}
+
+/// `Err` naming the first preconed rotor of `model`, for an `analysis`
+/// (in words, e.g. "the TMM") that does not take precone.
+pub fn refuse_precone(model: &Model, analysis: &'static str) -> Result<(), AnalysisError> {
+    match model.rotors.iter().find(|r| r.precone != 0.0) {
+        Some(r) => Err(AnalysisError::Precone {
+            rotor: r.name.clone(),
+            origin: r.origin.to_string(),
+            analysis,
+        }),
+        None => Ok(()),
+    }
 }

@@ -480,7 +480,8 @@ fn classify_coupled(model: &Model, splits: &[Option<MotionSplit>], modes: &mut [
                 // its blades' in-plane inertia is nearly rigid (weak coupling).
                 let flap = blades.motion == BladeMotion::Flap;
                 let out_of_plane = blades.motion != BladeMotion::Lag;
-                let (motion, label) = if held || out_of_plane || blades_deform(model, mode, r) {
+                let deforms = || blades_deform(model, splits[r].as_ref(), mode, r);
+                let (motion, label) = if held || out_of_plane || deforms() {
                     let motion = blades.motion;
                     let k = number(r, motion);
                     // RD_ marks collective lag and torsion on a free hub
@@ -551,15 +552,27 @@ fn held_hub_pole(model: &Model, mode: &Mode) -> Option<usize> {
 /// Whether the blades of rotor `r` deform in the mode rather than turn
 /// rigidly with the hub: their effective inertia at the mode's frequency,
 /// D(omega) / (-omega^2) from the blade's hub dynamic stiffness, departs from
-/// the rigid inertia int m r^2 by more than [`DEFORMATION`].
-fn blades_deform(model: &Model, mode: &Mode, r: usize) -> bool {
+/// the rigid inertia int m r^2 by more than [`DEFORMATION`]. A preconed
+/// blade's D(omega) is its shape FEM's, Coriolis terms included.
+fn blades_deform(model: &Model, split: Option<&MotionSplit>, mode: &Mode, r: usize) -> bool {
     let rotor = &model.rotors[r];
     let speed = (model.speed_ratio[rotor.hub] * model.reference.speed).abs();
     let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
     let w2 = omega * omega;
     let inboard = rotor.beams.inboard_inertia;
-    let rigid = rotor.beams.lag.axis_inertia() + inboard;
-    let effective = (hub_stiffness(rotor, speed, omega) - w2 * inboard) / -w2;
+    let preconed = split.filter(|_| rotor.precone != 0.0);
+    let (stiffness, axis_inertia) = match preconed {
+        Some(s) => (
+            s.preconed_hub_stiffness(omega).unwrap_or(f64::NAN),
+            s.axis_inertia(),
+        ),
+        None => (
+            hub_stiffness(rotor, speed, omega),
+            rotor.beams.lag.axis_inertia(),
+        ),
+    };
+    let rigid = axis_inertia + inboard;
+    let effective = (stiffness - w2 * inboard) / -w2;
     let departure = (effective / rigid - 1.0).abs();
     departure > DEFORMATION || departure.is_nan()
 }

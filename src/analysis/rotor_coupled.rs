@@ -20,8 +20,10 @@ use crate::elements::rotating_beam::branch::hub_dynamic_stiffness;
 use crate::elements::rotating_beam::coupled::fem::{
     assemble_coupled_blade, assemble_coupled_collective, coupled_fem_frequencies, CoupledMatrices,
 };
+use crate::elements::rotating_beam::coupled::precone::assemble_coupled_gyroscopic;
 use crate::elements::rotating_beam::coupled::{
-    coupled_blade_frequencies, coupled_modes_below, Component, CoupledBlade, CoupledBranch,
+    coupled_blade_frequencies, coupled_modes_below, precone_held_frequencies, Component,
+    CoupledBlade, CoupledBranch, PreconeError,
 };
 use crate::elements::rotating_beam::{clamped_modes_below, Bending};
 use crate::linalg::band_lu::{band_product as product, bandwidths, BandLu};
@@ -95,6 +97,25 @@ pub(crate) fn coupled_family(
     limit: Option<f64>,
     count: usize,
 ) -> Result<Vec<f64>, AnalysisError> {
+    if blade.precone() != 0.0 {
+        // Only the FEM takes precone (the TMM refuses it before this).
+        let all = limit.map_or(count, |_| usize::MAX);
+        let omegas =
+            precone_held_frequencies(blade, speed, BLADE_ELEMENTS, all).map_err(|e| match e {
+                PreconeError::NotPositiveDefinite { .. } => AnalysisError::GyroscopicNotDefinite {
+                    dofs: 4 * BLADE_ELEMENTS,
+                },
+                PreconeError::NoConvergence | PreconeError::BadParameter { .. } => {
+                    AnalysisError::EigenSolver {
+                        dofs: 4 * BLADE_ELEMENTS,
+                    }
+                }
+            })?;
+        return Ok(match limit {
+            Some(w) => omegas.into_iter().filter(|&o| o < w).collect(),
+            None => omegas,
+        });
+    }
     match method {
         Method::Tmm => {
             let wanted = limit.map_or(count, |w| coupled_modes_below(blade, speed, w));
@@ -138,8 +159,15 @@ pub(crate) fn hub_stiffness(rotor: &Rotor, speed: f64, omega: f64) -> f64 {
 }
 
 /// Tells lag from flap in the modes of one coupled rotor at one speed.
+///
+/// A preconed blade's modes are taken in the real form of
+/// `fem_gyroscopic` (flap w = i u): its held-hub dynamic stiffness is
+/// K - omega^2 M + omega S, and a unit hub rotation loads it with
+/// omega^2 c - omega s (`coriolis`).
 pub(crate) struct MotionSplit {
     held: CoupledMatrices,
+    /// The real-form Coriolis terms of a preconed blade.
+    coriolis: Option<RealCoriolis>,
     /// int m (r0 + x) N_v per blade DOF: the load of a unit hub rotation per omega^2.
     coupling: Vec<f64>,
     /// int m (r0 + x)^2: the blade's inertia about the axis, kg m^2.
@@ -152,6 +180,43 @@ pub(crate) struct MotionSplit {
     /// Per node of the shape FEM: its radius from the rotor axis (m) and
     /// the square roots of its lumped mass (kg) and polar inertia (kg m^2).
     nodes: Vec<NodeWeight>,
+}
+
+/// One preconed blade's Coriolis terms in the real form (`fem_gyroscopic`).
+struct RealCoriolis {
+    /// S on the held blade's DOFs, kg/s.
+    matrix: Vec<Vec<f64>>,
+    /// `S[i][hub]` per blade DOF, kg m/s.
+    hub: Vec<f64>,
+}
+
+impl RealCoriolis {
+    /// The terms of `blade` at rotor speed `speed` on the DOFs of `held`.
+    fn new(blade: &CoupledBlade, speed: f64, held: &CoupledMatrices) -> Self {
+        let g = assemble_coupled_gyroscopic(blade, speed, SHAPE_ELEMENTS);
+        let n = held.mass.len();
+        let mut flap = vec![false; n];
+        for node in &held.dofs {
+            for slot in [Component::Flap, Component::FlapSlope] {
+                if let Some(i) = node[slot as usize] {
+                    flap[i] = true;
+                }
+            }
+        }
+        let matrix = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| match (flap[i], flap[j]) {
+                        (false, true) => -g.matrix[i][j],
+                        (true, false) => g.matrix[i][j],
+                        _ => 0.0,
+                    })
+                    .collect()
+            })
+            .collect();
+        // The hub is in-plane: `S[f][hub]` = `G[f][hub]` for a flap DOF f.
+        RealCoriolis { matrix, hub: g.hub }
+    }
 }
 
 /// Weights of one node of the shape FEM in [`MotionSplit::weighted`].
@@ -168,9 +233,13 @@ impl MotionSplit {
         let one = assemble_coupled_collective(blade, 1, 0.0, speed, SHAPE_ELEMENTS);
         let n = held.mass.len();
         let coupling = (0..n).map(|i| one.mass[i][n]).collect();
+        let coriolis = (blade.precone() != 0.0).then(|| RealCoriolis::new(blade, speed, &held));
         let band = bandwidths(n, |i, j| {
+            let s = coriolis.as_ref().map_or(0.0, |c| c.matrix[i][j]);
             if held.mass[i][j] != 0.0 {
                 held.mass[i][j]
+            } else if s != 0.0 {
+                s
             } else {
                 held.stiffness[i][j]
             }
@@ -178,12 +247,18 @@ impl MotionSplit {
         let nodes = node_weights(blade, &held.nodes);
         MotionSplit {
             held,
+            coriolis,
             coupling,
             axis_inertia: one.mass[n][n],
             held_frequencies: Vec::new(),
             band,
             nodes,
         }
+    }
+
+    /// The blade's inertia about the rotor axis (coned when preconed), kg m^2.
+    pub(crate) fn axis_inertia(&self) -> f64 {
+        self.axis_inertia
     }
 
     /// Length of [`Self::weighted`]: three entries per node.
@@ -232,6 +307,64 @@ impl MotionSplit {
         self.held_mode_near(omega * omega)
     }
 
+    /// The held-hub dynamic stiffness K - w2 M (+ omega S when preconed),
+    /// factored.
+    fn dynamic(&self, w2: f64) -> Option<BandLu> {
+        let n = self.held.mass.len();
+        let omega = w2.max(0.0).sqrt();
+        BandLu::new(n, self.band, |i, j| {
+            let s = self
+                .coriolis
+                .as_ref()
+                .map_or(0.0, |c| omega * c.matrix[i][j]);
+            self.held.stiffness[i][j] - w2 * self.held.mass[i][j] + s
+        })
+    }
+
+    /// The squared frequency of the held-hub vector `x`: the Rayleigh
+    /// quotient, or for a preconed blade the square of the positive root of
+    /// x^T (K - omega^2 M + omega S) x = 0.
+    fn quotient(&self, x: &[f64]) -> f64 {
+        let (k, m) = (
+            quadratic(&self.held.stiffness, self.band, x),
+            quadratic(&self.held.mass, self.band, x),
+        );
+        match &self.coriolis {
+            None => k / m,
+            Some(c) => {
+                let s = quadratic(&c.matrix, self.band, x);
+                let omega = (s + (s * s + 4.0 * m * k.max(0.0)).sqrt()) / (2.0 * m);
+                omega * omega
+            }
+        }
+    }
+
+    /// The load of a unit hub rotation on the held blade per omega^2 at
+    /// `omega`: c, less s / omega for a preconed blade.
+    fn hub_load(&self, omega: f64) -> Vec<f64> {
+        match &self.coriolis {
+            None => self.coupling.clone(),
+            Some(c) => self
+                .coupling
+                .iter()
+                .zip(&c.hub)
+                .map(|(a, s)| a - s / omega)
+                .collect(),
+        }
+    }
+
+    /// Per-blade hub dynamic stiffness of a preconed blade at `omega`
+    /// (rad/s), N m/rad: -omega^2 I_axis - omega^2 l^T q with l the
+    /// [`Self::hub_load`] and q the blades' response to the hub rotation.
+    pub(crate) fn preconed_hub_stiffness(&self, omega: f64) -> Option<f64> {
+        let w2 = omega * omega;
+        let load = self.hub_load(omega);
+        let rhs: Vec<f64> = load.iter().map(|l| w2 * l).collect();
+        let q = self.dynamic(w2)?.solve(&rhs)?;
+        let work: f64 = load.iter().zip(&q).map(|(l, x)| l * x).sum();
+        Some(-w2 * (self.axis_inertia + work))
+    }
+
     /// The held-hub mode nearest the eigenvalue `w2` (rad^2/s^2) and its
     /// Rayleigh quotient, by inverse iteration on one factorization.
     fn held_mode_near(&self, w2: f64) -> (Vec<f64>, f64) {
@@ -239,9 +372,7 @@ impl MotionSplit {
         // Shifted just below the eigenvalue: the system is regular and the
         // nearest mode dominates the solution by the ratio of the gaps.
         let shift = w2 * (1.0 - 1e-9);
-        let a = BandLu::new(n, self.band, |i, j| {
-            self.held.stiffness[i][j] - shift * self.held.mass[i][j]
-        });
+        let a = self.dynamic(shift);
         let mut x = vec![1.0; n];
         for _ in 0..INVERSE_STEPS {
             let rhs = product(&self.held.mass, self.band, &x);
@@ -254,8 +385,7 @@ impl MotionSplit {
                 None => break,
             }
         }
-        let lambda = quadratic(&self.held.stiffness, self.band, &x)
-            / quadratic(&self.held.mass, self.band, &x);
+        let lambda = self.quotient(&x);
         (x, lambda)
     }
 
@@ -285,9 +415,9 @@ impl MotionSplit {
     /// What the blades do in a collective mode at `omega` (rad/s) on a free
     /// hub: the held-hub mode there if `omega` is one (see [`HELD_MATCH`]
     /// and [`SAME_FREQUENCY`]), else the blades' response to the hub's
-    /// rotation, (K - omega^2 M) q = omega^2 c.
+    /// rotation, (K - omega^2 M) q = omega^2 c (with the Coriolis terms
+    /// of [`Self::hub_load`] when preconed).
     pub(crate) fn collective(&self, omega: f64) -> CollectiveMotion {
-        let n = self.held.mass.len();
         let w2 = omega * omega;
         let (mut x, lambda) = self.held_mode(omega);
         let held = self
@@ -303,7 +433,11 @@ impl MotionSplit {
             x = self.converged_held_mode(lambda);
         }
         if held || near {
-            let load: f64 = x.iter().zip(&self.coupling).map(|(a, c)| a * c).sum();
+            let load: f64 = x
+                .iter()
+                .zip(&self.hub_load(omega))
+                .map(|(a, c)| a * c)
+                .sum();
             let mass = quadratic(&self.held.mass, self.band, &x);
             return CollectiveMotion {
                 motion: self.motion(&x),
@@ -311,11 +445,8 @@ impl MotionSplit {
                 deflection: Deflection::Held(x),
             };
         }
-        let rhs: Vec<f64> = self.coupling.iter().map(|c| w2 * c).collect();
-        let response = BandLu::new(n, self.band, |i, j| {
-            self.held.stiffness[i][j] - w2 * self.held.mass[i][j]
-        })
-        .and_then(|a| a.solve(&rhs));
+        let rhs: Vec<f64> = self.hub_load(omega).iter().map(|c| w2 * c).collect();
+        let response = self.dynamic(w2).and_then(|a| a.solve(&rhs));
         let (motion, deflection) = match response {
             Some(q) => (self.motion(&q), Deflection::PerHubRotation(q)),
             None => (self.motion(&x), Deflection::Held(x)),

@@ -307,6 +307,7 @@ fn rebuild(m: &mut Model, r: usize, path: &str, value: f64) -> Result<(), SweepE
         flap_hinge: rotor.flap_hinge,
         pitch_link_stiffness: rotor.pitch_link_stiffness,
         pitch: rotor.pitch,
+        precone: rotor.precone,
     };
     let beams = RotorBeams::new(&rotor.sections, at).map_err(|e| SweepError::BadValue {
         path: path.to_string(),

@@ -36,8 +36,8 @@
 
 use super::hub_branch::{hub_frequency_scale, HubBranch};
 use super::modes::{
-    check_frequency_limit, lumped_torques, normalise, start_vectors, AnalysisError, Method,
-    ModalResult, Mode, ModeKind, Selection, SolverInfo,
+    check_frequency_limit, lumped_torques, normalise, refuse_precone, start_vectors, AnalysisError,
+    Method, ModalResult, Mode, ModeKind, Selection, SolverInfo,
 };
 use crate::assembly::reduced::{ReducedTree, NO_PARENT};
 use crate::elements::rotating_beam::frequencies::Trial;
@@ -498,6 +498,10 @@ pub fn refuse_planetaries(model: &Model) -> Result<(), AnalysisError> {
 /// Natural modes of `model` by the TMM.
 pub fn modes(model: &Model, selection: Selection) -> Result<ModalResult, AnalysisError> {
     refuse_planetaries(model)?;
+    refuse_precone(
+        model,
+        "the TMM (the transfer matrix of a coned blade is not derived)",
+    )?;
     let tree = ReducedTree::new(model);
     let mut tmm = Tmm::new(&tree);
     let mut ws = Workspace::default();

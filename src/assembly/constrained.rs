@@ -21,6 +21,8 @@
 //! the planet spin is a physical DOF of its own (after the blade DOFs).
 
 use crate::elements::rotating_beam::coupled::fem::assemble_coupled_collective;
+use crate::elements::rotating_beam::coupled::precone::assemble_coupled_gyroscopic;
+use crate::elements::rotating_beam::coupled::Component;
 use crate::elements::rotating_beam::{assemble_collective, BeamMatrices};
 use crate::elements::shaft::linear_element;
 use crate::model::planetary::PlanetSpin;
@@ -54,6 +56,21 @@ pub struct BladeBlock {
     /// Columns of row i of `stiffness` and `mass` outside `band[i]` are
     /// zero (the element matrices are banded): quadratic forms skip them.
     pub band: Vec<std::ops::Range<usize>>,
+    /// Which blade DOFs are flap (w, w'); the others move in the rotor plane.
+    pub flap: Vec<bool>,
+    /// The Coriolis terms of a preconed blade (`None` without precone).
+    pub gyroscopic: Option<BladeGyroscopic>,
+}
+
+/// The Coriolis terms of N preconed blades in collective motion
+/// (`coupled::precone`): M q_tt + G q_t + K q = 0 with the skew G.
+#[derive(Clone, Debug)]
+pub struct BladeGyroscopic {
+    /// N G_blade on the blade DOFs (lag-flap), kg/s.
+    pub matrix: Vec<Vec<f64>>,
+    /// N `G[i][hub]` per blade DOF (flap DOFs only; `G[hub][i]` is its
+    /// negative), kg m/s.
+    pub hub: Vec<f64>,
 }
 
 /// One row of the incidence matrix: strain = sum coeff * `theta[dof]`, stiffness k.
@@ -202,6 +219,8 @@ impl ConstrainedSystem {
                 coupling: (0..hub_q).map(|i| c.mass[i][hub_q]).collect(),
                 stations: c.nodes.clone(),
                 rigid_inertia,
+                flap: c.flap,
+                gyroscopic: c.gyroscopic,
             });
         }
         for gear in &model.gears {
@@ -314,6 +333,43 @@ impl ConstrainedSystem {
                 }
             }
         }
+    }
+
+    /// Whether the model has Coriolis terms (a preconed rotor).
+    pub fn is_gyroscopic(&self) -> bool {
+        self.blades.iter().any(|b| b.gyroscopic.is_some())
+    }
+
+    /// Reduced Coriolis matrix T^T G T as skew triplets (both triangles;
+    /// empty without precone).
+    pub fn gyroscopic_triplets(&self) -> Vec<(usize, usize, f64)> {
+        let mut out = Vec::new();
+        for b in &self.blades {
+            let Some(g) = &b.gyroscopic else { continue };
+            self.block(&b.dofs, &g.matrix, &mut out);
+            for (i, &di) in b.dofs.iter().enumerate() {
+                for &(qi, ci) in &self.physical_to_q[di] {
+                    for &(qh, ch) in &self.physical_to_q[b.hub] {
+                        out.push((qi, qh, g.hub[i] * ci * ch));
+                        out.push((qh, qi, -g.hub[i] * ci * ch));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Per generalized coordinate: whether it is a blade's flap DOF.
+    pub fn flap_coordinates(&self) -> Vec<bool> {
+        let mut out = vec![false; self.n];
+        for b in &self.blades {
+            for (&d, &flap) in b.dofs.iter().zip(&b.flap) {
+                for &(q, _) in &self.physical_to_q[d] {
+                    out[q] |= flap;
+                }
+            }
+        }
+        out
     }
 
     /// Reduced mass T^T M T as symmetric triplets (both triangles).
@@ -511,27 +567,57 @@ struct Collective {
     stiffness: Vec<Vec<f64>>,
     nodes: Vec<f64>,
     hub: Option<usize>,
+    flap: Vec<bool>,
+    gyroscopic: Option<BladeGyroscopic>,
 }
 
 /// The collective blade matrices of `rotor` on a hub of zero own inertia:
-/// lag alone, or lag and flap coupled when the pitch couples them (the blade
-/// DOFs differ only in number).
+/// lag alone, or lag and flap coupled when the pitch or the precone couples
+/// them (the blade DOFs differ only in number).
 fn collective_matrices(rotor: &crate::model::Rotor, speed: f64, elements: usize) -> Collective {
     match &rotor.beams.coupled {
         None => assemble_collective(&rotor.beams.lag, rotor.blades, 0.0, speed, elements).into(),
         Some(blade) => {
-            assemble_coupled_collective(blade, rotor.blades, 0.0, speed, elements).into()
+            let c = assemble_coupled_collective(blade, rotor.blades, 0.0, speed, elements);
+            let mut flap = vec![false; c.hub.unwrap_or(c.mass.len())];
+            for node in &c.dofs {
+                for slot in [Component::Flap, Component::FlapSlope] {
+                    if let Some(i) = node[slot as usize] {
+                        flap[i] = true;
+                    }
+                }
+            }
+            let gyroscopic = (blade.precone() != 0.0).then(|| {
+                let nb = rotor.blades as f64;
+                let g = assemble_coupled_gyroscopic(blade, speed, elements);
+                BladeGyroscopic {
+                    matrix: g
+                        .matrix
+                        .iter()
+                        .map(|row| row.iter().map(|v| nb * v).collect())
+                        .collect(),
+                    hub: g.hub.iter().map(|v| nb * v).collect(),
+                }
+            });
+            Collective {
+                flap,
+                gyroscopic,
+                ..c.into()
+            }
         }
     }
 }
 
 impl<const D: usize> From<BeamMatrices<D>> for Collective {
     fn from(c: BeamMatrices<D>) -> Self {
+        let blade_dofs = c.hub.unwrap_or(c.mass.len());
         Collective {
             mass: c.mass,
             stiffness: c.stiffness,
             nodes: c.nodes,
             hub: c.hub,
+            flap: vec![false; blade_dofs],
+            gyroscopic: None,
         }
     }
 }

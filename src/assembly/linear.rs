@@ -61,6 +61,9 @@ impl Default for LinearParams {
 /// Why a linear model could not be built. Messages name the element and the fix.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LinearizeError {
+    /// A preconed rotor: its Coriolis terms are not in the state-space model.
+    #[error(transparent)]
+    Precone(#[from] crate::analysis::AnalysisError),
     /// The speed ratio is not positive and finite.
     #[error("speed ratio {0} is not a positive finite number; give --speed > 0 (1 = the reference speed)")]
     BadSpeed(f64),
@@ -218,6 +221,10 @@ pub(crate) fn name_hint<'a>(given: &str, names: impl Iterator<Item = &'a str> + 
 /// See [`LinearizeError`]: bad speed or element counts, unknown or fixed
 /// nodes, unknown shafts, massless degrees of freedom.
 pub fn linearize(model: &Model, params: &LinearParams) -> Result<LinearModel, LinearizeError> {
+    crate::analysis::modes::refuse_precone(
+        model,
+        "the linearization (its state-space model has no gyroscopic terms)",
+    )?;
     if !(params.speed.is_finite() && params.speed > 0.0) {
         return Err(LinearizeError::BadSpeed(params.speed));
     }

@@ -24,11 +24,13 @@ impl From<MethodArg> for Method {
 }
 
 /// The solver asked for, or by default the TMM for trees and the FEM for
-/// models with planetary gear sets (the TMM needs a tree).
+/// models with planetary gear sets (the TMM needs a tree) or a preconed
+/// rotor (the TMM has no coned blade).
 pub fn choose_method(method: Option<MethodArg>, model: &rotordrive::model::Model) -> Method {
+    let preconed = model.rotors.iter().any(|r| r.precone != 0.0);
     match method {
         Some(m) => m.into(),
-        None if model.planetaries.is_empty() => Method::Tmm,
+        None if model.planetaries.is_empty() && !preconed => Method::Tmm,
         None => Method::Fem,
     }
 }

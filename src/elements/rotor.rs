@@ -59,6 +59,8 @@ pub struct Attachment {
     pub pitch_link_stiffness: Option<f64>,
     /// Collective pitch, rad.
     pub pitch: f64,
+    /// Precone, rad (positive up; 0 for none): see `coupled::precone`.
+    pub precone: f64,
 }
 
 /// The beams of one blade, built once when the model is validated.
@@ -91,6 +93,14 @@ pub enum RotorBeamsError {
     /// A pitched blade whose lag and flap beams cannot be coupled.
     #[error(transparent)]
     Coupled(#[from] CoupledBladeError),
+    /// Precone on a blade whose lag and flap (or torsion) are coupled by
+    /// pitch, twist or a mass-axis offset: the analyses take precone on
+    /// blades whose lag and flap are coupled only by the Coriolis terms.
+    #[error("precone together with pitch or twist (on sections with EI_lag != EI_flap) or a mass-axis offset is not taken: the modes of such a blade have lag and flap neither in phase nor in quadrature, which the analyses do not represent; give the precone, or the pitch, twist and offset, not both (the library's `coupled::precone` solves the frequencies of both together)")]
+    PreconeWithCoupling,
+    /// Precone on a blade with torsion data.
+    #[error("precone on a blade with torsion data (gj, polar_inertia) is not taken: the coned blade's torsion-bending terms are not derived; give the precone or the torsion data, not both")]
+    PreconeWithTorsion,
 }
 
 impl RotorBeams {
@@ -112,12 +122,22 @@ impl RotorBeams {
         };
         let lag = bending(lag_start, at.lag_hinge, |s| s.ei_lag)?;
         let flap = bending(flap_start, at.flap_hinge, |s| s.ei_flap)?;
-        let coupled = coupled_blade(sections, at, &lag, &flap)?;
+        let mut coupled = coupled_blade(sections, at, &lag, &flap)?;
+        let torsion = torsion_beam(sections, lag_start, at);
+        if at.precone != 0.0 {
+            if coupled.is_some() {
+                return Err(RotorBeamsError::PreconeWithCoupling);
+            }
+            if torsion.is_some() {
+                return Err(RotorBeamsError::PreconeWithTorsion);
+            }
+            coupled = Some(unpitched(&lag, &flap)?.with_precone(at.precone)?);
+        }
         Ok(RotorBeams {
             lag,
             flap,
             coupled,
-            torsion: torsion_beam(sections, lag_start, at),
+            torsion,
             inboard_inertia: inboard_inertia(sections, lag_start),
         })
     }
@@ -130,13 +150,21 @@ impl RotorBeams {
     pub fn coned(&self, precone: f64) -> Result<CoupledBlade, CoupledBladeError> {
         let blade = match &self.coupled {
             Some(b) => b.clone(),
-            None => {
-                let pitch = vec![[0.0; 2]; self.lag.intervals().len()];
-                CoupledBlade::new(self.lag.clone(), self.flap.clone(), pitch)?
-            }
+            None => unpitched(&self.lag, &self.flap)?,
         };
         blade.with_precone(precone)
     }
+
+    /// The precone of the blade, rad (0 for none).
+    pub fn precone(&self) -> f64 {
+        self.coupled.as_ref().map_or(0.0, CoupledBlade::precone)
+    }
+}
+
+/// Lag and flap on the same stations as one coupled blade without pitch.
+fn unpitched(lag: &Blade, flap: &Blade) -> Result<CoupledBlade, CoupledBladeError> {
+    let pitch = vec![[0.0; 2]; lag.intervals().len()];
+    CoupledBlade::new(lag.clone(), flap.clone(), pitch)
 }
 
 /// The coupled bending blade, if the structural pitch (collective plus twist)

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use super::document::RawModel;
 use super::raw::RawName;
-use crate::elements::rotor::{Attachment, RotorBeams};
+use crate::elements::rotor::{Attachment, RotorBeams, RotorBeamsError};
 use crate::model::{Gear, Model, Node, NodeId, Planetary, Reference, Rotor, Shaft};
 use crate::text::closest;
 
@@ -343,15 +343,22 @@ fn resolve_rotors(
             flap_hinge: r.flap_hinge,
             pitch_link_stiffness: r.pitch_link_stiffness,
             pitch: r.pitch,
+            precone: r.precone,
         };
         let beams = match RotorBeams::new(&r.sections, attachment) {
             Ok(b) => b,
             Err(e) => {
+                let fix = match e {
+                    RotorBeamsError::PreconeWithCoupling | RotorBeamsError::PreconeWithTorsion => {
+                        "remove `precone`, or the keys the message names"
+                    }
+                    _ => "check the sections and hinge offsets",
+                };
                 raw.error(
                     &r.at,
                     Some(element),
                     format!("the blade cannot be built: {e}"),
-                    "check the sections and hinge offsets",
+                    fix,
                 );
                 continue;
             }
@@ -367,6 +374,7 @@ fn resolve_rotors(
             flap_hinge: r.flap_hinge,
             pitch_link_stiffness: r.pitch_link_stiffness,
             pitch: r.pitch,
+            precone: r.precone,
             beams,
             tags: r.tags.clone(),
             origin: raw.origin(&r.at),

@@ -27,6 +27,7 @@ const ROTOR_KEYS: &[&str] = &[
     "flap_hinge",
     "pitch_link_stiffness",
     "pitch",
+    "precone",
     "tags",
     "aero",
     "source",
@@ -62,6 +63,8 @@ pub struct RawRotor {
     pub pitch_link_stiffness: Option<f64>,
     /// Collective pitch, rad.
     pub pitch: f64,
+    /// Precone, rad.
+    pub precone: f64,
     /// Tags.
     pub tags: Vec<String>,
 }
@@ -159,21 +162,18 @@ pub fn read_rotor(
         );
         f.raw("mass_offset");
     }
-    // Precone is solved by the library only (docs/rotor.md, "Precone
-    // (library)"): refused here rather than silently ignored.
-    if f.has("precone") {
-        sink.error(
-            f.span_of("precone"),
-            Some(f.element()),
-            "`precone`: the analyses of a model file do not take precone yet; its Coriolis \
-             coupling of lag, flap and the hub is solved by the library \
-             (`elements::rotating_beam::coupled::precone`)",
-            "remove the key (the blades' axes then lie in the rotor plane); for a hingeless \
-             blade without pitch on a drive train, `cargo run --release --example bo105_precone -- FILE DEGREES` \
-             gives the frequencies with precone (docs/rotor.md, \"Precone (library)\")",
-        );
-        f.raw("precone");
-    }
+    let precone = match f.quantity(sink, "precone", Quantity::Angle) {
+        Some((b, span)) if b.abs() >= MAX_ANGLE => {
+            sink.error(
+                span,
+                Some(f.element()),
+                format!("precone {} deg is not within +-90 deg", sig(b.to_degrees(), 4)),
+                "give the angle of the blade axis above the rotor plane, e.g. precone = \"2.5 deg\"",
+            );
+            0.0
+        }
+        found => found.map_or(0.0, |x| x.0),
+    };
     let sections = match f.raw("sections") {
         None => {
             f.missing(
@@ -281,6 +281,7 @@ pub fn read_rotor(
         flap_hinge: flap_hinge.map(|h| h.0),
         pitch_link_stiffness,
         pitch,
+        precone,
         tags,
     })
 }

@@ -5,6 +5,9 @@ use crate::input::{Diagnostic, LoadError};
 /// Why a scenario could not be loaded or run.
 #[derive(Debug, thiserror::Error)]
 pub enum SimulateError {
+    /// A preconed rotor: the simulation has no Coriolis terms.
+    #[error(transparent)]
+    Precone(#[from] crate::analysis::AnalysisError),
     /// The scenario file could not be read.
     #[error("error: cannot read scenario file `{path}`: {source}")]
     Io {

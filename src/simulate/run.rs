@@ -73,6 +73,10 @@ pub fn prepare<'a>(
     model: &'a Model,
     scenario: &'a Scenario,
 ) -> Result<Prepared<'a>, SimulateError> {
+    crate::analysis::modes::refuse_precone(
+        model,
+        "the time simulation (its blade model has no Coriolis terms)",
+    )?;
     let loops = willis_rows(model)?;
     let set = &scenario.settings;
     // Shaft discretisation resolves the Nyquist frequency of the output step.

@@ -68,4 +68,14 @@ impl RotorOnDriveTrain {
             f1 = self.ei_flap[1],
         )
     }
+
+    /// The model file with the blades turned up out of the rotor plane by
+    /// `degrees` of precone.
+    pub fn toml_with_precone(&self, degrees: f64) -> String {
+        self.toml().replacen(
+            "name = \"rotor\"\n",
+            &format!("name = \"rotor\"\nprecone = \"{degrees} deg\"\n"),
+            1,
+        )
+    }
 }

@@ -2,7 +2,8 @@
 """Reference frequencies of preconed rotors for the unit tests of
 `elements::rotating_beam::coupled::precone` (precone_tests.rs: the tapered fixture blade, three
 blades, free hub and hub on a spring) and for tests/rotor_precone.rs (the Bo105 blades at 2.5 deg,
-four blades on a condensed drive train: a spring k_DT to a free inertia J_DT).
+four blades on a condensed drive train: a spring k_DT to a free inertia J_DT), with the lag share
+of the kinetic energy of each collective Bo105 mode (tests/precone_model.rs: lag or flap).
 
 Usage (numpy, scipy):
     /work/main/bench/.venv/bin/python tests/reference/precone_refs.py
@@ -159,6 +160,30 @@ def rotor(per_interval, hub_spring, drive_train=None):
     return first_order_frequencies(*rotor_matrices(blade(per_interval), hub_spring, drive_train))
 
 
+def collective_lag_shares(per_interval, limit, **kw):
+    """(omega, lag share) of every collective mode below `limit` rad/s: the blades' kinetic
+    energy int m |v|^2 over int m (|v|^2 + |w|^2) of blade 1 in the complex eigenvector (all
+    blades alike in a collective mode), scipy.linalg.eig with eigenvectors."""
+    M, K, G = rotor_matrices(blade(per_interval), **kw)
+    n = len(M)
+    first = np.block([[np.zeros((n, n)), np.eye(n)], [-solve(M, K), -solve(M, G)]])
+    lam, vec = eig(first)
+    y = len(blade(per_interval)[0])
+    m1 = M[:y, :y]
+    lag = [i for i in range(y) if i % 4 in (0, 1)]
+    flap = [i for i in range(y) if i % 4 in (2, 3)]
+    out = []
+    for k in np.argsort(lam.imag):
+        if not 1e-3 < lam[k].imag < limit:
+            continue
+        b = [vec[j * y:(j + 1) * y, k] for j in range(CASE["blades"])]
+        if max(np.linalg.norm(x - b[0]) for x in b) > 1e-6 * np.linalg.norm(b[0]):
+            continue  # cyclic: the blades differ
+        energy = [float(np.real(np.conj(b[0][s]) @ m1[np.ix_(s, s)] @ b[0][s])) for s in (lag, flap)]
+        out.append([float(lam[k].imag), energy[0] / sum(energy)])
+    return out
+
+
 def extrapolated(meshes, count, **kw):
     """Richardson (h^4) over three meshes doubling: the last extrapolation and the
     difference of the two (the reference's own error)."""
@@ -194,7 +219,10 @@ def main():
     (OUT / "precone_rotor.json").write_text(json.dumps(result, indent=1))
     CASE.update(BO105)
     e2, err = extrapolated((16, 32, 64), 12, hub_spring=0.0, drive_train=BO105_DRIVE_TRAIN)
-    bo105 = {"case": dict(CASE), "drive_train": BO105_DRIVE_TRAIN, "omega": list(e2), "own_error": err}
+    shares = collective_lag_shares(32, 150.0, hub_spring=0.0, drive_train=BO105_DRIVE_TRAIN)
+    bo105 = {"case": dict(CASE), "drive_train": BO105_DRIVE_TRAIN, "omega": list(e2), "own_error": err,
+             "collective_lag_share": shares}
+    print(f"Bo105 condensed: collective (omega, lag share) = {shares}")
     print(f"Bo105 condensed: omega (rad/s) = {np.array2string(e2, precision=10)}; own error {err:.1e}")
     (OUT / "precone_bo105.json").write_text(json.dumps(bo105, indent=1))
 

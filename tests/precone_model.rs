@@ -1,0 +1,301 @@
+//! Precone in the model file: `rotordrive modes` by the FEM on preconed
+//! rotors against an independent FEM of the whole rotor, against the
+//! library's preconed rotor on every hub support, and in the limit of no
+//! precone against the TMM; the analyses that do not take precone refuse
+//! it (docs/rotor.md, "Precone").
+
+mod common;
+
+use common::rotor::RotorOnDriveTrain;
+use common::{model, rel, rotordrive, solve};
+use rotordrive::analysis::{BladeMotion, Method, ModalResult, RotorSymmetry, Selection};
+use rotordrive::elements::rotating_beam::coupled::{
+    precone_collective_frequencies, precone_held_frequencies, HubSupport,
+};
+use rotordrive::model::Model;
+use serde_json::Value;
+use std::f64::consts::TAU;
+
+/// Blade elements of the model-file FEM (`assembly::constrained::BLADE_ELEMENTS`).
+const BLADE_ELEMENTS: usize = 80;
+
+/// The Bo105 blades of `models/bo105_elastic.toml` on the condensed drive
+/// train of `tests/reference/precone_refs.py` (its `BO105_DRIVE_TRAIN`).
+fn bo105() -> RotorOnDriveTrain {
+    RotorOnDriveTrain {
+        speed: 44.4,
+        hub: 8.7,
+        k_dt: 4.57385022e5,
+        j_dt: 201.345040,
+        blades: 4,
+        span: [0.2, 4.91],
+        mass: [5.5634; 2],
+        ei_lag: [96555.0; 2],
+        ei_flap: [33205.0; 2],
+    }
+}
+
+fn reference() -> Value {
+    let text = std::fs::read_to_string("tests/reference/precone/precone_bo105.json").unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// Elastic modes below `hz` by the FEM.
+fn fem_modes(model: &Model, hz: f64) -> ModalResult {
+    solve(model, Method::Fem, Selection::MaxFrequency(hz))
+}
+
+/// Angular frequencies (rad/s) of the elastic modes with the given symmetry.
+fn omegas(result: &ModalResult, cyclic: bool) -> Vec<f64> {
+    result
+        .modes
+        .iter()
+        .filter(|m| !m.rigid && (m.kind.symmetry == Some(RotorSymmetry::Cyclic)) == cyclic)
+        .map(|m| TAU * m.frequency_hz)
+        .collect()
+}
+
+/// The preconed Bo105 (2.5 deg) from its model file against
+/// `tests/reference/precone_refs.py`: the reference's own FEM of the whole
+/// rotor written from the energies (all four blades, the hub and J_DT, one
+/// general eigen-solve of the first-order form, Richardson over 16, 32 and
+/// 64 elements, its own error 2e-8). The first 12 elastic modes, collective
+/// once and cyclic three times, within 1e-7 (80 elements are within 1e-9
+/// of converged; the reference's error sets the bound; measured below
+/// 2e-8); precone moves them by 1e-3 and more.
+#[test]
+fn preconed_bo105_model_meets_the_independent_reference() {
+    let model = model(&bo105().toml_with_precone(2.5));
+    let result = fem_modes(&model, 22.5);
+    let want = numbers(&reference()["omega"]);
+    let got: Vec<f64> = result
+        .modes
+        .iter()
+        .filter(|m| !m.rigid)
+        .map(|m| TAU * m.frequency_hz)
+        .collect();
+    assert_eq!(got.len(), want.len(), "{got:?}");
+    for (g, w) in got.iter().zip(&want) {
+        assert!(rel(*g, *w) < 1e-7, "{g} rad/s against {w}");
+    }
+    // Each held-hub mode three times (N - 1 cyclic patterns), below 22.5
+    // Hz: L1, F1, F2.
+    assert_eq!(omegas(&result, true).len(), 9);
+    assert_eq!(omegas(&result, false).len(), 3);
+}
+
+/// What each collective mode is, against the reference's lag share of the
+/// blades' kinetic energy (its complex eigenvectors on 32 elements): lag
+/// where the share is at least a half. The 3.106/rev mode is 55 % lag: the
+/// precone mixes the collective F2 with RD_L2 (docs/rotor.md). Frequencies
+/// within 1e-6 (the reference's 32 elements are within 1e-7 of converged).
+#[test]
+fn preconed_bo105_modes_are_named_by_their_kinetic_energy() {
+    let model = model(&bo105().toml_with_precone(2.5));
+    let result = fem_modes(&model, 23.0);
+    let collective: Vec<_> = result
+        .modes
+        .iter()
+        .filter(|m| !m.rigid && m.kind.symmetry == Some(RotorSymmetry::Collective))
+        .collect();
+    let shares = reference()["collective_lag_share"].clone();
+    let shares = shares.as_array().unwrap();
+    assert_eq!(collective.len(), shares.len());
+    let labels: Vec<&str> = collective.iter().map(|m| m.kind.label.as_str()).collect();
+    assert_eq!(labels, ["RD_L1", "F1", "RD_L2", "RD_L3"]);
+    for (mode, share) in collective.iter().zip(shares) {
+        let [omega, lag] = [0, 1].map(|i| share[i].as_f64().unwrap());
+        assert!(rel(TAU * mode.frequency_hz, omega) < 1e-6, "{mode:?}");
+        let want = if lag >= 0.5 {
+            BladeMotion::Lag
+        } else {
+            BladeMotion::Flap
+        };
+        assert_eq!(mode.kind.blade_motion, Some(want), "share {lag}");
+    }
+}
+
+/// The Bo105 blades at 4 deg precone on the hub (8.7 kg m^2) with `support`
+/// (model text of the nodes and shafts besides the hub).
+fn bo105_on(support: &str) -> String {
+    format!(
+        r#"
+        [reference]
+        node = "hub"
+        speed = 44.4
+        [[node]]
+        name = "hub"
+        inertia = 8.7
+        {support}
+        [[rotor]]
+        name = "rotor"
+        hub = "hub"
+        blades = 4
+        root = 0.2
+        tip = 4.91
+        precone = "4 deg"
+        sections = [
+          {{ r = 0.2, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 }},
+          {{ r = 4.91, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 }},
+        ]
+        "#
+    )
+}
+
+/// The model file's preconed rotor is the library's on each hub support:
+/// free (the hub alone), grounded (a spring to a fixed node) and the
+/// condensed drive train. Same elements, two reductions (the model's
+/// rigid-body motion eliminated on a pivot coordinate, against the
+/// library's twist-and-spin coordinates) and the model's frequencies read
+/// back from the mode shapes: rounding, 1e-9.
+#[test]
+fn preconed_model_is_the_library_rotor_on_every_support() {
+    let (k, j) = (4.57385022e5, 201.345040);
+    let spring_to = |node: &str, extra: &str| {
+        format!(
+            "[[node]]\nname = \"{node}\"\ninertia = {j}\n{extra}\n\
+             [[shaft]]\nname = \"k\"\nbetween = [\"hub\", \"{node}\"]\nstiffness = {k}\n"
+        )
+    };
+    let cases = [
+        (
+            spring_to("drive train", ""),
+            HubSupport::Condensed {
+                stiffness: k,
+                inertia: j,
+            },
+        ),
+        (
+            spring_to("ground", "fixed = true"),
+            HubSupport::Grounded { stiffness: k },
+        ),
+        (String::new(), HubSupport::Free),
+    ];
+    for (support_text, support) in cases {
+        let model = model(&bo105_on(&support_text));
+        let r = &model.rotors[0];
+        let blade = r.beams.coupled.as_ref().expect("the coned blade");
+        let result = fem_modes(&model, 30.0);
+        let collective = omegas(&result, false);
+        let library = precone_collective_frequencies(
+            blade,
+            r.blades,
+            model.nodes[r.hub].inertia,
+            support,
+            model.reference.speed,
+            BLADE_ELEMENTS,
+            collective.len(),
+        )
+        .unwrap();
+        assert!(collective.len() >= 3, "{support:?}: {collective:?}");
+        assert_eq!(collective.len(), library.len(), "{support:?}");
+        for (a, b) in collective.iter().zip(&library) {
+            assert!(rel(*a, *b) < 1e-9, "{support:?}: {a} against {b}");
+        }
+        let cyclic = omegas(&result, true);
+        let held = precone_held_frequencies(
+            blade,
+            model.reference.speed,
+            BLADE_ELEMENTS,
+            cyclic.len() / 3,
+        )
+        .unwrap();
+        assert_eq!(cyclic.len(), 3 * held.len(), "{support:?}");
+        for (k, a) in cyclic.iter().enumerate() {
+            let b = held[k / 3];
+            assert!(rel(*a, b) < 1e-9, "{support:?}: cyclic {a} against {b}");
+        }
+    }
+}
+
+/// A vanishing precone (1e-4 deg: its effect is of order beta^2, 1e-12) is
+/// the rotor without precone, solved by the TMM: the same modes with the
+/// same names, frequencies within 1e-6 (80 cubic elements against exact
+/// transfer matrices: of order 1e-8 on these modes).
+#[test]
+fn vanishing_precone_is_the_unconed_rotor() {
+    let rotor = bo105();
+    let plain = solve(
+        &model(&rotor.toml()),
+        Method::Tmm,
+        Selection::MaxFrequency(30.0),
+    );
+    let coned = fem_modes(&model(&rotor.toml_with_precone(1e-4)), 30.0);
+    // Collective and cyclic flap coincide without precone: compare by name.
+    let key = |r: &ModalResult| {
+        let mut k: Vec<_> = r
+            .modes
+            .iter()
+            .map(|m| {
+                let named = format!(
+                    "{} {:?} {:?}",
+                    m.kind.label, m.kind.symmetry, m.kind.blade_motion
+                );
+                (named, m.frequency_hz)
+            })
+            .collect();
+        k.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        k
+    };
+    let (plain, coned) = (key(&plain), key(&coned));
+    assert_eq!(plain.len(), coned.len());
+    for (a, b) in plain.iter().zip(&coned) {
+        assert_eq!(a.0, b.0);
+        assert!(rel(b.1, a.1) < 1e-6 || a.1 == 0.0, "{a:?} / {b:?}");
+    }
+}
+
+/// The command line: a preconed model is solved by the FEM by default; the
+/// analyses without Coriolis terms refuse it with the rotor's file and line
+/// and exit code 2, as do precone angles out of range and precone together
+/// with a pitch that couples lag and flap.
+#[test]
+fn the_command_line_takes_precone_where_it_is_solved() {
+    let dir = std::env::temp_dir().join(format!("rotordrive-precone-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_string_lossy().into_owned()
+    };
+    let text = bo105().toml_with_precone(2.5);
+    let file = write("bo105.toml", &text);
+    let (code, out, err) = rotordrive(&["modes", &file, "--max-frequency", "10"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("by FEM") && out.contains("RD_L1"), "{out}");
+    let (code, _, err) = rotordrive(&["modes", &file, "--max-frequency", "10", "--method", "tmm"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("bo105.toml:") && err.contains("has precone") && err.contains("--method fem"),
+        "{err}"
+    );
+    let (code, _, err) = rotordrive(&["fit-drivetrain", &file]);
+    assert_eq!(code, 2);
+    assert!(err.contains("has precone"), "{err}");
+    let (code, _, err) = rotordrive(&["linearize", &file, "--input", "drive train"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("has precone"), "{err}");
+    let steep = write("steep.toml", &text.replace("2.5 deg", "95 deg"));
+    let (code, _, err) = rotordrive(&["modes", &steep, "--max-frequency", "10"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("precone 95"), "{err}");
+    let pitched = write(
+        "pitched.toml",
+        &text.replace("precone =", "pitch = \"8 deg\"\nprecone ="),
+    );
+    let (code, _, err) = rotordrive(&["modes", &pitched, "--max-frequency", "10"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("pitched.toml:") && err.contains("precone together with pitch"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
