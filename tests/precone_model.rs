@@ -283,6 +283,20 @@ fn the_command_line_takes_precone_where_it_is_solved() {
     let (code, _, err) = rotordrive(&["linearize", &file, "--input", "drive train"]);
     assert_eq!(code, 2);
     assert!(err.contains("has precone"), "{err}");
+    let (code, _, err) = rotordrive(&["control-design", &file, "--input", "drive train"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("has precone"), "{err}");
+    let scenario = write(
+        "step.toml",
+        "model = \"bo105.toml\"\n[simulation]\nduration = 0.1\nstep = 1.0e-3\n\
+         [[torque]]\nnode = \"drive train\"\nvalue = 100.0\n[output]\nnodes = [\"hub\"]\n",
+    );
+    let (code, _, err) = rotordrive(&["simulate", &scenario]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("has precone") && err.contains("simulation"),
+        "{err}"
+    );
     let steep = write("steep.toml", &text.replace("2.5 deg", "95 deg"));
     let (code, _, err) = rotordrive(&["modes", &steep, "--max-frequency", "10"]);
     assert_eq!(code, 2);
@@ -298,4 +312,84 @@ fn the_command_line_takes_precone_where_it_is_solved() {
         "{err}"
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The distinct elastic frequencies (Hz) of `result`, ascending (a cyclic
+/// mode's copies are one).
+fn distinct_hz(result: &ModalResult) -> Vec<f64> {
+    let mut hz: Vec<f64> = result
+        .modes
+        .iter()
+        .filter(|m| !m.rigid)
+        .map(|m| m.frequency_hz)
+        .collect();
+    hz.sort_by(f64::total_cmp);
+    hz.dedup();
+    hz
+}
+
+/// Step `j` of tracked lines: their distinct frequencies there (Hz),
+/// ascending (without precone, collective and cyclic flap are two lines at
+/// one frequency).
+fn at_step(lines: &[rotordrive::analysis::tracking::Line], j: usize) -> Vec<f64> {
+    let mut hz: Vec<f64> = lines.iter().filter_map(|l| l.frequency_hz[j]).collect();
+    hz.sort_by(f64::total_cmp);
+    hz.dedup();
+    hz
+}
+
+/// `sweep` over the precone of the shipped `bo105_precone.toml` (its full
+/// drive train): at 0 it is `bo105_elastic.toml` by the TMM (1e-6, as in
+/// [`vanishing_precone_is_the_unconed_rotor`]); at every value the tracked
+/// lines carry exactly the modes `modes` gives for the model with that
+/// precone (nothing lost or doubled by the tracking). Values beyond +-90
+/// deg are refused.
+#[test]
+fn precone_sweeps_on_the_shipped_model() {
+    use rotordrive::analysis::sweep::{apply, parse_target, sweep};
+    let coned = rotordrive::input::load_file("models/bo105_precone.toml").unwrap();
+    let plain = rotordrive::input::load_file("models/bo105_elastic.toml").unwrap();
+    let path = "rotor.main rotor.precone";
+    let values = [0.0, 2.5_f64.to_radians(), 5.0_f64.to_radians()];
+    let limit = Selection::MaxFrequency(25.0);
+    let swept = sweep(&coned, Method::Fem, path, &values, limit).unwrap();
+    let tmm = distinct_hz(&solve(&plain, Method::Tmm, limit));
+    let first = at_step(&swept.lines, 0);
+    assert_eq!(first.len(), tmm.len());
+    for (a, b) in first.iter().zip(&tmm) {
+        assert!(rel(*a, *b) < 1e-6, "{a} against {b}");
+    }
+    let target = parse_target(&coned, path).unwrap();
+    for (j, &beta) in values.iter().enumerate().skip(1) {
+        let here = apply(&coned, &target, beta, path).unwrap();
+        assert_eq!(here.rotors[0].precone, beta);
+        let here = distinct_hz(&fem_modes(&here, 25.0));
+        assert_eq!(at_step(&swept.lines, j), here, "precone {beta}");
+    }
+    let err = sweep(&coned, Method::Fem, path, &[1.6], limit).unwrap_err();
+    assert!(err.to_string().contains("within +-pi/2"), "{err}");
+}
+
+/// `campbell` on the preconed model solves every speed in full (its reduced
+/// fan-plot models have no Coriolis terms) and says so; at each speed the
+/// lines carry exactly the modes of `modes` at that speed.
+#[test]
+fn preconed_fan_plot_is_solved_per_speed() {
+    use rotordrive::analysis::campbell::{campbell, FanSolver};
+    let mut model = model(&bo105().toml_with_precone(2.5));
+    let speeds = [0.9, 1.0];
+    let limit = Selection::MaxFrequency(25.0);
+    let fan = campbell(&model, Method::Fem, &speeds, limit, &[1, 2, 3]).unwrap();
+    match &fan.solver {
+        FanSolver::PerSpeed(why) => assert!(why.contains("precone"), "{why}"),
+        other => panic!("{other:?}"),
+    }
+    let speed = model.reference.speed;
+    for (j, x) in speeds.iter().enumerate() {
+        model.reference.speed = speed * x;
+        assert_eq!(
+            at_step(&fan.lines, j),
+            distinct_hz(&fem_modes(&model, 25.0))
+        );
+    }
 }

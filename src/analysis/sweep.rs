@@ -5,6 +5,8 @@
 //! `shaft.<name>.stiffness`, `gear.<name>.mesh_stiffness`, `reference.speed`
 //! (rad/s), `rotor.<name>.lag_hinge.spring`, `rotor.<name>.flap_hinge.spring`,
 //! `rotor.<name>.pitch` (collective, rad: lag-flap coupling of the sections),
+//! `rotor.<name>.precone` (rad: lag, flap and the hub coupled by Coriolis,
+//! solved by the FEM),
 //! `rotor.<name>.mass_offset` (m, the same chordwise mass-axis offset on every
 //! section: torsion coupled with bending), or a scale factor on every section of a rotor: `rotor.<name>.ei_lag_scale`,
 //! `ei_flap_scale`, `mass_scale`. The limits are part of the range: an
@@ -39,6 +41,8 @@ pub enum Target {
     Pitch(usize),
     /// Mass-axis offset of every section of a rotor, m.
     MassOffset(usize),
+    /// Precone of a rotor, rad.
+    Precone(usize),
 }
 
 /// A section property scaled as a whole.
@@ -151,6 +155,7 @@ pub fn parse_target(model: &Model, path: &str) -> Result<Target, SweepError> {
                 "lag_hinge.spring",
                 "flap_hinge.spring",
                 "pitch",
+                "precone",
                 "mass_offset",
                 "ei_lag_scale",
                 "ei_flap_scale",
@@ -167,6 +172,7 @@ pub fn parse_target(model: &Model, path: &str) -> Result<Target, SweepError> {
                 "lag_hinge.spring" => Target::HingeSpring(r, true),
                 "flap_hinge.spring" => Target::HingeSpring(r, false),
                 "pitch" => Target::Pitch(r),
+                "precone" => Target::Precone(r),
                 "mass_offset" => Target::MassOffset(r),
                 "ei_lag_scale" => Target::SectionScale(r, SectionProperty::EiLag),
                 "ei_flap_scale" => Target::SectionScale(r, SectionProperty::EiFlap),
@@ -186,8 +192,12 @@ pub fn apply(model: &Model, target: &Target, value: f64, path: &str) -> Result<M
         value,
         help: help.to_string(),
     };
-    // A pitch may be negative (nose down), an offset aft; every other value is a size.
-    let signed = matches!(target, Target::Pitch(_) | Target::MassOffset(_));
+    // A pitch or precone may be negative (down), an offset aft; every other
+    // value is a size.
+    let signed = matches!(
+        target,
+        Target::Pitch(_) | Target::Precone(_) | Target::MassOffset(_)
+    );
     if value.is_nan() || (value < 0.0 && !signed) {
         return Err(bad(
             "give a value >= 0 (inf is allowed for inertias and stiffnesses)",
@@ -258,6 +268,13 @@ pub fn apply(model: &Model, target: &Target, value: f64, path: &str) -> Result<M
                 return Err(bad("the collective pitch is in rad, within +-pi/2"));
             }
             m.rotors[r].pitch = value;
+            rebuild(&mut m, r, path, value)?;
+        }
+        Target::Precone(r) => {
+            if value.is_nan() || value.abs() >= std::f64::consts::FRAC_PI_2 {
+                return Err(bad("the precone is in rad, within +-pi/2"));
+            }
+            m.rotors[r].precone = value;
             rebuild(&mut m, r, path, value)?;
         }
         Target::MassOffset(r) => {

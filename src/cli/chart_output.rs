@@ -12,7 +12,7 @@ use super::output::{emit, CliError};
 /// Solver and output options.
 #[derive(Args, Debug)]
 pub struct ChartOutput {
-    /// Solver [default: tmm; fem for models with planetary gear sets].
+    /// Solver [default: tmm; fem for models with planetary gear sets or a preconed rotor].
     #[arg(long, value_enum)]
     pub method: Option<MethodArg>,
     /// Output format.

@@ -48,7 +48,7 @@ pub struct ModesArgs {
     /// Model file (TOML).
     pub file: PathBuf,
     /// Solver: transfer matrices (exact for continuous shafts) or lumped FEM
-    /// [default: tmm; fem for models with planetary gear sets].
+    /// [default: tmm; fem for models with planetary gear sets or a preconed rotor].
     #[arg(long, value_enum)]
     pub method: Option<MethodArg>,
     /// Number of elastic modes (rigid-body modes are listed in addition).
