@@ -314,28 +314,33 @@ fn the_command_line_takes_precone_where_it_is_solved() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// The distinct elastic frequencies (Hz) of `result`, ascending (a cyclic
-/// mode's copies are one).
-fn distinct_hz(result: &ModalResult) -> Vec<f64> {
-    let mut hz: Vec<f64> = result
-        .modes
-        .iter()
-        .filter(|m| !m.rigid)
-        .map(|m| m.frequency_hz)
-        .collect();
+/// `hz` sorted, frequencies within 1e-9 of each other once (a cyclic
+/// mode's copies, and without precone a collective flap mode and its
+/// cyclic copies, are one; precone splits them by 1e-11 at 1e-4 deg, by
+/// 3e-4 at 2.5 deg).
+fn distinct(mut hz: Vec<f64>) -> Vec<f64> {
     hz.sort_by(f64::total_cmp);
-    hz.dedup();
+    hz.dedup_by(|a, b| rel(*a, *b) < 1e-9);
     hz
+}
+
+/// The distinct elastic frequencies (Hz) of `result`, ascending.
+fn distinct_hz(result: &ModalResult) -> Vec<f64> {
+    distinct(
+        result
+            .modes
+            .iter()
+            .filter(|m| !m.rigid)
+            .map(|m| m.frequency_hz)
+            .collect(),
+    )
 }
 
 /// Step `j` of tracked lines: their distinct frequencies there (Hz),
 /// ascending (without precone, collective and cyclic flap are two lines at
 /// one frequency).
 fn at_step(lines: &[rotordrive::analysis::tracking::Line], j: usize) -> Vec<f64> {
-    let mut hz: Vec<f64> = lines.iter().filter_map(|l| l.frequency_hz[j]).collect();
-    hz.sort_by(f64::total_cmp);
-    hz.dedup();
-    hz
+    distinct(lines.iter().filter_map(|l| l.frequency_hz[j]).collect())
 }
 
 /// `sweep` over the precone of the shipped `bo105_precone.toml` (its full
@@ -391,5 +396,82 @@ fn preconed_fan_plot_is_solved_per_speed() {
             at_step(&fan.lines, j),
             distinct_hz(&fem_modes(&model, 25.0))
         );
+    }
+}
+
+/// Two rigid-body motions (the free planetary of tests/planetary.rs, its
+/// carrier side carrying the Bo105 blades): the Routh elimination on two
+/// pivot coordinates. At 1e-4 deg precone it is the symmetric FEM of the
+/// unconed model (the standard path, both rigid motions deflated by the
+/// dense solver), within 1e-6 (the precone's effect is of order 1e-12; the
+/// rest is the two solvers' rounding on a spread of 1e9 in omega^2).
+#[test]
+fn precone_with_two_rigid_motions_is_the_symmetric_fem_in_the_limit() {
+    let rotor = r#"
+[[rotor]]
+name = "rotor"
+hub = "b"
+blades = 4
+root = 0.2
+tip = 4.91
+sections = [
+  { r = 0.2, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 },
+  { r = 4.91, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 },
+]
+"#;
+    let plain = format!("{}{rotor}", common::planetary::FREE_PLANETARY);
+    let coned = plain.replace("blades = 4", "blades = 4\nprecone = \"1e-4 deg\"");
+    let a = fem_modes(&model(&plain), 60.0);
+    let b = fem_modes(&model(&coned), 60.0);
+    assert_eq!(b.modes.iter().filter(|m| m.rigid).count(), 2);
+    let (a, b) = (distinct_hz(&a), distinct_hz(&b));
+    assert_eq!(a.len(), b.len(), "{a:?} / {b:?}");
+    assert!(a.len() >= 8);
+    for (x, y) in a.iter().zip(&b) {
+        assert!(rel(*y, *x) < 1e-6, "{y} against {x}");
+    }
+}
+
+/// The same two rigid motions at 3 deg precone against the model held by
+/// two soft springs to ground (1e-3 N m/rad at `a` and `c`, so no rigid
+/// motion is left and no Routh elimination runs): the elastic modes agree
+/// to the springs' effect, of order 1e-3 / 3e3 in omega^2 (measured
+/// 1.0e-7), hence 1e-6; the two soft modes (below 0.01 Hz) are left out.
+#[test]
+fn precone_with_two_rigid_motions_is_the_softly_held_model() {
+    let rotor = r#"
+[[rotor]]
+name = "rotor"
+hub = "b"
+blades = 4
+root = 0.2
+tip = 4.91
+precone = "3 deg"
+sections = [
+  { r = 0.2, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 },
+  { r = 4.91, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 },
+]
+"#;
+    let free = format!("{}{rotor}", common::planetary::FREE_PLANETARY);
+    // Held, the free planetary's second speed (node c's) follows from the
+    // ground springs instead.
+    let held = format!(
+        "{}[[node]]\nname = \"ground\"\ninertia = 0.0\nfixed = true\n\
+         [[shaft]]\nbetween = [\"a\", \"ground\"]\nstiffness = 1e-3\n\
+         [[shaft]]\nbetween = [\"c\", \"ground\"]\nstiffness = 1e-3\n",
+        free.replace("speed = 50.0\n", "")
+    );
+    let a = fem_modes(&model(&free), 60.0);
+    let b = fem_modes(&model(&held), 60.0);
+    assert_eq!(a.modes.iter().filter(|m| m.rigid).count(), 2);
+    assert_eq!(b.modes.iter().filter(|m| m.rigid).count(), 0);
+    let (a, b) = (
+        distinct_hz(&a),
+        distinct(distinct_hz(&b).into_iter().filter(|&f| f > 0.01).collect()),
+    );
+    assert_eq!(a.len(), b.len(), "{a:?} / {b:?}");
+    assert!(a.len() >= 8);
+    for (x, y) in a.iter().zip(&b) {
+        assert!(rel(*y, *x) < 1e-6, "{y} against {x}");
     }
 }
