@@ -91,8 +91,8 @@ fn precone(c: &mut Criterion) {
         ]
         "#
     );
-    let condensed = rotordrive::input::load_str("condensed.toml", &condensed)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let condensed =
+        rotordrive::input::load_str("condensed.toml", &condensed).unwrap_or_else(|e| panic!("{e}"));
     let full = format!("{}/models/bo105_precone.toml", env!("CARGO_MANIFEST_DIR"));
     let full = rotordrive::input::load_file(&full).unwrap_or_else(|e| panic!("{e}"));
     let params = ModalParams {
