@@ -399,6 +399,27 @@ fn preconed_fan_plot_is_solved_per_speed() {
     }
 }
 
+/// The free planetary of tests/planetary.rs with the Bo105 blades on its
+/// carrier side (node `b`), the rotor keys `extra` added.
+fn on_free_planetary(extra: &str) -> String {
+    format!(
+        r#"{}
+[[rotor]]
+name = "rotor"
+hub = "b"
+blades = 4
+root = 0.2
+tip = 4.91
+{extra}
+sections = [
+  {{ r = 0.2, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 }},
+  {{ r = 4.91, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 }},
+]
+"#,
+        common::planetary::FREE_PLANETARY
+    )
+}
+
 /// Two rigid-body motions (the free planetary of tests/planetary.rs, its
 /// carrier side carrying the Bo105 blades): the Routh elimination on two
 /// pivot coordinates. At 1e-4 deg precone it is the symmetric FEM of the
@@ -407,20 +428,8 @@ fn preconed_fan_plot_is_solved_per_speed() {
 /// rest is the two solvers' rounding on a spread of 1e9 in omega^2).
 #[test]
 fn precone_with_two_rigid_motions_is_the_symmetric_fem_in_the_limit() {
-    let rotor = r#"
-[[rotor]]
-name = "rotor"
-hub = "b"
-blades = 4
-root = 0.2
-tip = 4.91
-sections = [
-  { r = 0.2, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 },
-  { r = 4.91, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 },
-]
-"#;
-    let plain = format!("{}{rotor}", common::planetary::FREE_PLANETARY);
-    let coned = plain.replace("blades = 4", "blades = 4\nprecone = \"1e-4 deg\"");
+    let plain = on_free_planetary("");
+    let coned = on_free_planetary("precone = \"1e-4 deg\"");
     let a = fem_modes(&model(&plain), 60.0);
     let b = fem_modes(&model(&coned), 60.0);
     assert_eq!(b.modes.iter().filter(|m| m.rigid).count(), 2);
@@ -439,20 +448,7 @@ sections = [
 /// 1.0e-7), hence 1e-6; the two soft modes (below 0.01 Hz) are left out.
 #[test]
 fn precone_with_two_rigid_motions_is_the_softly_held_model() {
-    let rotor = r#"
-[[rotor]]
-name = "rotor"
-hub = "b"
-blades = 4
-root = 0.2
-tip = 4.91
-precone = "3 deg"
-sections = [
-  { r = 0.2, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 },
-  { r = 4.91, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 },
-]
-"#;
-    let free = format!("{}{rotor}", common::planetary::FREE_PLANETARY);
+    let free = on_free_planetary("precone = \"3 deg\"");
     // Held, the free planetary's second speed (node c's) follows from the
     // ground springs instead.
     let held = format!(

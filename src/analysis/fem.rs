@@ -154,39 +154,12 @@ pub fn modes(model: &Model, params: &ModalParams) -> Result<ModalResult, Analysi
             what: "an FEM mode",
         });
     }
-    if let Some(coriolis) = &solution.coriolis {
-        check_gyroscopic(&solution.system, coriolis, &modes, &vectors)?;
-        return Ok(ModalResult {
-            method: Method::Fem,
-            modes,
-            warnings,
-            info: SolverInfo {
-                dofs: solution.system.n,
-                count_evaluations: 0,
-                elements_per_shaft: elements,
-                refinements,
-            },
-        });
-    }
-    let pencil = Pencil::new(
-        solution.system.n,
-        &solution.system.stiffness_triplets(),
-        &solution.system.mass_triplets(),
-    );
-    let pairs: Vec<(f64, &[f64], bool)> = modes
-        .iter()
-        .zip(&vectors)
-        .map(|(mode, x)| {
-            (
-                (2.0 * std::f64::consts::PI * mode.frequency_hz).powi(2),
-                &x[..],
-                mode.rigid,
-            )
-        })
-        .collect();
     // The solver's pairs are checked before they are reported: on extreme
     // ratios it answers a different problem without failing.
-    pencil.check(&pairs)?;
+    match &solution.coriolis {
+        Some(coriolis) => check_gyroscopic(&solution.system, coriolis, &modes, &vectors)?,
+        None => check_pairs(&solution.system, &modes, &vectors)?,
+    }
     Ok(ModalResult {
         method: Method::Fem,
         modes,
@@ -340,15 +313,7 @@ fn solve_dense(model: &Model, system: ConstrainedSystem) -> Result<Solution, Ana
     let n = system.n;
     let k = Dense::from_triplets(n, &system.stiffness_triplets());
     let m = Dense::from_triplets(n, &system.mass_triplets());
-    let mut has_mass = vec![false; n];
-    for (i, j, v) in system.mass_triplets() {
-        if v != 0.0 {
-            has_mass[i] = true;
-            has_mass[j] = true;
-        }
-    }
-    let massive: Vec<usize> = (0..n).filter(|&i| has_mass[i]).collect();
-    let massless: Vec<usize> = (0..n).filter(|&i| !has_mass[i]).collect();
+    let (massive, massless) = mass_split(&system);
     let fail = |e: LinalgError| match e {
         LinalgError::NotPositiveDefinite => AnalysisError::MassNotPositive { dofs: n },
         LinalgError::NoConvergence => AnalysisError::EigenSolver { dofs: n },
@@ -496,6 +461,19 @@ fn m_orthonormalise(m: &SparseSymmetric, block: &mut [Vec<f64>]) {
     }
 }
 
+/// The generalized coordinates with inertia and those without.
+pub(super) fn mass_split(system: &ConstrainedSystem) -> (Vec<usize>, Vec<usize>) {
+    let n = system.n;
+    let mut has_mass = vec![false; n];
+    for (i, j, v) in system.mass_triplets() {
+        if v != 0.0 {
+            has_mass[i] = true;
+            has_mass[j] = true;
+        }
+    }
+    (0..n).partition(|&i| has_mass[i])
+}
+
 /// Eigenvalues with the massless DOFs condensed statically.
 fn condensed_eigenvalues(
     model: &Model,
@@ -596,6 +574,31 @@ fn make_mode(
         .unwrap_or(0.0),
     };
     mode_at(model, system, q, rigid, omega)
+}
+
+/// The backward-error check of the symmetric pairs ([`Pencil::check`]).
+fn check_pairs(
+    system: &ConstrainedSystem,
+    modes: &[Mode],
+    vectors: &[Vec<f64>],
+) -> Result<(), AnalysisError> {
+    let pencil = Pencil::new(
+        system.n,
+        &system.stiffness_triplets(),
+        &system.mass_triplets(),
+    );
+    let pairs: Vec<(f64, &[f64], bool)> = modes
+        .iter()
+        .zip(vectors)
+        .map(|(mode, x)| {
+            (
+                (2.0 * std::f64::consts::PI * mode.frequency_hz).powi(2),
+                &x[..],
+                mode.rigid,
+            )
+        })
+        .collect();
+    pencil.check(&pairs)
 }
 
 /// The backward-error check of the gyroscopic pairs: each elastic mode's

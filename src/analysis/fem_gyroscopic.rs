@@ -36,7 +36,7 @@
 //! root of x^T (K - omega^2 M + omega S) x = 0, the gyroscopic Rayleigh
 //! quotient.
 
-use super::fem::{condensed_stiffness, rigid_mode, rigid_modes};
+use super::fem::{condensed_stiffness, mass_split, rigid_mode, rigid_modes};
 use super::modes::AnalysisError;
 use crate::assembly::constrained::ConstrainedSystem;
 use crate::linalg::gyroscopic::gyroscopic_frequencies;
@@ -69,15 +69,7 @@ pub(super) fn frequencies_squared(
     let k = Dense::from_triplets(n, &system.stiffness_triplets());
     let m = Dense::from_triplets(n, &system.mass_triplets());
     let g = Dense::from_triplets(n, &system.gyroscopic_triplets());
-    let mut has_mass = vec![false; n];
-    for (i, j, v) in system.mass_triplets() {
-        if v != 0.0 {
-            has_mass[i] = true;
-            has_mass[j] = true;
-        }
-    }
-    let massive: Vec<usize> = (0..n).filter(|&i| has_mass[i]).collect();
-    let massless: Vec<usize> = (0..n).filter(|&i| !has_mass[i]).collect();
+    let (massive, massless) = mass_split(system);
     let k = if massless.is_empty() {
         k.select(&massive, &massive)
     } else {
