@@ -122,18 +122,12 @@ pub fn read_rotor(
     let pitch_link_stiffness = f
         .positive(sink, "pitch_link_stiffness", Quantity::TorsionalStiffness)
         .map(|x| x.0);
-    let pitch = match f.quantity(sink, "pitch", Quantity::Angle) {
-        Some((p, span)) if p.abs() > MAX_ANGLE => {
-            sink.error(
-                span,
-                Some(f.element()),
-                format!("pitch {} deg is beyond +-90 deg", sig(p.to_degrees(), 4)),
-                "give the collective pitch of the blade, positive nose up, e.g. pitch = \"8 deg\"",
-            );
-            0.0
-        }
-        found => found.map_or(0.0, |x| x.0),
-    };
+    let pitch = read_angle(
+        sink,
+        &mut f,
+        "pitch",
+        "give the collective pitch of the blade, positive nose up, e.g. pitch = \"8 deg\"",
+    );
     let tags = f
         .strings(sink, "tags")
         .map(|v| v.into_iter().map(|(s, _)| s).collect())
@@ -162,18 +156,12 @@ pub fn read_rotor(
         );
         f.raw("mass_offset");
     }
-    let precone = match f.quantity(sink, "precone", Quantity::Angle) {
-        Some((b, span)) if b.abs() >= MAX_ANGLE => {
-            sink.error(
-                span,
-                Some(f.element()),
-                format!("precone {} deg is not within +-90 deg", sig(b.to_degrees(), 4)),
-                "give the angle of the blade axis above the rotor plane, e.g. precone = \"2.5 deg\"",
-            );
-            0.0
-        }
-        found => found.map_or(0.0, |x| x.0),
-    };
+    let precone = read_angle(
+        sink,
+        &mut f,
+        "precone",
+        "give the angle of the blade axis above the rotor plane, e.g. precone = \"2.5 deg\"",
+    );
     let sections = match f.raw("sections") {
         None => {
             f.missing(
@@ -284,6 +272,22 @@ pub fn read_rotor(
         precone,
         tags,
     })
+}
+
+/// The angle `key` (rad, default 0), refused beyond +-90 deg with `fix`.
+fn read_angle(sink: &mut Sink<'_>, f: &mut Fields<'_, '_>, key: &str, fix: &str) -> f64 {
+    match f.quantity(sink, key, Quantity::Angle) {
+        Some((a, span)) if a.abs() > MAX_ANGLE => {
+            sink.error(
+                span,
+                Some(f.element()),
+                format!("{key} {} deg is beyond +-90 deg", sig(a.to_degrees(), 4)),
+                fix,
+            );
+            0.0
+        }
+        found => found.map_or(0.0, |x| x.0),
+    }
 }
 
 fn read_blade_count(sink: &mut Sink<'_>, f: &mut Fields<'_, '_>) -> Option<usize> {
