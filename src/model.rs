@@ -204,6 +204,12 @@ impl Model {
         self.nodes.iter().position(|n| n.name == name)
     }
 
+    /// The first rotor with precone, if any (the analyses without Coriolis
+    /// terms refuse it).
+    pub fn preconed_rotor(&self) -> Option<&Rotor> {
+        self.rotors.iter().find(|r| r.precone != 0.0)
+    }
+
     /// Own speed of a node, rad/s.
     pub fn node_speed(&self, node: NodeId) -> f64 {
         self.speed_ratio[node] * self.reference.speed

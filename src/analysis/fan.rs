@@ -151,7 +151,7 @@ pub fn fast_steps(
             "the model has planetary gear sets (its TMM check needs a tree)".into(),
         ));
     }
-    if model.rotors.iter().any(|r| r.precone != 0.0) {
+    if model.preconed_rotor().is_some() {
         return Ok(Err(
             "a rotor has precone (the reduced models have no Coriolis terms)".into(),
         ));

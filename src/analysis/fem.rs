@@ -183,7 +183,7 @@ fn solve(model: &Model, elements: &[usize], want: Want) -> Result<Solution, Anal
                 limit: DENSE_LIMIT,
             });
         }
-        let values = fem_gyroscopic::frequencies_squared(model, &system)?;
+        let values = gyroscopic_values(model, &system)?;
         let coriolis = Some(fem_gyroscopic::real_coriolis(&system));
         return Ok(Solution {
             system,
@@ -196,6 +196,32 @@ fn solve(model: &Model, elements: &[usize], want: Want) -> Result<Solution, Anal
         return solve_sparse(model, system, want);
     }
     solve_dense(model, system)
+}
+
+/// The squared frequencies of a preconed `system` (`fem_gyroscopic`): its
+/// massless coordinates condensed out of K, its rigid-body motions given.
+fn gyroscopic_values(model: &Model, system: &ConstrainedSystem) -> Result<Vec<f64>, AnalysisError> {
+    let n = system.n;
+    let k = Dense::from_triplets(n, &system.stiffness_triplets());
+    let m = Dense::from_triplets(n, &system.mass_triplets());
+    let g = Dense::from_triplets(n, &system.gyroscopic_triplets());
+    // Massless coordinates carry no Coriolis terms either (only blades do).
+    let (massive, massless) = mass_split(system);
+    let k = if massless.is_empty() {
+        k.select(&massive, &massive)
+    } else {
+        condensed_stiffness(model, system, &k, &massive, &massless)?
+    };
+    let (m, g) = (m.select(&massive, &massive), g.select(&massive, &massive));
+    let rigid: Vec<Vec<f64>> = match model.rigid_body_modes() {
+        0 => Vec::new(),
+        1 => vec![rigid_mode(model, system)],
+        _ => rigid_modes(model, system),
+    }
+    .into_iter()
+    .map(|r| massive.iter().map(|&i| r[i]).collect())
+    .collect();
+    fem_gyroscopic::frequencies_squared([&k, &m, &g], &rigid, n)
 }
 
 /// Lowest modes of a large system by Lanczos; the rigid mode is prepended exactly.
@@ -462,7 +488,7 @@ fn m_orthonormalise(m: &SparseSymmetric, block: &mut [Vec<f64>]) {
 }
 
 /// The generalized coordinates with inertia and those without.
-pub(super) fn mass_split(system: &ConstrainedSystem) -> (Vec<usize>, Vec<usize>) {
+fn mass_split(system: &ConstrainedSystem) -> (Vec<usize>, Vec<usize>) {
     let n = system.n;
     let mut has_mass = vec![false; n];
     for (i, j, v) in system.mass_triplets() {
@@ -497,7 +523,7 @@ fn condensed_eigenvalues(
 /// The stiffness on the `massive` DOFs with the `massless` ones condensed
 /// statically: K_c = K_mm - K_m0 K_00^-1 K_0m (exact for DOFs without
 /// inertia).
-pub(super) fn condensed_stiffness(
+fn condensed_stiffness(
     model: &Model,
     system: &ConstrainedSystem,
     k: &Dense,

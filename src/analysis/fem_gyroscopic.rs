@@ -36,12 +36,10 @@
 //! root of x^T (K - omega^2 M + omega S) x = 0, the gyroscopic Rayleigh
 //! quotient.
 
-use super::fem::{condensed_stiffness, mass_split, rigid_mode, rigid_modes};
 use super::modes::AnalysisError;
 use crate::assembly::constrained::ConstrainedSystem;
 use crate::linalg::gyroscopic::gyroscopic_frequencies;
 use crate::linalg::symmetric::{Dense, LinalgError};
-use crate::model::Model;
 
 /// The real-form Coriolis matrix S of the module docs as triplets on the
 /// generalized coordinates of `system`.
@@ -60,35 +58,19 @@ pub(super) fn real_coriolis(system: &ConstrainedSystem) -> Vec<(usize, usize, f6
 }
 
 /// The squared natural frequencies (rad/s)^2, ascending, the rigid-body
-/// motions first (as zeros), of the gyroscopic `system`.
+/// motions first (as zeros), of the gyroscopic system (K, M, G) whose
+/// rigid-body motions are `rigid` (K's null space; any number, possibly
+/// none), on coordinates that all carry inertia; `dofs` names the model's
+/// size in errors.
 pub(super) fn frequencies_squared(
-    model: &Model,
-    system: &ConstrainedSystem,
+    [k, m, g]: [&[Vec<f64>]; 3],
+    rigid: &[Vec<f64>],
+    dofs: usize,
 ) -> Result<Vec<f64>, AnalysisError> {
-    let n = system.n;
-    let k = Dense::from_triplets(n, &system.stiffness_triplets());
-    let m = Dense::from_triplets(n, &system.mass_triplets());
-    let g = Dense::from_triplets(n, &system.gyroscopic_triplets());
-    let (massive, massless) = mass_split(system);
-    let k = if massless.is_empty() {
-        k.select(&massive, &massive)
-    } else {
-        condensed_stiffness(model, system, &k, &massive, &massless)?
-    };
-    let pick = |a: &Dense| a.select(&massive, &massive);
-    let (m, g) = (pick(&m), pick(&g));
-    let rigid: Vec<Vec<f64>> = match model.rigid_body_modes() {
-        0 => Vec::new(),
-        1 => vec![rigid_mode(model, system)],
-        _ => rigid_modes(model, system),
-    }
-    .into_iter()
-    .map(|r| massive.iter().map(|&i| r[i]).collect())
-    .collect();
-    let [k, m, g] = routh(&k, &m, &g, &rigid);
+    let [k, m, g] = routh(k, m, g, rigid);
     let omegas = gyroscopic_frequencies(&k, &m, &g).map_err(|e| match e {
-        LinalgError::NotPositiveDefinite => AnalysisError::GyroscopicNotDefinite { dofs: n },
-        LinalgError::NoConvergence => AnalysisError::EigenSolver { dofs: n },
+        LinalgError::NotPositiveDefinite => AnalysisError::GyroscopicNotDefinite { dofs },
+        LinalgError::NoConvergence => AnalysisError::EigenSolver { dofs },
     })?;
     let mut values = vec![0.0; rigid.len()];
     values.extend(omegas.iter().map(|w| w * w));

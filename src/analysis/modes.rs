@@ -353,7 +353,7 @@ pub fn lumped_torques(model: &Model, own: &[f64]) -> (Vec<[f64; 2]>, Vec<Option<
 /// `Err` naming the first preconed rotor of `model`, for an `analysis`
 /// (in words, e.g. "the TMM") that does not take precone.
 pub fn refuse_precone(model: &Model, analysis: &'static str) -> Result<(), AnalysisError> {
-    match model.rotors.iter().find(|r| r.precone != 0.0) {
+    match model.preconed_rotor() {
         Some(r) => Err(AnalysisError::Precone {
             rotor: r.name.clone(),
             origin: r.origin.to_string(),

@@ -62,8 +62,13 @@ impl Default for LinearParams {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LinearizeError {
     /// A preconed rotor: its Coriolis terms are not in the state-space model.
-    #[error(transparent)]
-    Precone(#[from] crate::analysis::AnalysisError),
+    #[error("rotor `{rotor}` ({origin}) has precone, which the linearization does not take (its state-space model has no gyroscopic terms; the Coriolis coupling of lag, flap and the hub that precone brings is solved by the FEM of `modes`, `campbell` and `sweep` only): remove `precone` for this analysis")]
+    Precone {
+        /// The rotor.
+        rotor: String,
+        /// Where it was defined.
+        origin: String,
+    },
     /// The speed ratio is not positive and finite.
     #[error("speed ratio {0} is not a positive finite number; give --speed > 0 (1 = the reference speed)")]
     BadSpeed(f64),
@@ -221,10 +226,12 @@ pub(crate) fn name_hint<'a>(given: &str, names: impl Iterator<Item = &'a str> + 
 /// See [`LinearizeError`]: bad speed or element counts, unknown or fixed
 /// nodes, unknown shafts, massless degrees of freedom.
 pub fn linearize(model: &Model, params: &LinearParams) -> Result<LinearModel, LinearizeError> {
-    crate::analysis::modes::refuse_precone(
-        model,
-        "the linearization (its state-space model has no gyroscopic terms)",
-    )?;
+    if let Some(r) = model.preconed_rotor() {
+        return Err(LinearizeError::Precone {
+            rotor: r.name.clone(),
+            origin: r.origin.to_string(),
+        });
+    }
     if !(params.speed.is_finite() && params.speed > 0.0) {
         return Err(LinearizeError::BadSpeed(params.speed));
     }

@@ -27,7 +27,7 @@ impl From<MethodArg> for Method {
 /// models with planetary gear sets (the TMM needs a tree) or a preconed
 /// rotor (the TMM has no coned blade).
 pub fn choose_method(method: Option<MethodArg>, model: &rotordrive::model::Model) -> Method {
-    let preconed = model.rotors.iter().any(|r| r.precone != 0.0);
+    let preconed = model.preconed_rotor().is_some();
     match method {
         Some(m) => m.into(),
         None if model.planetaries.is_empty() && !preconed => Method::Tmm,
