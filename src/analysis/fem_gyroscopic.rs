@@ -48,13 +48,20 @@ pub(super) fn real_coriolis(system: &ConstrainedSystem) -> Vec<(usize, usize, f6
     system
         .gyroscopic_triplets()
         .into_iter()
-        .filter_map(|(i, j, g)| match (flap[i], flap[j]) {
-            (false, true) => Some((i, j, -g)),
-            (true, false) => Some((i, j, g)),
-            // Same-kind entries are zero in a preconed blade (module docs).
-            _ => None,
-        })
+        .map(|(i, j, g)| (i, j, real_form(flap[i], flap[j], g)))
+        .filter(|t| t.2 != 0.0)
         .collect()
+}
+
+/// The entry of S for the entry `g` of G between a coordinate that is flap
+/// (`flap_i`) or in-plane and one that is flap (`flap_j`) or in-plane
+/// (module docs); same-kind entries are zero in a preconed blade.
+pub(super) fn real_form(flap_i: bool, flap_j: bool, g: f64) -> f64 {
+    match (flap_i, flap_j) {
+        (false, true) => -g,
+        (true, false) => g,
+        _ => 0.0,
+    }
 }
 
 /// The squared natural frequencies (rad/s)^2, ascending, the rigid-body

@@ -14,6 +14,7 @@
 //! for a collective mode on a free hub), whichever method gave the frequency:
 //! a share needs no more accuracy than that.
 
+use super::fem_gyroscopic::real_form;
 use super::modes::{AnalysisError, BladeMotion, Method};
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::branch::hub_dynamic_stiffness;
@@ -195,22 +196,11 @@ impl RealCoriolis {
     fn new(blade: &CoupledBlade, speed: f64, held: &CoupledMatrices) -> Self {
         let g = assemble_coupled_gyroscopic(blade, speed, SHAPE_ELEMENTS);
         let n = held.mass.len();
-        let mut flap = vec![false; n];
-        for node in &held.dofs {
-            for slot in [Component::Flap, Component::FlapSlope] {
-                if let Some(i) = node[slot as usize] {
-                    flap[i] = true;
-                }
-            }
-        }
+        let flap = held.flap_dofs();
         let matrix = (0..n)
             .map(|i| {
                 (0..n)
-                    .map(|j| match (flap[i], flap[j]) {
-                        (false, true) => -g.matrix[i][j],
-                        (true, false) => g.matrix[i][j],
-                        _ => 0.0,
-                    })
+                    .map(|j| real_form(flap[i], flap[j], g.matrix[i][j]))
                     .collect()
             })
             .collect();

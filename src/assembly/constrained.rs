@@ -22,7 +22,6 @@
 
 use crate::elements::rotating_beam::coupled::fem::assemble_coupled_collective;
 use crate::elements::rotating_beam::coupled::precone::assemble_coupled_gyroscopic;
-use crate::elements::rotating_beam::coupled::Component;
 use crate::elements::rotating_beam::{assemble_collective, BeamMatrices};
 use crate::elements::shaft::linear_element;
 use crate::model::planetary::PlanetSpin;
@@ -579,14 +578,7 @@ fn collective_matrices(rotor: &crate::model::Rotor, speed: f64, elements: usize)
         None => assemble_collective(&rotor.beams.lag, rotor.blades, 0.0, speed, elements).into(),
         Some(blade) => {
             let c = assemble_coupled_collective(blade, rotor.blades, 0.0, speed, elements);
-            let mut flap = vec![false; c.hub.unwrap_or(c.mass.len())];
-            for node in &c.dofs {
-                for slot in [Component::Flap, Component::FlapSlope] {
-                    if let Some(i) = node[slot as usize] {
-                        flap[i] = true;
-                    }
-                }
-            }
+            let flap = c.flap_dofs();
             let gyroscopic = (blade.precone() != 0.0).then(|| {
                 let nb = rotor.blades as f64;
                 let g = assemble_coupled_gyroscopic(blade, speed, elements);

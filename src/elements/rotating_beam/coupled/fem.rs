@@ -219,6 +219,20 @@ impl CoupledMatrices {
         self.dofs.get(node).and_then(|d| d[component as usize])
     }
 
+    /// Per blade degree of freedom (the hub excluded): whether it is flap
+    /// (w or w').
+    pub fn flap_dofs(&self) -> Vec<bool> {
+        let mut flap = vec![false; self.hub.unwrap_or(self.mass.len())];
+        for node in &self.dofs {
+            for slot in [Component::Flap, Component::FlapSlope] {
+                if let Some(i) = node[slot as usize] {
+                    flap[i] = true;
+                }
+            }
+        }
+        flap
+    }
+
     /// Nodal values of `component` in the vector `q` (0 where constrained):
     /// splits a mode shape into its lag and flap parts.
     pub fn nodal(&self, q: &[f64], component: Component) -> Vec<f64> {
