@@ -63,38 +63,12 @@ fn precone(c: &mut Criterion) {
     });
     // The model-file path: `rotordrive modes` on the same rotor as a model
     // (condensed drive train), and on the shipped model's full drive train.
-    let condensed = format!(
-        r#"
-        [reference]
-        node = "hub"
-        speed = {speed}
-        [[node]]
-        name = "hub"
-        inertia = {hub}
-        [[node]]
-        name = "drive train"
-        inertia = {inertia}
-        [[shaft]]
-        name = "k_DT"
-        between = ["hub", "drive train"]
-        stiffness = {stiffness}
-        [[rotor]]
-        name = "main rotor"
-        hub = "hub"
-        blades = 4
-        root = 0.2
-        tip = 4.91
-        precone = "2.5 deg"
-        sections = [
-          {{ r = 0.2, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 }},
-          {{ r = 4.91, mass = 5.5634, ei_lag = 96555.0, ei_flap = 33205.0 }},
-        ]
-        "#
-    );
-    let condensed =
-        rotordrive::input::load_str("condensed.toml", &condensed).unwrap_or_else(|e| panic!("{e}"));
-    let full = format!("{}/models/bo105_precone.toml", env!("CARGO_MANIFEST_DIR"));
-    let full = rotordrive::input::load_file(&full).unwrap_or_else(|e| panic!("{e}"));
+    let load = |name: &str| {
+        let path = format!("{}/models/{name}", env!("CARGO_MANIFEST_DIR"));
+        rotordrive::input::load_file(&path).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let condensed = load("bo105_precone_condensed.toml");
+    let full = load("bo105_precone.toml");
     let params = ModalParams {
         selection: Selection::MaxFrequency(22.5),
         ..ModalParams::default()

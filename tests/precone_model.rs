@@ -35,6 +35,11 @@ fn bo105() -> RotorOnDriveTrain {
     }
 }
 
+/// `models/bo105_precone_condensed.toml`: the [`bo105`] rotor at 2.5 deg.
+fn shipped_condensed() -> Model {
+    rotordrive::input::load_file("models/bo105_precone_condensed.toml").unwrap()
+}
+
 fn reference() -> Value {
     let text = std::fs::read_to_string("tests/reference/precone/precone_bo105.json").unwrap();
     serde_json::from_str(&text).unwrap()
@@ -63,7 +68,7 @@ fn omegas(result: &ModalResult, cyclic: bool) -> Vec<f64> {
         .collect()
 }
 
-/// The preconed Bo105 (2.5 deg) from its model file against
+/// The preconed Bo105 (2.5 deg) from its shipped model file against
 /// `tests/reference/precone_refs.py`: the reference's own FEM of the whole
 /// rotor written from the energies (all four blades, the hub and J_DT, one
 /// general eigen-solve of the first-order form, Richardson over 16, 32 and
@@ -73,7 +78,7 @@ fn omegas(result: &ModalResult, cyclic: bool) -> Vec<f64> {
 /// 2e-8); precone moves them by 1e-3 and more.
 #[test]
 fn preconed_bo105_model_meets_the_independent_reference() {
-    let model = model(&bo105().toml_with_precone(2.5));
+    let model = shipped_condensed();
     let result = fem_modes(&model, 22.5);
     let want = numbers(&reference()["omega"]);
     let got: Vec<f64> = result
@@ -99,7 +104,7 @@ fn preconed_bo105_model_meets_the_independent_reference() {
 /// within 1e-6 (the reference's 32 elements are within 1e-7 of converged).
 #[test]
 fn preconed_bo105_modes_are_named_by_their_kinetic_energy() {
-    let model = model(&bo105().toml_with_precone(2.5));
+    let model = shipped_condensed();
     let result = fem_modes(&model, 23.0);
     let collective: Vec<_> = result
         .modes
@@ -381,7 +386,7 @@ fn precone_sweeps_on_the_shipped_model() {
 #[test]
 fn preconed_fan_plot_is_solved_per_speed() {
     use rotordrive::analysis::campbell::{campbell, FanSolver};
-    let mut model = model(&bo105().toml_with_precone(2.5));
+    let mut model = shipped_condensed();
     let speeds = [0.9, 1.0];
     let limit = Selection::MaxFrequency(25.0);
     let fan = campbell(&model, Method::Fem, &speeds, limit, &[1, 2, 3]).unwrap();
