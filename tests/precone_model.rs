@@ -258,10 +258,11 @@ fn vanishing_precone_is_the_unconed_rotor() {
     }
 }
 
-/// The command line: a preconed model is solved by the FEM by default; the
-/// analyses without Coriolis terms refuse it with the rotor's file and line
-/// and exit code 2, as do precone angles out of range and precone together
-/// with a pitch that couples lag and flap.
+/// The command line: a preconed model is solved by the FEM by default and
+/// linearized with its Coriolis terms; the analyses without them refuse it
+/// with the rotor's file and line (the control design: by its reason) and
+/// exit code 2, as do precone angles out of range and precone together with
+/// a pitch that couples lag and flap.
 #[test]
 fn the_command_line_takes_precone_where_it_is_solved() {
     let dir = std::env::temp_dir().join(format!("rotordrive-precone-{}", std::process::id()));
@@ -285,12 +286,12 @@ fn the_command_line_takes_precone_where_it_is_solved() {
     let (code, _, err) = rotordrive(&["fit-drivetrain", &file]);
     assert_eq!(code, 2);
     assert!(err.contains("has precone"), "{err}");
-    let (code, _, err) = rotordrive(&["linearize", &file, "--input", "drive train"]);
-    assert_eq!(code, 2);
-    assert!(err.contains("has precone"), "{err}");
+    let (code, out, err) = rotordrive(&["linearize", &file, "--input", "drive train"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("\"a\""), "{out}");
     let (code, _, err) = rotordrive(&["control-design", &file, "--input", "drive train"]);
     assert_eq!(code, 2);
-    assert!(err.contains("has precone"), "{err}");
+    assert!(err.contains("Coriolis terms"), "{err}");
     let scenario = write(
         "step.toml",
         "model = \"bo105.toml\"\n[simulation]\nduration = 0.1\nstep = 1.0e-3\n\

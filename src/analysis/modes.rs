@@ -255,7 +255,7 @@ pub enum AnalysisError {
         what: &'static str,
     },
     /// A preconed rotor in an analysis that does not take its Coriolis terms.
-    #[error("rotor `{rotor}` ({origin}) has precone, which {analysis} does not take (the Coriolis coupling of lag, flap and the hub that precone brings is solved by the FEM of `modes`, `campbell` and `sweep` only): use `rotordrive modes FILE --method fem`, or remove `precone` for this analysis")]
+    #[error("rotor `{rotor}` ({origin}) has precone, which {analysis} does not take (the Coriolis coupling of lag, flap and the hub that precone brings is solved by the FEM of `modes`, `campbell` and `sweep`, and `linearize` carries it): use `rotordrive modes FILE --method fem`, or remove `precone` for this analysis")]
     Precone {
         /// The first preconed rotor.
         rotor: String,

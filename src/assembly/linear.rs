@@ -5,8 +5,9 @@
 //! coordinates q (one per gear-connected group of nodes, one per interior
 //! shaft-element node, one per blade FE coordinate), with mass M, stiffness K
 //! and the viscous damping D of shafts and compliant meshes assembled on the
-//! same incidence rows as K. The states are x = [q; q'] (angles, then
-//! generalized speeds), so A = [[0, I], [-M^-1 K, -M^-1 D]]. A free drive
+//! same incidence rows as K, and the Coriolis matrix G of preconed blades
+//! (skew; `coupled::precone`). The states are x = [q; q'] (angles, then
+//! generalized speeds), so A = [[0, I], [-M^-1 K, -M^-1 (D + G)]]. A free drive
 //! train keeps its rigid-body pair (a double eigenvalue 0: angle and speed);
 //! the control design removes the rigid angle itself (see
 //! [`crate::control::drive_train`]).
@@ -61,14 +62,6 @@ impl Default for LinearParams {
 /// Why a linear model could not be built. Messages name the element and the fix.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LinearizeError {
-    /// A preconed rotor: its Coriolis terms are not in the state-space model.
-    #[error("rotor `{rotor}` ({origin}) has precone, which the linearization does not take (its state-space model has no gyroscopic terms; the Coriolis coupling of lag, flap and the hub that precone brings is solved by the FEM of `modes`, `campbell` and `sweep` only): remove `precone` for this analysis")]
-    Precone {
-        /// The rotor.
-        rotor: String,
-        /// Where it was defined.
-        origin: String,
-    },
     /// The speed ratio is not positive and finite.
     #[error("speed ratio {0} is not a positive finite number; give --speed > 0 (1 = the reference speed)")]
     BadSpeed(f64),
@@ -173,6 +166,10 @@ pub struct LinearModel {
     pub stiffness: Vec<Vec<f64>>,
     /// Damping matrix on q.
     pub damping: Vec<Vec<f64>>,
+    /// Coriolis (gyroscopic) matrix on q, skew: the blades' of a preconed
+    /// rotor (zero without precone). The equations are
+    /// M q'' + (D + G) q' + K q = F.
+    pub gyroscopic: Vec<Vec<f64>>,
     /// Generalized force per unit input torque, n x m.
     pub input_forces: Vec<Vec<f64>>,
     /// Generalized force per unit disturbance torque, n x l.
@@ -226,12 +223,6 @@ pub(crate) fn name_hint<'a>(given: &str, names: impl Iterator<Item = &'a str> + 
 /// See [`LinearizeError`]: bad speed or element counts, unknown or fixed
 /// nodes, unknown shafts, massless degrees of freedom.
 pub fn linearize(model: &Model, params: &LinearParams) -> Result<LinearModel, LinearizeError> {
-    if let Some(r) = model.preconed_rotor() {
-        return Err(LinearizeError::Precone {
-            rotor: r.name.clone(),
-            origin: r.origin.to_string(),
-        });
-    }
     if !(params.speed.is_finite() && params.speed > 0.0) {
         return Err(LinearizeError::BadSpeed(params.speed));
     }
@@ -263,6 +254,7 @@ pub fn linearize(model: &Model, params: &LinearParams) -> Result<LinearModel, Li
     let mass = add_triplets(Matrix::zeros(n, n), &sys.mass_triplets());
     let stiffness = add_triplets(Matrix::zeros(n, n), &sys.stiffness_triplets());
     let damping = damping_matrix(model, &sys, &elements);
+    let gyroscopic = add_triplets(Matrix::zeros(n, n), &sys.gyroscopic_triplets());
     check_masses(model, &sys, &mass)?;
 
     let node_map: Vec<Combination> = sys.physical_to_q[..model.nodes.len()].to_vec();
@@ -272,7 +264,8 @@ pub fn linearize(model: &Model, params: &LinearParams) -> Result<LinearModel, Li
 
     let fail = |detail| LinearizeError::Numerical { dofs: n, detail };
     let m_inv_k = dense::solve(&mass, &stiffness).ok_or(fail("M^-1 K"))?;
-    let m_inv_d = dense::solve(&mass, &damping).ok_or(fail("M^-1 D"))?;
+    let velocity = Matrix::from_fn(n, n, |i, j| damping[(i, j)] + gyroscopic[(i, j)]);
+    let m_inv_d = dense::solve(&mass, &velocity).ok_or(fail("M^-1 (D + G)"))?;
     let mut a = Matrix::zeros(2 * n, 2 * n);
     for i in 0..n {
         a[(i, n + i)] = 1.0;
@@ -313,6 +306,7 @@ pub fn linearize(model: &Model, params: &LinearParams) -> Result<LinearModel, Li
         mass: mass.to_rows(),
         stiffness: stiffness.to_rows(),
         damping: damping.to_rows(),
+        gyroscopic: gyroscopic.to_rows(),
         input_forces: input_forces.to_rows(),
         disturbance_forces: disturbance_forces.to_rows(),
         node_map,
@@ -532,4 +526,64 @@ fn planet_coordinates(sys: &ConstrainedSystem) -> impl Iterator<Item = (usize, u
             },
             PlanetSpin::Kinematic => None,
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elements::rotating_beam::coupled::{precone_collective_frequencies, HubSupport};
+
+    /// The state matrix of the preconed Bo105 on its condensed drive train
+    /// (`models/bo105_precone_condensed.toml`, 10 elements per blade) has
+    /// the eigenvalues i omega of the library's own solve of the same blades
+    /// (Routh elimination in twist and spin coordinates, Hermitian solve;
+    /// right to 1e-12). The smallest singular value s(w) of A - i w I is
+    /// |w - omega| times a constant near a simple eigenvalue, down to its
+    /// rounding floor (3e-4 of s one per mille off, A's entries reach 1e9):
+    /// so at omega (1 +- 1e-6) both values are 1e-3 of s(omega (1 + 1e-3))
+    /// (within a factor 2: the eigenvalue lies between) and equal within 5 %
+    /// (it lies within 5e-8 omega of omega; measured 1e-9 to 1e-8).
+    #[test]
+    fn preconed_state_matrix_has_the_gyroscopic_frequencies() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/models/bo105_precone_condensed.toml"
+        );
+        let model = crate::input::load_file(path).unwrap();
+        let params = LinearParams {
+            inputs: vec!["drive train".to_string()],
+            ..LinearParams::default()
+        };
+        let lin = linearize(&model, &params).unwrap();
+        assert!(lin.gyroscopic.iter().flatten().any(|&g| g != 0.0));
+        let (rotor, n) = (&model.rotors[0], 2 * lin.dofs());
+        let support = HubSupport::Condensed {
+            stiffness: 4.57385022e5,
+            inertia: 201.34504,
+        };
+        let omegas = precone_collective_frequencies(
+            rotor.beams.coupled.as_ref().unwrap(),
+            rotor.blades,
+            model.nodes[rotor.hub].inertia,
+            support,
+            model.reference.speed,
+            params.blade_elements,
+            4,
+        )
+        .unwrap();
+        let a = Matrix::from_rows(&lin.a, n);
+        let sigma = |omega: f64| {
+            let im = Matrix::from_fn(n, n, |i, j| if i == j { -omega } else { 0.0 });
+            dense::complex_min_singular_value(&a, &im).unwrap()
+        };
+        for omega in omegas {
+            let far = sigma(omega * (1.0 + 1e-3));
+            let [above, below] = [1e-6, -1e-6].map(|d| sigma(omega * (1.0 + d)) / far);
+            for side in [above, below] {
+                assert!((5e-4..2e-3).contains(&side), "omega {omega}: {side:e}");
+            }
+            let asymmetry = (above - below).abs() / (above + below);
+            assert!(asymmetry < 0.05, "omega {omega}: {asymmetry:e}");
+        }
+    }
 }

@@ -85,6 +85,9 @@ pub enum DesignError {
     /// The Riccati equation or the pre-gain failed.
     #[error(transparent)]
     Control(#[from] ControlError),
+    /// The linear model has Coriolis terms (a preconed rotor).
+    #[error("the linear model has Coriolis terms (a rotor with precone): the modal-weighted design weights the modes of K and M, which are not the modes of a gyroscopic model; remove `precone` for the design, or design on the state-space model of `rotordrive linearize` (it carries them)")]
+    Gyroscopic,
     /// A weight is not a finite number of the required sign.
     #[error("{name} = {value} must be {rule}")]
     BadWeight {
@@ -239,8 +242,12 @@ fn eig(m: &Matrix) -> Result<Vec<Eigenvalue>, DesignError> {
 ///
 /// # Errors
 /// [`DesignError`]: bad weights, missing or uncontrollable target, tracked
-/// speeds that do not match the inputs, CARE failures.
+/// speeds that do not match the inputs, CARE failures, a model with
+/// Coriolis terms.
 pub fn design(lin: &LinearModel, spec: &DesignSpec) -> Result<Design, DesignError> {
+    if lin.gyroscopic.iter().flatten().any(|&g| g != 0.0) {
+        return Err(DesignError::Gyroscopic);
+    }
     check_spec(lin, spec)?;
     let modal = ModalModel::of(lin)?;
     let mut d = design_on(lin, spec, &modal)?;
