@@ -213,14 +213,10 @@ fn gyroscopic_values(model: &Model, system: &ConstrainedSystem) -> Result<Vec<f6
         condensed_stiffness(model, system, &k, &massive, &massless)?
     };
     let (m, g) = (m.select(&massive, &massive), g.select(&massive, &massive));
-    let rigid: Vec<Vec<f64>> = match model.rigid_body_modes() {
-        0 => Vec::new(),
-        1 => vec![rigid_mode(model, system)],
-        _ => rigid_modes(model, system),
-    }
-    .into_iter()
-    .map(|r| massive.iter().map(|&i| r[i]).collect())
-    .collect();
+    let rigid: Vec<Vec<f64>> = rigid_vectors(model, system)
+        .into_iter()
+        .map(|r| massive.iter().map(|&i| r[i]).collect())
+        .collect();
     fem_gyroscopic::frequencies_squared([&k, &m, &g], &rigid, n)
 }
 
@@ -291,6 +287,16 @@ pub(crate) fn rigid_mode(model: &Model, system: &ConstrainedSystem) -> Vec<f64> 
         }
     }
     q
+}
+
+/// Every rigid-body motion of `model` in generalized coordinates (the
+/// speed-ratio vector when there is one).
+fn rigid_vectors(model: &Model, system: &ConstrainedSystem) -> Vec<Vec<f64>> {
+    match model.rigid_body_modes() {
+        0 => Vec::new(),
+        1 => vec![rigid_mode(model, system)],
+        _ => rigid_modes(model, system),
+    }
 }
 
 /// The rigid-body motions of a model with planetaries in generalized
@@ -384,18 +390,16 @@ fn inverse_iteration(
         .max(f64::MIN_POSITIVE);
     let mut out: Vec<Vec<f64>> = Vec::with_capacity(wanted.len());
     let mut start = 0;
-    let rigid_vectors = if rigid > 1 {
-        rigid_modes(model, system)
-    } else {
-        Vec::new()
-    };
+    let rigid_vectors = rigid_vectors(model, system);
     while start < wanted.len() {
         let i = wanted[start];
         if i < rigid {
-            out.push(match rigid_vectors.get(i) {
-                Some(v) => v.clone(),
-                None => rigid_mode(model, system),
-            });
+            out.push(
+                rigid_vectors
+                    .get(i)
+                    .cloned()
+                    .unwrap_or_else(|| rigid_mode(model, system)),
+            );
             start += 1;
             continue;
         }
@@ -417,13 +421,7 @@ fn inverse_iteration(
             // A gyroscopic mode is a null vector of K + w S - w^2 M (`fem_gyroscopic`).
             let k = match &sol.coriolis {
                 None => k.clone(),
-                Some(s) => {
-                    let w = sigma.max(0.0).sqrt();
-                    k.iter()
-                        .copied()
-                        .chain(s.iter().map(|&(i, j, v)| (i, j, w * v)))
-                        .collect()
-                }
+                Some(s) => fem_gyroscopic::with_coriolis(&k, s, sigma.max(0.0).sqrt()),
             };
             let block = shifted_iterations((&k, &m), n, lambda, sigma, end - start)?;
             if block.iter().flatten().all(|v| v.is_finite()) || offset > 1e-4 * scale {
@@ -642,11 +640,7 @@ fn check_gyroscopic(
             continue;
         }
         let w = 2.0 * std::f64::consts::PI * mode.frequency_hz;
-        let k_eff: Vec<(usize, usize, f64)> = k
-            .iter()
-            .copied()
-            .chain(coriolis.iter().map(|&(i, j, v)| (i, j, w * v)))
-            .collect();
+        let k_eff = fem_gyroscopic::with_coriolis(&k, coriolis, w);
         let residual = Pencil::new(system.n, &k_eff, &m).relative_residual(w * w, x);
         if residual.is_nan() || residual > RESIDUAL_TOLERANCE {
             return Err(AnalysisError::InaccurateMode {

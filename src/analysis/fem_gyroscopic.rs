@@ -53,6 +53,20 @@ pub(super) fn real_coriolis(system: &ConstrainedSystem) -> Vec<(usize, usize, f6
         .collect()
 }
 
+/// K + omega S as triplets: the real-form dynamic stiffness at `omega`
+/// (rad/s) less its mass term, from the stiffness triplets `k` and the
+/// [`real_coriolis`] triplets `s`.
+pub(super) fn with_coriolis(
+    k: &[(usize, usize, f64)],
+    s: &[(usize, usize, f64)],
+    omega: f64,
+) -> Vec<(usize, usize, f64)> {
+    k.iter()
+        .copied()
+        .chain(s.iter().map(|&(i, j, v)| (i, j, omega * v)))
+        .collect()
+}
+
 /// The entry of S for the entry `g` of G between a coordinate that is flap
 /// (`flap_i`) or in-plane and one that is flap (`flap_j`) or in-plane
 /// (module docs); same-kind entries are zero in a preconed blade.
