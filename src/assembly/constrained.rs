@@ -334,6 +334,26 @@ impl ConstrainedSystem {
         }
     }
 
+    /// The column `column` (per blade DOF) of blade block `b` against its
+    /// hub, mapped to q, and its row times `row_sign` (1 for a symmetric
+    /// matrix, -1 for a skew one).
+    fn hub_column(
+        &self,
+        b: &BladeBlock,
+        column: &[f64],
+        row_sign: f64,
+        out: &mut Vec<(usize, usize, f64)>,
+    ) {
+        for (&di, &v) in b.dofs.iter().zip(column) {
+            for &(qi, ci) in &self.physical_to_q[di] {
+                for &(qh, ch) in &self.physical_to_q[b.hub] {
+                    out.push((qi, qh, v * ci * ch));
+                    out.push((qh, qi, row_sign * v * ci * ch));
+                }
+            }
+        }
+    }
+
     /// Whether the model has Coriolis terms (a preconed rotor).
     pub fn is_gyroscopic(&self) -> bool {
         self.blades.iter().any(|b| b.gyroscopic.is_some())
@@ -346,14 +366,7 @@ impl ConstrainedSystem {
         for b in &self.blades {
             let Some(g) = &b.gyroscopic else { continue };
             self.block(&b.dofs, &g.matrix, &mut out);
-            for (i, &di) in b.dofs.iter().enumerate() {
-                for &(qi, ci) in &self.physical_to_q[di] {
-                    for &(qh, ch) in &self.physical_to_q[b.hub] {
-                        out.push((qi, qh, g.hub[i] * ci * ch));
-                        out.push((qh, qi, -g.hub[i] * ci * ch));
-                    }
-                }
-            }
+            self.hub_column(b, &g.hub, -1.0, &mut out);
         }
         out
     }
@@ -389,14 +402,7 @@ impl ConstrainedSystem {
         }
         for b in &self.blades {
             self.block(&b.dofs, &b.mass, &mut out);
-            for (i, &di) in b.dofs.iter().enumerate() {
-                for &(qi, ci) in &self.physical_to_q[di] {
-                    for &(qh, ch) in &self.physical_to_q[b.hub] {
-                        out.push((qi, qh, b.coupling[i] * ci * ch));
-                        out.push((qh, qi, b.coupling[i] * ci * ch));
-                    }
-                }
-            }
+            self.hub_column(b, &b.coupling, 1.0, &mut out);
         }
         out
     }
