@@ -38,8 +38,8 @@
 
 use super::modes::AnalysisError;
 use crate::assembly::constrained::ConstrainedSystem;
-use crate::linalg::gyroscopic::gyroscopic_frequencies;
-use crate::linalg::symmetric::{Dense, LinalgError};
+use crate::linalg::gyroscopic::{gyroscopic_frequencies, routh_reduction};
+use crate::linalg::symmetric::LinalgError;
 
 /// The real-form Coriolis matrix S of the module docs as triplets on the
 /// generalized coordinates of `system`.
@@ -88,7 +88,8 @@ pub(super) fn frequencies_squared(
     rigid: &[Vec<f64>],
     dofs: usize,
 ) -> Result<Vec<f64>, AnalysisError> {
-    let [k, m, g] = routh(k, m, g, rigid);
+    let [k, m, g] =
+        routh_reduction(k, m, g, rigid).map_err(|_| AnalysisError::MassNotPositive { dofs })?;
     let omegas = gyroscopic_frequencies(&k, &m, &g).map_err(|e| match e {
         LinalgError::NotPositiveDefinite => AnalysisError::GyroscopicNotDefinite { dofs },
         LinalgError::NoConvergence => AnalysisError::EigenSolver { dofs },
@@ -96,122 +97,6 @@ pub(super) fn frequencies_squared(
     let mut values = vec![0.0; rigid.len()];
     values.extend(omegas.iter().map(|w| w * w));
     Ok(values)
-}
-
-/// One pivot coordinate per rigid motion, the rigid motions' restriction to
-/// the pivots well conditioned (Gaussian elimination with complete
-/// pivoting on the columns of `rigid`).
-fn pivots(rigid: &[Vec<f64>]) -> Vec<usize> {
-    let mut columns: Vec<Vec<f64>> = rigid.to_vec();
-    let mut chosen = Vec::new();
-    for j in 0..columns.len() {
-        let (p, _) = columns[j..].iter().flat_map(|c| c.iter().enumerate()).fold(
-            (0, 0.0),
-            |best, (i, v)| {
-                if v.abs() > best.1 && !chosen.contains(&i) {
-                    (i, v.abs())
-                } else {
-                    best
-                }
-            },
-        );
-        let column = (j..columns.len())
-            .max_by(|&a, &b| columns[a][p].abs().total_cmp(&columns[b][p].abs()))
-            .unwrap_or(j);
-        columns.swap(j, column);
-        let pivot = columns[j].clone();
-        for c in columns[j + 1..].iter_mut() {
-            let f = c[p] / pivot[p];
-            c.iter_mut().zip(&pivot).for_each(|(x, y)| *x -= f * y);
-        }
-        chosen.push(p);
-    }
-    chosen
-}
-
-/// The Routh reduction of the module docs: [K_r, M_r, G_r] on the
-/// coordinates that are not pivots of the rigid motions `rigid`.
-fn routh(k: &[Vec<f64>], m: &[Vec<f64>], g: &[Vec<f64>], rigid: &[Vec<f64>]) -> [Dense; 3] {
-    let n = k.len();
-    let pivot = pivots(rigid);
-    let rest: Vec<usize> = (0..n).filter(|i| !pivot.contains(i)).collect();
-    let r = rigid.len();
-    // R^T A restricted to the columns `rest`.
-    let left = |a: &[Vec<f64>]| -> Vec<Vec<f64>> {
-        rigid
-            .iter()
-            .map(|x| {
-                rest.iter()
-                    .map(|&j| (0..n).map(|i| x[i] * a[i][j]).sum())
-                    .collect()
-            })
-            .collect()
-    };
-    let (m_sy, g_sy) = (left(m), left(g));
-    let m_ss: Vec<Vec<f64>> = rigid
-        .iter()
-        .map(|a| {
-            rigid
-                .iter()
-                .map(|b| {
-                    (0..n)
-                        .map(|i| a[i] * (0..n).map(|j| m[i][j] * b[j]).sum::<f64>())
-                        .sum()
-                })
-                .collect()
-        })
-        .collect();
-    let p = inverse(&m_ss);
-    // P M_sy and P G_sy.
-    let times_p = |a: &[Vec<f64>]| -> Vec<Vec<f64>> {
-        (0..r)
-            .map(|s| {
-                (0..rest.len())
-                    .map(|j| (0..r).map(|t| p[s][t] * a[t][j]).sum())
-                    .collect()
-            })
-            .collect()
-    };
-    let (p_m, p_g) = (times_p(&m_sy), times_p(&g_sy));
-    // sum_s A[s][i] B[s][j].
-    let inner = |a: &[Vec<f64>], b: &[Vec<f64>], i: usize, j: usize| -> f64 {
-        (0..r).map(|s| a[s][i] * b[s][j]).sum()
-    };
-    let size = rest.len();
-    [
-        Dense::from_fn(size, |i, j| k[rest[i]][rest[j]] + inner(&g_sy, &p_g, i, j)),
-        Dense::from_fn(size, |i, j| m[rest[i]][rest[j]] - inner(&m_sy, &p_m, i, j)),
-        Dense::from_fn(size, |i, j| {
-            g[rest[i]][rest[j]] - inner(&m_sy, &p_g, i, j) + inner(&g_sy, &p_m, i, j)
-        }),
-    ]
-}
-
-/// The inverse of a small symmetric positive definite matrix (the rigid
-/// motions' inertia) by Gauss-Jordan elimination.
-fn inverse(a: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    let r = a.len();
-    let mut work: Vec<Vec<f64>> = a
-        .iter()
-        .enumerate()
-        .map(|(i, row)| {
-            let mut w = row.clone();
-            w.extend((0..r).map(|j| if i == j { 1.0 } else { 0.0 }));
-            w
-        })
-        .collect();
-    for c in 0..r {
-        let pivot = work[c][c];
-        work[c].iter_mut().for_each(|v| *v /= pivot);
-        let row = work[c].clone();
-        for (i, w) in work.iter_mut().enumerate() {
-            if i != c {
-                let f = w[c];
-                w.iter_mut().zip(&row).for_each(|(x, y)| *x -= f * y);
-            }
-        }
-    }
-    work.into_iter().map(|w| w[r..].to_vec()).collect()
 }
 
 /// The natural frequency (rad/s) of the real-form mode `q`: the positive

@@ -24,6 +24,8 @@
 use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
 use faer::{c64, Mat, Par, Side};
 
+use super::dense::symmetric_inverse_logdet;
+use super::matrix::Matrix;
 use super::symmetric::{Dense, LinalgError};
 
 /// The natural frequencies omega > 0 (rad/s, ascending, n of them) of the
@@ -67,6 +69,115 @@ pub fn gyroscopic_frequencies(k: &Dense, m: &Dense, g: &Dense) -> Result<Vec<f64
     }
     omegas.sort_by(f64::total_cmp);
     Ok(omegas)
+}
+
+/// One pivot coordinate per rigid motion, the rigid motions' restriction to
+/// the pivots well conditioned (Gaussian elimination with complete
+/// pivoting on the columns of `rigid`).
+fn pivots(rigid: &[Vec<f64>]) -> Vec<usize> {
+    let mut columns: Vec<Vec<f64>> = rigid.to_vec();
+    let mut chosen = Vec::new();
+    for j in 0..columns.len() {
+        let (p, _) = columns[j..].iter().flat_map(|c| c.iter().enumerate()).fold(
+            (0, 0.0),
+            |best, (i, v)| {
+                if v.abs() > best.1 && !chosen.contains(&i) {
+                    (i, v.abs())
+                } else {
+                    best
+                }
+            },
+        );
+        let column = (j..columns.len())
+            .max_by(|&a, &b| columns[a][p].abs().total_cmp(&columns[b][p].abs()))
+            .unwrap_or(j);
+        columns.swap(j, column);
+        let pivot = columns[j].clone();
+        for c in columns[j + 1..].iter_mut() {
+            let f = c[p] / pivot[p];
+            c.iter_mut().zip(&pivot).for_each(|(x, y)| *x -= f * y);
+        }
+        chosen.push(p);
+    }
+    chosen
+}
+
+/// Routh elimination of the cyclic coordinates of M q'' + G q' + K q = 0:
+/// `rigid` spans K's null space (any number of vectors, none included) and
+/// `G_ss` = R^T G R is zero. With q = R s + E y (E the unit columns of
+/// every coordinate but one pivot per rigid motion) the momentum
+/// M_ss s' + M_sy y' + G_sy y is conserved (zero in a vibration), and
+/// eliminating s leaves, with P = M_ss^-1 (K_sy = R^T K E = 0):
+///
+/// ```text
+/// M_r = M_yy - M_sy^T P M_sy
+/// G_r = G_yy - M_sy^T P G_sy + G_sy^T P M_sy
+/// K_r = K_yy + G_sy^T P G_sy
+/// ```
+///
+/// [K_r, M_r, G_r] on the coordinates that are not pivots. Fails if M_ss
+/// is singular.
+pub fn routh_reduction(
+    k: &[Vec<f64>],
+    m: &[Vec<f64>],
+    g: &[Vec<f64>],
+    rigid: &[Vec<f64>],
+) -> Result<[Dense; 3], LinalgError> {
+    let n = k.len();
+    let pivot = pivots(rigid);
+    let rest: Vec<usize> = (0..n).filter(|i| !pivot.contains(i)).collect();
+    let r = rigid.len();
+    // R^T A restricted to the columns `rest`.
+    let left = |a: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        rigid
+            .iter()
+            .map(|x| {
+                rest.iter()
+                    .map(|&j| (0..n).map(|i| x[i] * a[i][j]).sum())
+                    .collect()
+            })
+            .collect()
+    };
+    let (m_sy, g_sy) = (left(m), left(g));
+    let m_ss: Vec<Vec<f64>> = rigid
+        .iter()
+        .map(|a| {
+            rigid
+                .iter()
+                .map(|b| {
+                    (0..n)
+                        .map(|i| a[i] * (0..n).map(|j| m[i][j] * b[j]).sum::<f64>())
+                        .sum()
+                })
+                .collect()
+        })
+        .collect();
+    let p = symmetric_inverse_logdet(&Matrix::from_rows(&m_ss, r))
+        .ok_or(LinalgError::NotPositiveDefinite)?
+        .0;
+    // P M_sy and P G_sy.
+    let times_p = |a: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        (0..r)
+            .map(|s| {
+                (0..rest.len())
+                    .map(|j| (0..r).map(|t| p[(s, t)] * a[t][j]).sum())
+                    .collect()
+            })
+            .collect()
+    };
+    let (p_m, p_g) = (times_p(&m_sy), times_p(&g_sy));
+    // sum_s A[s][i] B[s][j].
+    let inner = |a: &[Vec<f64>], b: &[Vec<f64>], i: usize, j: usize| -> f64 {
+        (0..r).map(|s| a[s][i] * b[s][j]).sum()
+    };
+    let size = rest.len();
+    Ok([
+        Dense::from_fn(size, |i, j| k[rest[i]][rest[j]] + inner(&g_sy, &p_g, i, j)),
+        Dense::from_fn(size, |i, j| m[rest[i]][rest[j]] - inner(&m_sy, &p_m, i, j)),
+        Dense::from_fn(size, |i, j| {
+            g[rest[i]][rest[j]] - inner(&m_sy, &p_g, i, j) + inner(&g_sy, &p_m, i, j)
+        }),
+    ])
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 //! | `symmetric.rs` | symmetric and symmetric-definite problems of the modal analyses: `Dense`, K x = lambda M x through the Cholesky factor of M, sparse Cholesky, tridiagonal eigen |
 //! | `matrix.rs` | `Matrix`, the general dense matrix of the control design, the transmission network and the linearization, with its products |
 //! | `band_lu.rs` | LU with partial pivoting of a banded matrix held dense (no faer): the inverse iterations on blade FEMs of `analysis::rotor_coupled` and `simulate::blades_coupled` |
-//! | `gyroscopic.rs` | frequencies of undamped gyroscopic systems (the Coriolis terms of preconed blades) through a Hermitian eigenproblem |
+//! | `gyroscopic.rs` | frequencies of undamped gyroscopic systems (the Coriolis terms of preconed blades) through a Hermitian eigenproblem, and the Routh elimination of their cyclic coordinates |
 //! | `dense.rs` | general kernels on `Matrix`: solves, inverses with log-determinant, least squares, Cholesky, symmetric and general eigen, singular values |
 //!
 //! faer is built without its default threading (`default-features = false`):

@@ -68,7 +68,7 @@ use super::fem::{
     element_map,
 };
 use super::{CoupledBlade, CoupledBladeError};
-use crate::linalg::gyroscopic::gyroscopic_frequencies;
+use crate::linalg::gyroscopic::{gyroscopic_frequencies, routh_reduction};
 use crate::linalg::symmetric::{Dense, LinalgError};
 
 /// A blade's precone: its angle and the tension of its in-plane geometry.
@@ -337,7 +337,7 @@ pub fn precone_collective_frequencies(
             k[y][y] += stiffness;
             [k, m, g].map(|x| Dense::from_fn(n, |i, j| x[i][j]))
         }
-        HubSupport::Free => routh(&k, &m, &g),
+        HubSupport::Free => routh(&k, &m, &g, omega_rot)?,
         HubSupport::Condensed { stiffness, inertia } => {
             let phi = y + 1;
             m[phi][phi] = inertia;
@@ -348,7 +348,7 @@ pub fn precone_collective_frequencies(
             for x in [&mut k, &mut m, &mut g] {
                 congruence_with_shared_spin(x, y, phi);
             }
-            routh(&k, &m, &g)
+            routh(&k, &m, &g, omega_rot)?
         }
     };
     let mut omegas =
@@ -376,16 +376,15 @@ fn congruence_with_shared_spin(x: &mut [Vec<f64>], from: usize, to: usize) {
 
 /// Routh elimination of the last coordinate, cyclic (no stiffness), by its
 /// conserved momentum (module docs): the reduced [K, M, G].
-fn routh(k: &[Vec<f64>], m: &[Vec<f64>], g: &[Vec<f64>]) -> [Dense; 3] {
-    let a = k.len() - 1;
-    let mu = m[a][a];
-    let c = |i: usize| m[i][a];
-    let h = |j: usize| g[a][j];
-    [
-        Dense::from_fn(a, |i, j| k[i][j] + h(i) * h(j) / mu),
-        Dense::from_fn(a, |i, j| m[i][j] - c(i) * c(j) / mu),
-        Dense::from_fn(a, |i, j| g[i][j] - (c(i) * h(j) - h(i) * c(j)) / mu),
-    ]
+fn routh(
+    k: &[Vec<f64>],
+    m: &[Vec<f64>],
+    g: &[Vec<f64>],
+    speed: f64,
+) -> Result<[Dense; 3], PreconeError> {
+    let n = k.len();
+    let spin: Vec<f64> = (0..n).map(|i| if i == n - 1 { 1.0 } else { 0.0 }).collect();
+    routh_reduction(k, m, g, &[spin]).map_err(|e| PreconeError::from_solver(e, speed))
 }
 
 #[cfg(test)]
