@@ -322,8 +322,40 @@ impl<'t, 'i> Fields<'t, 'i> {
     }
 }
 
-/// Read a quantity from a value (shared by tables and inline lists).
+/// Largest magnitude of a quantity in SI units the model file takes: far
+/// beyond any physical value, and low enough that the products and sums the
+/// solvers and reports form (a reduced inertia, a total of shares) stay in
+/// the floating-point range.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// Read a quantity from a value (shared by tables and inline lists); a
+/// finite value beyond [`MAX_MAGNITUDE`] is reported (non-finite ones are
+/// left to the callers' checks, which name what the key takes).
 pub fn read_quantity(
+    sink: &mut Sink<'_>,
+    v: &Spanned<DeValue<'_>>,
+    element: &str,
+    key: &str,
+    quantity: Quantity,
+) -> Option<f64> {
+    let x = read_any_magnitude(sink, v, element, key, quantity)?;
+    if x.is_finite() && x.abs() > MAX_MAGNITUDE {
+        let (unit, in_unit) = match quantity.si_unit() {
+            "" => (String::new(), String::new()),
+            u => (format!(" {u}"), format!(" in {u}")),
+        };
+        sink.error(
+            v.span(),
+            Some(element),
+            format!("`{key}` = {x:e}{unit} is beyond the magnitude {MAX_MAGNITUDE:e} the model file takes"),
+            format!("give the {}{in_unit} (check the exponent)", describe(quantity)),
+        );
+        return None;
+    }
+    Some(x)
+}
+
+fn read_any_magnitude(
     sink: &mut Sink<'_>,
     v: &Spanned<DeValue<'_>>,
     element: &str,
