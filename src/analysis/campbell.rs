@@ -66,7 +66,7 @@ pub fn campbell(
     selection: Selection,
     harmonics: &[u32],
 ) -> Result<Campbell, AnalysisError> {
-    check_speeds(speed_ratio)?;
+    check_speeds(model, speed_ratio)?;
     match fast_steps(model, method, speed_ratio, selection)? {
         Ok((steps, reduced)) => Ok(assemble(
             model,
@@ -92,7 +92,7 @@ pub fn campbell_exact(
     selection: Selection,
     harmonics: &[u32],
 ) -> Result<Campbell, AnalysisError> {
-    check_speeds(speed_ratio)?;
+    check_speeds(model, speed_ratio)?;
     let params = ModalParams {
         selection,
         ..ModalParams::default()
@@ -119,17 +119,20 @@ pub fn campbell_exact(
 /// mode, leaving empty tables with exit code 0.
 pub const MAX_SPEED_RATIO: f64 = 1e6;
 
-fn check_speeds(speed_ratio: &[f64]) -> Result<(), AnalysisError> {
+/// The speed ratios are positive, within [`MAX_SPEED_RATIO`], and turn no
+/// rotor of `model` beyond [`super::modes::MAX_ROTATION_PARAMETER`].
+fn check_speeds(model: &Model, speed_ratio: &[f64]) -> Result<(), AnalysisError> {
     if let Some(&bad) = speed_ratio.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
         return Err(AnalysisError::BadSpeedRatio(bad));
     }
-    match speed_ratio
+    if let Some(&bad) = speed_ratio
         .iter()
         .find(|x| !(1.0 / MAX_SPEED_RATIO..=MAX_SPEED_RATIO).contains(*x))
     {
-        Some(&bad) => Err(AnalysisError::SpeedRatioOutOfRange(bad)),
-        None => Ok(()),
+        return Err(AnalysisError::SpeedRatioOutOfRange(bad));
     }
+    let fastest = speed_ratio.iter().copied().fold(0.0, f64::max);
+    super::modes::check_rotor_speeds(model, fastest)
 }
 
 /// Lines and crossings from the modes of each speed.

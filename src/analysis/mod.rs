@@ -41,10 +41,16 @@ pub fn modes(
     method: Method,
     params: &ModalParams,
 ) -> Result<ModalResult, AnalysisError> {
+    modes::check_rotor_speeds(model, 1.0)?;
     let mut result = match method {
         Method::Tmm => tmm::modes(model, params.selection),
         Method::Fem => fem::modes(model, params),
     }?;
+    if method == Method::Fem {
+        result
+            .warnings
+            .extend(modes::fem_rotor_warnings(model, 1.0));
+    }
     rotor::complete(model, method, params.selection, &mut result)?;
     Ok(result)
 }

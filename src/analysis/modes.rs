@@ -1,7 +1,7 @@
 //! Parameters, results and errors of a torsional modal analysis, shared by
 //! the TMM and FEM solvers.
 
-use crate::model::{Model, ShaftKind};
+use crate::model::{Model, Rotor, ShaftKind};
 
 /// Which solver computes the modes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -264,6 +264,18 @@ pub enum AnalysisError {
         /// The analysis that refuses it.
         analysis: &'static str,
     },
+    /// A rotor turns so fast that its blades leave the solvers' range.
+    #[error("rotor `{rotor}` ({origin}) turns at {speed:.4e} rad/s, where its blades' rotation parameter Omega L^2 sqrt(m_max / EI_min) is {parameter:.3e}, beyond the {MAX_ROTATION_PARAMETER:e} the blade solvers take (helicopter blades run at 10 to 15): check the reference `speed`, the speed ratios asked for and the rotor's section data")]
+    RotorTooFast {
+        /// The rotor.
+        rotor: String,
+        /// Where it was defined.
+        origin: String,
+        /// Its speed, rad/s.
+        speed: f64,
+        /// Its blades' largest rotation parameter.
+        parameter: f64,
+    },
     /// The TMM was asked to solve a model with planetary gear sets.
     #[error("{origin}: the model has a planetary gear (`{planetary}`); the transfer-matrix method needs a tree: use --method fem")]
     NeedsTree {
@@ -348,6 +360,73 @@ pub fn lumped_torques(model: &Model, own: &[f64]) -> (Vec<[f64; 2]>, Vec<Option<
         })
         .collect();
     (shaft, gear)
+}
+
+/// Largest rotation parameter Omega L^2 sqrt(m_max / EI_min) of a blade the
+/// solvers take: 1e4, 800 times a helicopter blade's. The blade transfer
+/// mesh grows with it (1.9 s for eight Bo105 modes at 1e4, and unbounded
+/// time beyond), and no physical rotor comes near it.
+pub const MAX_ROTATION_PARAMETER: f64 = 1e4;
+
+/// Rotation parameter above which the FEM warns that its fixed blade mesh
+/// ([`crate::assembly::constrained::BLADE_ELEMENTS`] cubic elements) loses
+/// accuracy: against the TMM, the Bo105 blade's first twelve modes are
+/// within 6e-7 at 43, 2.4e-5 at 127 and 2.7e-4 at 290, the UH-60A models'
+/// (78 by this bound, whose m_max and EI_min lie at different stations)
+/// within 6.6e-6 (measured with `rotordrive modes --method fem` and
+/// `--method tmm`).
+pub const FEM_ROTATION_PARAMETER: f64 = 200.0;
+
+/// The largest rotation parameter of `rotor`'s blade beams at `speed` (rad/s).
+fn rotation_parameter(rotor: &Rotor, speed: f64) -> f64 {
+    let beams = &rotor.beams;
+    beams
+        .lag
+        .rotation_parameter(speed)
+        .max(beams.flap.rotation_parameter(speed))
+}
+
+/// The rotors of `model` with their rotation parameters when the
+/// reference speed is scaled by `speed_ratio`.
+fn rotation_parameters(
+    model: &Model,
+    speed_ratio: f64,
+) -> impl Iterator<Item = (&Rotor, f64, f64)> {
+    model.rotors.iter().map(move |r| {
+        let speed = (model.speed_ratio[r.hub] * model.reference.speed * speed_ratio).abs();
+        (r, speed, rotation_parameter(r, speed))
+    })
+}
+
+/// `Err` naming the first rotor of `model` whose blades, at the reference
+/// speed scaled by `speed_ratio`, turn beyond [`MAX_ROTATION_PARAMETER`].
+pub fn check_rotor_speeds(model: &Model, speed_ratio: f64) -> Result<(), AnalysisError> {
+    match rotation_parameters(model, speed_ratio)
+        .find(|t| t.2.is_nan() || t.2 > MAX_ROTATION_PARAMETER)
+    {
+        Some((r, speed, parameter)) => Err(AnalysisError::RotorTooFast {
+            rotor: r.name.clone(),
+            origin: r.origin.to_string(),
+            speed,
+            parameter,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// A warning for each rotor of `model` whose blades turn beyond
+/// [`FEM_ROTATION_PARAMETER`] at the reference speed scaled by `speed_ratio`.
+pub fn fem_rotor_warnings(model: &Model, speed_ratio: f64) -> Vec<String> {
+    rotation_parameters(model, speed_ratio)
+        .filter(|t| t.2 > FEM_ROTATION_PARAMETER)
+        .map(|(r, speed, parameter)| {
+            format!(
+                "rotor `{}` turns at {speed:.4e} rad/s, rotation parameter Omega L^2 sqrt(m/EI) = {parameter:.0}: above {FEM_ROTATION_PARAMETER} the FEM's {} cubic elements per blade lose accuracy (on the Bo105 blade 2.4e-5 at 127, 2.7e-4 at 290, 5e-3 at 1270); use --method tmm",
+                r.name,
+                crate::assembly::constrained::BLADE_ELEMENTS
+            )
+        })
+        .collect()
 }
 
 /// `Err` naming the first preconed rotor of `model`, for an `analysis`

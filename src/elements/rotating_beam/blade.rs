@@ -352,6 +352,23 @@ impl Blade {
         self.mass_moment(2, -self.root_radius)
     }
 
+    /// The rotation parameter Omega L^2 sqrt(m_max / EI_min) at rotor speed
+    /// `omega_rot` (rad/s): the ratio of the centrifugal stiffening to the
+    /// bending stiffness that sets how finely a beam must be meshed (12 at
+    /// the end of the published tables; 10 to 15 on helicopter blades).
+    pub fn rotation_parameter(&self, omega_rot: f64) -> f64 {
+        let (m, ei) = self
+            .intervals
+            .iter()
+            .fold((0.0f64, f64::INFINITY), |(m, e), iv| {
+                (
+                    m.max(iv.mass[0]).max(iv.mass[1]),
+                    e.min(iv.stiffness[0]).min(iv.stiffness[1]),
+                )
+            });
+        omega_rot.abs() * self.length().powi(2) * (m / ei).sqrt()
+    }
+
     /// A characteristic frequency sqrt(EI_max / (m_max L^4)) (rad/s), which
     /// sets the scale for "small" in root searches.
     pub fn frequency_scale(&self) -> f64 {
