@@ -206,6 +206,11 @@ fn bad_aero_torque_entries_are_refused_with_the_fix() {
             "cannot be trimmed",
         ),
         (
+            // 1e11 speeds in steps of 0.01 (it exhausted the memory).
+            SLOWDOWN.replace("speed_range = [0.75, 1.05]", "speed_range = [0.75, 1e9]"),
+            "more than the 1000 the torque table takes",
+        ),
+        (
             SLOWDOWN.replace("aero = \"uh60a_rotor.toml\"", "aero = \"nowhere.toml\""),
             "cannot read",
         ),

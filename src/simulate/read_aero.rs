@@ -46,6 +46,11 @@ const DEFAULT_RANGE: [f64; 2] = [0.7, 1.15];
 /// Default table spacing (the torque is linear in Omega between trims).
 const DEFAULT_STEP: f64 = 0.01;
 
+/// Most speeds the torque table is trimmed at: 1000, 22 times the default
+/// table (0.7..1.15 in steps of 0.01); a range of 1e9 would have asked for
+/// 1e11 and exhausted the memory.
+const MAX_TABLE_SPEEDS: usize = 1000;
+
 /// Where a `[[aero_torque]]` acts.
 pub(super) enum AeroTarget {
     /// On a node, as a `[[torque]]`.
@@ -103,9 +108,8 @@ impl Reader<'_, '_> {
             .positive(&mut self.sink, "speed_of_sound", Quantity::Velocity)
             .map_or(SEA_LEVEL_SPEED_OF_SOUND, |x| x.0);
         let range = self.speed_range(&mut f, &element);
-        let step = f
-            .positive(&mut self.sink, "speed_step", Quantity::Dimensionless)
-            .map_or(DEFAULT_STEP, |x| x.0);
+        let step_read = f.positive(&mut self.sink, "speed_step", Quantity::Dimensionless);
+        let step = step_read.as_ref().map_or(DEFAULT_STEP, |x| x.0);
         let (start, duration) = self.window(&mut f);
         let ramp = f
             .non_negative(&mut self.sink, "ramp", Quantity::Time)
@@ -113,6 +117,21 @@ impl Reader<'_, '_> {
         f.finish(&mut self.sink, KEYS);
         let (name, name_span) = rotor_name?;
         let (mu, loading, range, node) = (mu?.0, loading?.0, range?, node?);
+        let count = ((range[1] - range[0]) / step).round().max(1.0);
+        if count > MAX_TABLE_SPEEDS as f64 {
+            self.error(
+                step_read.map_or(span.clone(), |x| x.1),
+                &element,
+                format!(
+                    "`speed_range` {}..{} in steps of {step} makes {count:.0} trimmed speeds, more than the {MAX_TABLE_SPEEDS} the torque table takes",
+                    range[0], range[1]
+                ),
+                "narrow speed_range to the speeds the run reaches, or give a larger speed_step"
+                    .into(),
+            );
+            return None;
+        }
+        let count = count as usize;
 
         let path = match &aero_file {
             Some((file, _)) => base.join(file),
@@ -171,7 +190,6 @@ impl Reader<'_, '_> {
             density,
             speed_of_sound,
         };
-        let count = ((range[1] - range[0]) / step).round().max(1.0) as usize;
         let speeds: Vec<f64> = (0..=count)
             .map(|k| range[0] + (range[1] - range[0]) * k as f64 / count as f64)
             .collect();
