@@ -478,8 +478,22 @@ fn read_ratio(sink: &mut Sink<'_>, f: &mut Fields<'_, '_>) -> Option<f64> {
         );
         return None;
     }
+    if !(1.0 / MAX_GEAR_RATIO..=MAX_GEAR_RATIO).contains(&r.abs()) {
+        sink.error(
+            span,
+            Some(&element),
+            format!("gear ratio {r:e} is beyond 1e-6..1e6 in magnitude"),
+            "a ratio is speed(first)/speed(second) of one stage (tens at most); give each stage as its own [[gear]]",
+        );
+        return None;
+    }
     Some(r)
 }
+
+/// Largest magnitude of one gear stage's ratio (and smallest of its inverse):
+/// real stages stay below 100; beyond this the reduced inertias of a few
+/// stages in series leave the floating-point range.
+const MAX_GEAR_RATIO: f64 = 1e6;
 
 /// Inline tables of an array key, reporting other items.
 fn inline_tables<'t, 'i>(

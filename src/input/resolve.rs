@@ -10,6 +10,11 @@ use crate::elements::rotor::{Attachment, RotorBeams, RotorBeamsError};
 use crate::model::{Gear, Model, Node, NodeId, Planetary, Reference, Rotor, Shaft};
 use crate::text::closest;
 
+/// Largest magnitude of a node's speed ratio to the reference (and smallest
+/// of its inverse): a chain of gears that reaches it has a mistyped ratio,
+/// and the reduced inertias (the ratio squared) would leave the range.
+const MAX_SPEED_RATIO: f64 = 1e12;
+
 /// One connection of the graph, for the topology checks.
 struct Edge {
     at: RawName,
@@ -562,7 +567,7 @@ fn check_tree(
                 ),
                 "connect it with a [[shaft]] or [[gear]], or remove it",
             );
-        } else if !ratio[i].is_finite() || ratio[i] == 0.0 {
+        } else if !(1.0 / MAX_SPEED_RATIO..=MAX_SPEED_RATIO).contains(&ratio[i].abs()) {
             let at = RawName {
                 text: node.name.clone(),
                 file: 0,
@@ -571,7 +576,10 @@ fn check_tree(
             raw.error(
                 &at,
                 Some(format!("node `{}`", node.name)),
-                "its speed ratio to the reference overflows",
+                format!(
+                    "its speed ratio to the reference, {:e}, is beyond 1e-12..1e12 in magnitude",
+                    ratio[i]
+                ),
                 "check the gear ratios on the path to the reference node",
             );
         }
