@@ -283,9 +283,6 @@ fn the_command_line_takes_precone_where_it_is_solved() {
         err.contains("bo105.toml:") && err.contains("has precone") && err.contains("--method fem"),
         "{err}"
     );
-    let (code, _, err) = rotordrive(&["fit-drivetrain", &file]);
-    assert_eq!(code, 2);
-    assert!(err.contains("has precone"), "{err}");
     let (code, out, err) = rotordrive(&["linearize", &file, "--input", "drive train"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("\"a\""), "{out}");

@@ -6,6 +6,7 @@ mod common;
 
 use common::rotor::RotorOnDriveTrain;
 use common::{model, rel, rotordrive};
+use rotordrive::analysis::condense::{fit_condensed, FitError};
 use rotordrive::analysis::modes::{FEM_ROTATION_PARAMETER, MAX_ROTATION_PARAMETER};
 use rotordrive::analysis::{self, AnalysisError, Method, ModalParams, Selection};
 
@@ -55,6 +56,11 @@ fn a_rotor_beyond_the_limit_is_refused_by_name() {
             other => panic!("{method:?}: expected RotorTooFast, got {other:?}"),
         }
     }
+    // The condensed drive-train fit solves the model itself.
+    assert!(matches!(
+        fit_condensed(&m, 0),
+        Err(FitError::Analysis(AnalysisError::RotorTooFast { .. }))
+    ));
     // Just inside the limit the FEM still solves (and warns).
     let inside = model(&rotor(0.99 * MAX_ROTATION_PARAMETER / parameter(1.0)).toml());
     let result = analysis::modes(&inside, Method::Fem, &params(Selection::Count(4))).unwrap();

@@ -10,7 +10,9 @@
 //! ln f_i(J, k) = ln f_i^full (i = 1, 2) by Newton's method in (ln J, ln k)
 //! with a central-difference Jacobian, starting from the accumulated values.
 
-use super::modes::{AnalysisError, Selection};
+use super::modes::{
+    AnalysisError, BladeMotion, Method, ModalParams, Mode, RotorSymmetry, Selection,
+};
 use super::tmm;
 use crate::assembly::constrained::ConstrainedSystem;
 use crate::linalg::symmetric::solve_spd;
@@ -33,6 +35,9 @@ pub struct CondensedFit {
     pub fitted_hz: [f64; 2],
     /// Newton iterations.
     pub iterations: usize,
+    /// The method every model was solved by: the TMM, or the FEM for a
+    /// preconed rotor.
+    pub method: Method,
 }
 
 /// Why the fit failed.
@@ -54,12 +59,16 @@ pub enum FitError {
     },
 }
 
-/// Fit the condensed drive train of rotor `rotor` of `model`.
+/// Fit the condensed drive train of rotor `rotor` of `model`: by the TMM,
+/// or, for a model with a preconed rotor (which the TMM does not take), by
+/// the FEM of `modes`, whose collective lag modes are told from the
+/// collective flap modes that then couple with the hub too.
 pub fn fit_condensed(model: &Model, rotor: usize) -> Result<CondensedFit, FitError> {
-    super::modes::refuse_precone(
-        model,
-        "the condensed drive-train fit (it solves by the TMM)",
-    )?;
+    super::modes::check_rotor_speeds(model, 1.0)?;
+    let method = match model.preconed_rotor() {
+        Some(_) => Method::Fem,
+        None => Method::Tmm,
+    };
     let r = model
         .rotors
         .get(rotor)
@@ -70,14 +79,21 @@ pub fn fit_condensed(model: &Model, rotor: usize) -> Result<CondensedFit, FitErr
             r.name
         )));
     }
-    let full = tmm::modes(model, Selection::Count(12))?;
-    let lag: Vec<f64> = full
-        .modes
-        .iter()
-        .filter(|m| !m.rigid)
-        .filter(|m| m.rotor_inertia[rotor] >= super::rotor::BLADE_SHARE * m.modal_inertia)
-        .map(|m| m.frequency_hz)
-        .collect();
+    let lag = match method {
+        Method::Tmm => collective_lag(model, rotor, method, Selection::Count(12))?,
+        // The FEM lists the blade families too: more modes until two
+        // collective lag modes are among them.
+        Method::Fem => {
+            let mut count = 24;
+            loop {
+                let lag = collective_lag(model, rotor, method, Selection::Count(count))?;
+                if lag.len() >= 2 || count >= 384 {
+                    break lag;
+                }
+                count *= 2;
+            }
+        }
+    };
     if lag.len() < 2 {
         return Err(FitError::Setup(format!(
             "rotor `{}` has fewer than two coupled collective lag modes in the first 12 modes",
@@ -88,21 +104,35 @@ pub fn fit_condensed(model: &Model, rotor: usize) -> Result<CondensedFit, FitErr
     let accumulated = accumulate(model, r.hub);
     let eval = |j: f64, k: f64| -> Result<[f64; 2], FitError> {
         let m = condensed(model, rotor, j, k);
-        let res = tmm::modes(&m, Selection::Count(2))?;
-        let f: Vec<f64> = res
-            .modes
-            .iter()
-            .filter(|m| !m.rigid)
-            .map(|m| m.frequency_hz)
-            .collect();
-        Ok([f[0], f[1]])
+        // Hub and J_DT: RD_L1 and RD_L2 are the first two modes of the TMM
+        // tree; the FEM lists the blade families and the collective flap
+        // modes among them, so it takes every mode up to 1.5 x RD_L2 (the
+        // Newton steps keep the condensed RD_L2 near it).
+        let selection = match method {
+            Method::Tmm => Selection::Count(2),
+            Method::Fem => Selection::MaxFrequency(1.5 * target[1]),
+        };
+        match collective_lag(&m, 0, method, selection)?[..] {
+            [first, second, ..] => Ok([first, second]),
+            _ => Err(FitError::Setup(format!(
+                "the condensed model of rotor `{}` has fewer than two collective lag modes below 1.5 x the full model's RD_L2",
+                model.rotors[rotor].name
+            ))),
+        }
     };
     let accumulated_hz = eval(accumulated.0, accumulated.1)?;
     let mut p = [accumulated.0.ln(), accumulated.1.ln()];
     let residual = |f: [f64; 2]| [(f[0] / target[0]).ln(), (f[1] / target[1]).ln()];
     let mut iterations = 0;
     let mut res = residual(accumulated_hz);
-    while res[0].hypot(res[1]) > 1e-11 {
+    // The TMM's frequencies are exact to rounding; the FEM's carry about
+    // 1e-10 from its mode vectors (their frequency is the gyroscopic
+    // Rayleigh root of the vector), which Newton cannot go below.
+    let tolerance = match method {
+        Method::Tmm => 1e-11,
+        Method::Fem => 1e-9,
+    };
+    while res[0].hypot(res[1]) > tolerance {
         if iterations >= 60 {
             return Err(FitError::NoConvergence {
                 iterations,
@@ -148,6 +178,48 @@ pub fn fit_condensed(model: &Model, rotor: usize) -> Result<CondensedFit, FitErr
         fitted,
         fitted_hz: eval(fitted.0, fitted.1)?,
         iterations,
+        method,
+    })
+}
+
+/// The frequencies (Hz) of the collective lag modes of rotor `rotor` that
+/// couple with the drive train (its blades carry at least
+/// [`super::rotor::BLADE_SHARE`] of the modal inertia) among the modes of
+/// `model` that `selection` takes by `method` (the TMM's are the tree's).
+fn collective_lag(
+    model: &Model,
+    rotor: usize,
+    method: Method,
+    selection: Selection,
+) -> Result<Vec<f64>, AnalysisError> {
+    let coupled = |m: &&Mode| {
+        !m.rigid && m.rotor_inertia[rotor] >= super::rotor::BLADE_SHARE * m.modal_inertia
+    };
+    Ok(match method {
+        // The tree's modes are the coupled ones: lag and the drive train.
+        Method::Tmm => tmm::modes(model, selection)?
+            .modes
+            .iter()
+            .filter(coupled)
+            .map(|m| m.frequency_hz)
+            .collect(),
+        Method::Fem => {
+            let params = ModalParams {
+                selection,
+                ..ModalParams::default()
+            };
+            super::modes(model, Method::Fem, &params)?
+                .modes
+                .iter()
+                .filter(|m| {
+                    m.kind.rotor == Some(rotor)
+                        && m.kind.symmetry == Some(RotorSymmetry::Collective)
+                        && m.kind.blade_motion == Some(BladeMotion::Lag)
+                })
+                .filter(coupled)
+                .map(|m| m.frequency_hz)
+                .collect()
+        }
     })
 }
 

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use rotordrive::analysis::condense::{fit_condensed, CondensedFit};
+use rotordrive::analysis::Method;
 use serde_json::json;
 
 use super::output::{emit, CliError};
@@ -64,7 +65,7 @@ fn table(rotor: &str, f: &CondensedFit) -> String {
          {:<22}{:>16.6e}{:>16.6e}\n\
          {:<22}{:>16.6}{:>16.6}\n\
          {:<22}{:>16.6}{:>16.6}\n\n\
-         full model: RD_L1 {:.6} Hz, RD_L2 {:.6} Hz ({} Newton iterations)\n",
+         full model: RD_L1 {:.6} Hz, RD_L2 {:.6} Hz ({} Newton iterations, {})\n",
         "",
         "accumulated",
         "fitted",
@@ -82,7 +83,11 @@ fn table(rotor: &str, f: &CondensedFit) -> String {
         f.fitted_hz[1],
         f.target_hz[0],
         f.target_hz[1],
-        f.iterations
+        f.iterations,
+        match f.method {
+            Method::Tmm => "TMM",
+            Method::Fem => "FEM: the rotor is preconed",
+        }
     )
 }
 
@@ -95,6 +100,7 @@ fn to_json(rotor: &str, f: &CondensedFit) -> serde_json::Value {
         "fitted": {"j_dt": f.fitted.0, "k_dt": f.fitted.1,
                    "rd_l1_hz": f.fitted_hz[0], "rd_l2_hz": f.fitted_hz[1]},
         "iterations": f.iterations,
+        "method": f.method.name(),
         "conventions": "J_DT, k_DT referred to the hub speed, whole rotor (not per blade)",
     })
 }
