@@ -284,6 +284,8 @@ fn a_massless_node_adds_no_mode_and_the_tmm_answers_a_count_as_the_fem() {
 /// 1.8e149 Hz, where the TMM count overflows. The refusal once read "no
 /// natural frequency below inf Hz" and, from `sweep`, printed the value as a
 /// 301-digit integer; it must name the value in exponent form and the cause.
+/// The model file refuses the value itself (magnitudes up to 1e100); `sweep`
+/// sets it past the file and reaches the solver.
 #[test]
 fn an_overflowing_count_names_the_value_and_the_extreme_ratios() {
     let model = |k: &str| {
@@ -295,15 +297,18 @@ fn an_overflowing_count_names_the_value_and_the_extreme_ratios() {
     };
     let stiff = write_model("overflow_stiff.toml", &model("1e300"));
     let plain = write_model("overflow_plain.toml", &model("2.0e4"));
-    let runs = [
-        vec!["modes", stiff.as_str()],
-        vec![
-            "sweep",
-            plain.as_str(),
-            "--set",
-            "shaft.mast.stiffness=1e300",
-        ],
-    ];
+    let (code, _, err) = rotordrive(&["modes", stiff.as_str()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("`stiffness` = 1e300 N m/rad is beyond the magnitude 1e100"),
+        "{err}"
+    );
+    let runs = [vec![
+        "sweep",
+        plain.as_str(),
+        "--set",
+        "shaft.mast.stiffness=1e300",
+    ]];
     for args in runs {
         let (code, out, err) = rotordrive(&args);
         assert_eq!(code, 2, "{args:?}: {out}");
@@ -320,10 +325,11 @@ fn an_overflowing_count_names_the_value_and_the_extreme_ratios() {
 }
 
 /// Engine J1 and rotor J2 = 4 on k: one elastic mode at
-/// sqrt(k (J1 + J2) / (J1 J2)) / 2 pi. With k = 1e300 (1.78e149 Hz) or
-/// J1 = 1e300 (11.254 Hz) the FEM's reduction to standard form loses the
-/// small terms and once printed the mode at 0 Hz with exit code 0; the
-/// eigenpair check must refuse both and name the fix. J1 = 1e6 (a ratio
+/// sqrt(k (J1 + J2) / (J1 J2)) / 2 pi. With J1 = 1e100 or 1e90 (11.254 Hz)
+/// the FEM's reduction to standard form loses the small terms (J1 = 1e300
+/// and k = 1e300 once printed the mode at 0 Hz with exit code 0; the file
+/// now refuses magnitudes beyond 1e100); the eigenpair check must refuse
+/// them and name the fix. J1 = 1e6 (a ratio
 /// double precision resolves) still answers the closed form.
 #[test]
 fn fem_pairs_that_fail_the_residual_check_are_refused() {
@@ -333,7 +339,12 @@ fn fem_pairs_that_fail_the_residual_check_are_refused() {
              [[node]]\nname = \"rotor\"\ninertia = 4.0\n[[shaft]]\nbetween = [\"engine\", \"rotor\"]\nstiffness = {k}\n"
         )
     };
-    for (name, j1, k) in [("stiff", "1.0", "1e300"), ("heavy", "1e300", "2.0e4")] {
+    // 1e300 no longer reaches the solver: the file takes magnitudes up to 1e100.
+    let beyond = write_model("residual_beyond.toml", &model("1.0", "1e300"));
+    let (code, _, err) = rotordrive(&["modes", &beyond, "--method", "fem"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("beyond the magnitude 1e100"), "{err}");
+    for (name, j1, k) in [("heavy", "1e100", "2.0e4"), ("heavier", "1e90", "2.0e4")] {
         let path = write_model(&format!("residual_{name}.toml"), &model(j1, k));
         let (code, out, err) = rotordrive(&["modes", &path, "--method", "fem"]);
         assert_eq!(code, 2, "{name}: {out}");
@@ -358,7 +369,8 @@ fn fem_pairs_that_fail_the_residual_check_are_refused() {
 
 /// A clamped chain (no rigid motion, so no rigid-orthogonality test): ground -
 /// k - J_a - k - J_b with k = 1e4 N m/rad. With J_a = 1e100, J_b = 1 the FEM
-/// returned mode 1 twice, the second time at 4.0e-19 Hz instead of 15.9 Hz,
+/// returned mode 1 twice, the second time at 4.0e-19 Hz instead of 15.9 Hz
+/// (at 1e80 at 4.0e-9 Hz),
 /// with exit code 0: both pairs have residuals at rounding (|lambda| ||M||
 /// swamps them). Distinct eigenvalues have M-orthogonal modes, so the second
 /// is refused; J_a = 1e50 (frequencies right to 1e-11) and the mirrored
@@ -374,7 +386,7 @@ fn a_clamped_chain_that_returns_a_mode_twice_is_refused() {
              [[shaft]]\nbetween = [\"a\", \"b\"]\nstiffness = 1.0e4\n"
         )
     };
-    for ja in ["1e100", "1e200"] {
+    for ja in ["1e80", "1e100"] {
         let path = write_model(&format!("clamped_heavy_{ja}.toml"), &model(ja, "1.0"));
         let (code, out, err) = rotordrive(&["modes", &path, "--method", "fem", "--count", "2"]);
         assert_eq!(code, 2, "{ja}: {out}");

@@ -574,15 +574,16 @@ fn a_fem_mesh_beyond_the_dense_solver_is_refused_with_the_element_count_to_give(
     }
 }
 
-/// Bearings of 1e300 N/m are rigid supports: the TMM gives the pinned-pinned
-/// closed form, while the dense FEM check loses every digit to the 1e300
-/// diagonal and once printed 0 rpm (operating/critical = inf). It must refuse.
+/// Bearings of 1e100 N/m (the largest magnitude the file takes) are rigid
+/// supports: the TMM gives the pinned-pinned closed form, while the dense
+/// FEM check loses every digit to the 1e100 diagonal (at 1e300 it once
+/// printed 0 rpm, operating/critical = inf). It must refuse.
 #[test]
 fn a_fem_check_without_positive_eigenvalues_is_refused_not_printed_as_zero() {
     let path = write(
         "pp_stiff.toml",
         &format!(
-            "[[drive_shaft]]\nname = \"pp\"\noperating_speed = \"3000 rpm\"\nsegments = [{{ length = {L}, ei = {EI}, mass_per_length = {M} }}]\nbearings = [{{ at = 0.0, stiffness = 1e300 }}, {{ at = {L}, stiffness = 1e300 }}]\n"
+            "[[drive_shaft]]\nname = \"pp\"\noperating_speed = \"3000 rpm\"\nsegments = [{{ length = {L}, ei = {EI}, mass_per_length = {M} }}]\nbearings = [{{ at = 0.0, stiffness = 1e100 }}, {{ at = {L}, stiffness = 1e100 }}]\n"
         ),
     );
     let s = rotordrive::input::load_drive_shafts(&path)
@@ -590,7 +591,7 @@ fn a_fem_check_without_positive_eigenvalues_is_refused_not_printed_as_zero() {
         .remove(0);
     // Rigid bearings: Blevins Table 8-1, beta L = n pi; 1e-9 as for the closed-form tests.
     let want: Vec<f64> = (1..=3).map(|n| omega_of(n as f64 * PI, L)).collect();
-    assert_close(&omegas(&tmm(&s, 3)), &want, 1e-9, "tmm, 1e300 N/m bearings");
+    assert_close(&omegas(&tmm(&s, 3)), &want, 1e-9, "tmm, 1e100 N/m bearings");
     let (code, stdout, err) = rotordrive(&["critical-speeds", &path, "--method", "fem"]);
     assert_eq!(code, 2, "{stdout}");
     assert!(
