@@ -70,6 +70,32 @@ fn a_rotor_beyond_the_limit_is_refused_by_name() {
         .any(|w| w.contains("rotation parameter")));
 }
 
+/// Torsion has its own rotation parameter, Omega L sqrt(I_p / GJ): a GJ of
+/// 1e-9 N m^2 (a mistyped exponent) put the torsion mesh beyond reach and
+/// `fit-drivetrain` ran without end; it is refused like a speed.
+#[test]
+fn a_torsion_too_soft_for_the_rotor_speed_is_refused() {
+    let speed = 70.0;
+    let text = rotor(speed).toml().replace(
+        "ei_flap = 200000 }",
+        "ei_flap = 200000, gj = 1e-9, polar_inertia = 0.04 }",
+    );
+    assert_eq!(text.matches("gj = 1e-9").count(), 2, "{text}");
+    let m = model(&text);
+    // L = 5 m, I_p = 0.04 kg m, GJ = 1e-9 N m^2.
+    let want = speed * 5.0 * (0.04_f64 / 1e-9).sqrt();
+    match analysis::modes(&m, Method::Tmm, &params(Selection::Count(4))) {
+        Err(AnalysisError::RotorTooFast { parameter, .. }) => {
+            assert!(rel(parameter, want) < 1e-12, "{parameter} against {want}");
+        }
+        other => panic!("expected RotorTooFast, got {other:?}"),
+    }
+    assert!(matches!(
+        fit_condensed(&m, 0),
+        Err(FitError::Analysis(AnalysisError::RotorTooFast { .. }))
+    ));
+}
+
 /// The warning's premise: above its threshold the FEM's blades are
 /// measurably off the TMM's (by more than 1e-5), at a helicopter blade's
 /// parameter they agree to 1e-6 and nothing is said.

@@ -265,7 +265,7 @@ pub enum AnalysisError {
         analysis: &'static str,
     },
     /// A rotor turns so fast that its blades leave the solvers' range.
-    #[error("rotor `{rotor}` ({origin}) turns at {speed:.4e} rad/s, where its blades' rotation parameter Omega L^2 sqrt(m_max / EI_min) is {parameter:.3e}, beyond the {MAX_ROTATION_PARAMETER:e} the blade solvers take (helicopter blades run at 10 to 15): check the reference `speed`, the speed ratios asked for and the rotor's section data")]
+    #[error("rotor `{rotor}` ({origin}) turns at {speed:.4e} rad/s, where its blades' rotation parameter (bending Omega L^2 sqrt(m_max / EI_min), torsion Omega L sqrt(I_p,max / GJ_min), the larger) is {parameter:.3e}, beyond the {MAX_ROTATION_PARAMETER:e} the blade solvers take (helicopter blades run at 10 to 15 in bending, about 0.5 in torsion): check the reference `speed`, the speed ratios asked for and the rotor's section data (mass, ei_lag, ei_flap, gj, polar_inertia)")]
     RotorTooFast {
         /// The rotor.
         rotor: String,
@@ -363,7 +363,8 @@ pub fn lumped_torques(model: &Model, own: &[f64]) -> (Vec<[f64; 2]>, Vec<Option<
 }
 
 /// Largest rotation parameter Omega L^2 sqrt(m_max / EI_min) of a blade the
-/// solvers take: 1e4, 800 times a helicopter blade's. The blade transfer
+/// solvers take, and of its torsion, Omega L sqrt(I_p,max / GJ_min): 1e4,
+/// 800 times a helicopter blade's in bending, 2e4 times in torsion. The blade transfer
 /// mesh grows with it (1.9 s for eight Bo105 modes at 1e4, and unbounded
 /// time beyond), and no physical rotor comes near it.
 pub const MAX_ROTATION_PARAMETER: f64 = 1e4;
@@ -377,21 +378,28 @@ pub const MAX_ROTATION_PARAMETER: f64 = 1e4;
 /// `--method tmm`).
 pub const FEM_ROTATION_PARAMETER: f64 = 200.0;
 
-/// The largest rotation parameter of `rotor`'s blade beams at `speed` (rad/s).
-fn rotation_parameter(rotor: &Rotor, speed: f64) -> f64 {
+/// The rotation parameters of `rotor`'s blades at `speed` (rad/s): the
+/// larger of lag and flap bending, Omega L^2 sqrt(m_max / EI_min), and of
+/// torsion, Omega L sqrt(I_p,max / GJ_min) (0 without torsion data).
+fn rotation_parameter(rotor: &Rotor, speed: f64) -> [f64; 2] {
     let beams = &rotor.beams;
-    beams
+    let bending = beams
         .lag
         .rotation_parameter(speed)
-        .max(beams.flap.rotation_parameter(speed))
+        .max(beams.flap.rotation_parameter(speed));
+    let torsion = beams
+        .torsion
+        .as_ref()
+        .map_or(0.0, |t| t.rotation_parameter(speed));
+    [bending, torsion]
 }
 
-/// The rotors of `model` with their rotation parameters when the
+/// The rotors of `model` with their speeds and rotation parameters when the
 /// reference speed is scaled by `speed_ratio`.
 fn rotation_parameters(
     model: &Model,
     speed_ratio: f64,
-) -> impl Iterator<Item = (&Rotor, f64, f64)> {
+) -> impl Iterator<Item = (&Rotor, f64, [f64; 2])> {
     model.rotors.iter().map(move |r| {
         let speed = (model.speed_ratio[r.hub] * model.reference.speed * speed_ratio).abs();
         (r, speed, rotation_parameter(r, speed))
@@ -401,14 +409,15 @@ fn rotation_parameters(
 /// `Err` naming the first rotor of `model` whose blades, at the reference
 /// speed scaled by `speed_ratio`, turn beyond [`MAX_ROTATION_PARAMETER`].
 pub fn check_rotor_speeds(model: &Model, speed_ratio: f64) -> Result<(), AnalysisError> {
+    let larger = |p: [f64; 2]| p[0].max(p[1]);
     match rotation_parameters(model, speed_ratio)
-        .find(|t| t.2.is_nan() || t.2 > MAX_ROTATION_PARAMETER)
+        .find(|t| larger(t.2).is_nan() || larger(t.2) > MAX_ROTATION_PARAMETER)
     {
         Some((r, speed, parameter)) => Err(AnalysisError::RotorTooFast {
             rotor: r.name.clone(),
             origin: r.origin.to_string(),
             speed,
-            parameter,
+            parameter: larger(parameter),
         }),
         None => Ok(()),
     }
@@ -418,8 +427,8 @@ pub fn check_rotor_speeds(model: &Model, speed_ratio: f64) -> Result<(), Analysi
 /// [`FEM_ROTATION_PARAMETER`] at the reference speed scaled by `speed_ratio`.
 pub fn fem_rotor_warnings(model: &Model, speed_ratio: f64) -> Vec<String> {
     rotation_parameters(model, speed_ratio)
-        .filter(|t| t.2 > FEM_ROTATION_PARAMETER)
-        .map(|(r, speed, parameter)| {
+        .filter(|t| t.2[0] > FEM_ROTATION_PARAMETER)
+        .map(|(r, speed, [parameter, _])| {
             format!(
                 "rotor `{}` turns at {speed:.4e} rad/s, rotation parameter Omega L^2 sqrt(m/EI) = {parameter:.0}: above {FEM_ROTATION_PARAMETER} the FEM's {} cubic elements per blade lose accuracy (on the Bo105 blade 2.4e-5 at 127, 2.7e-4 at 290, 5e-3 at 1270); use --method tmm",
                 r.name,

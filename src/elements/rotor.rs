@@ -262,6 +262,20 @@ pub struct TorsionBeam {
     pub pitch: Vec<f64>,
 }
 
+impl TorsionBeam {
+    /// The torsion analogue of the bending rotation parameter,
+    /// Omega L sqrt(I_p,max / GJ_min) at rotor speed `omega_rot` (rad/s):
+    /// the torsion wave number at the rotor frequency times the length,
+    /// which sets how finely the torsion must be meshed (about 0.5 on the
+    /// Bo105 and UH-60A blades).
+    pub fn rotation_parameter(&self, omega_rot: f64) -> f64 {
+        let inertia = self.inertia.iter().copied().fold(0.0, f64::max);
+        let rigidity = self.rigidity.iter().copied().fold(f64::INFINITY, f64::min);
+        let length = self.radius.last().unwrap_or(&0.0) - self.radius.first().unwrap_or(&0.0);
+        omega_rot.abs() * length * (inertia / rigidity).sqrt()
+    }
+}
+
 /// The torsion beam from `start` outwards, if the sections carry torsion data.
 fn torsion_beam(sections: &[BladeSection], start: f64, at: Attachment) -> Option<TorsionBeam> {
     let list = sections_from(sections, start);
