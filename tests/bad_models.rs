@@ -83,3 +83,27 @@ fn cli_exits_with_2_and_writes_nothing() {
         );
     }
 }
+
+/// A planetary model's speeds come from the nodes' given speeds over the
+/// reference speed: a reference of 1e-300 rad/s put the main gearbox at
+/// 6e302 times it, and `check` printed inf and NaN with exit code 0. The
+/// node is named with the fix.
+#[test]
+fn a_planetary_model_with_a_mistyped_reference_speed_is_refused() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/uh60a_compound_split.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\nspeed = 27.0\n"));
+    let text = text.replacen("\nspeed = 27.0\n", "\nspeed = 1e-300\n", 1);
+    let label = path.to_string_lossy();
+    let err = rotordrive::input::load_text(&label, text, &Default::default(), &mut |p| {
+        std::fs::read_to_string(p)
+    })
+    .expect_err("1e-300 rad/s reference");
+    let text = err.to_string();
+    assert!(
+        text.contains(
+            "node `main_gearbox`: its speed ratio to the reference, 6.021e302, is beyond 1e12"
+        ) && text.contains("check the reference `speed`"),
+        "{text}"
+    );
+}

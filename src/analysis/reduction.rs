@@ -33,8 +33,11 @@ pub struct ReductionRow {
     /// Value referred to the reference speed (SI).
     pub reduced: f64,
     /// Share of the total reduced inertia, or of the total reduced
-    /// compliance (sum of 1/k_red, the series flexibility), in percent.
-    pub share_percent: f64,
+    /// compliance (sum of 1/k_red, the series flexibility), in percent;
+    /// `None` for an ideal gear and for a stiffness at standstill (a
+    /// planetary's housing side or a variator at its mechanical point: no
+    /// reduced value, left out of the total).
+    pub share_percent: Option<f64>,
 }
 
 /// Per-element table of own-speed and reduced values.
@@ -50,7 +53,7 @@ pub fn reduction_table(model: &Model) -> Vec<ReductionRow> {
             speed: speed(i),
             value: node.inertia,
             reduced: s2(i) * node.inertia,
-            share_percent: 0.0,
+            share_percent: None,
         });
     }
     for shaft in &model.shafts {
@@ -62,7 +65,7 @@ pub fn reduction_table(model: &Model) -> Vec<ReductionRow> {
             speed: speed(shaft.first),
             value: shaft.kind.stiffness(),
             reduced: f * shaft.kind.stiffness(),
-            share_percent: 0.0,
+            share_percent: None,
         });
         if let ShaftKind::Continuous { inertia, .. } = shaft.kind {
             rows.push(ReductionRow {
@@ -72,7 +75,7 @@ pub fn reduction_table(model: &Model) -> Vec<ReductionRow> {
                 speed: speed(shaft.first),
                 value: inertia,
                 reduced: f * inertia,
-                share_percent: 0.0,
+                share_percent: None,
             });
         }
     }
@@ -88,7 +91,7 @@ pub fn reduction_table(model: &Model) -> Vec<ReductionRow> {
             speed: speed(gear.first),
             value,
             reduced,
-            share_percent: 0.0,
+            share_percent: None,
         });
     }
     let total_inertia: f64 = rows
@@ -96,19 +99,104 @@ pub fn reduction_table(model: &Model) -> Vec<ReductionRow> {
         .filter(|r| matches!(r.kind, RowKind::Inertia | RowKind::ShaftInertia))
         .map(|r| r.reduced)
         .sum();
-    let total_compliance: f64 = rows
-        .iter()
-        .filter(|r| r.kind == RowKind::Stiffness)
-        .map(|r| 1.0 / r.reduced)
-        .sum();
+    let total_compliance = series_compliance(&rows);
     for r in &mut rows {
         r.share_percent = match r.kind {
             RowKind::Inertia | RowKind::ShaftInertia if total_inertia > 0.0 => {
-                100.0 * r.reduced / total_inertia
+                Some(100.0 * r.reduced / total_inertia)
             }
-            RowKind::Stiffness if total_compliance > 0.0 => 100.0 / r.reduced / total_compliance,
-            _ => 0.0,
+            RowKind::Inertia | RowKind::ShaftInertia => Some(0.0),
+            RowKind::Stiffness if r.reduced > 0.0 && total_compliance > 0.0 => {
+                Some(100.0 / r.reduced / total_compliance)
+            }
+            RowKind::Stiffness | RowKind::IdealGear => None,
         };
     }
     rows
+}
+
+/// The sum of 1/k_red over the stiffness rows that turn (k_red > 0), N m/rad^-1.
+pub fn series_compliance(rows: &[ReductionRow]) -> f64 {
+    rows.iter()
+        .filter(|r| r.kind == RowKind::Stiffness && r.reduced > 0.0)
+        .map(|r| 1.0 / r.reduced)
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain rotor - k1 - gearbox - k2 - engine at ratios 1, 2, 2: the
+    /// shares are of the reduced inertia (1, 4, 4 times J) and of the series
+    /// compliance (1/k1 + 1/(4 k2)). With the engine side at standstill (as
+    /// a variator at its mechanical point) its shaft has no reduced value:
+    /// no share, left out of the total, and no NaN.
+    #[test]
+    fn shares_leave_a_standstill_stiffness_out() {
+        let text = r#"
+            [reference]
+            node = "rotor"
+            speed = 10.0
+            [[node]]
+            name = "rotor"
+            inertia = 4.0
+            [[node]]
+            name = "gearbox"
+            inertia = 1.0
+            [[node]]
+            name = "engine"
+            inertia = 1.0
+            [[gear]]
+            between = ["gearbox", "rotor"]
+            ratio = 2.0
+            [[shaft]]
+            between = ["gearbox", "engine"]
+            stiffness = 100.0
+            [[shaft]]
+            between = ["rotor", "hub"]
+            stiffness = 300.0
+            [[node]]
+            name = "hub"
+            inertia = 8.0
+        "#;
+        let mut model = crate::input::load_str("chain.toml", text).unwrap();
+        let rows = reduction_table(&model);
+        let share = |name: &str| {
+            rows.iter()
+                .find(|r| r.kind == RowKind::Stiffness && r.name.contains(name))
+                .unwrap()
+                .share_percent
+        };
+        // Reduced: gearbox-engine 4 x 100 = 400, rotor-hub 300.
+        let total = 1.0 / 400.0 + 1.0 / 300.0;
+        assert!((series_compliance(&rows) - total).abs() < 1e-15);
+        let engine_side = share("engine").unwrap();
+        assert!(
+            (engine_side - 100.0 / 400.0 / total).abs() < 1e-12,
+            "{engine_side}"
+        );
+        let engine = model.nodes.iter().position(|n| n.name == "engine").unwrap();
+        let gearbox = model
+            .nodes
+            .iter()
+            .position(|n| n.name == "gearbox")
+            .unwrap();
+        model.speed_ratio[engine] = 0.0;
+        model.speed_ratio[gearbox] = 0.0;
+        let rows = reduction_table(&model);
+        let share = |name: &str| {
+            rows.iter()
+                .find(|r| r.kind == RowKind::Stiffness && r.name.contains(name))
+                .unwrap()
+                .share_percent
+        };
+        assert_eq!(share("engine"), None);
+        // 1e-12: 100 / k / (1 / k) in floating point.
+        assert!((share("hub").unwrap() - 100.0).abs() < 1e-12);
+        assert!((series_compliance(&rows) - 1.0 / 300.0).abs() < 1e-15);
+        assert!(rows
+            .iter()
+            .all(|r| r.share_percent.is_none_or(f64::is_finite)));
+    }
 }

@@ -9,6 +9,7 @@
 
 use super::document::RawModel;
 use super::raw::RawName;
+use super::resolve::MAX_SPEED_RATIO;
 use crate::assembly::kinematic::{check_angles, speed_ratios, KinematicError, Source};
 use crate::model::Model;
 
@@ -41,6 +42,24 @@ pub fn finish(raw: &mut RawModel, mut model: Model) -> Option<Model> {
     let checked = check_angles(&model).and_then(|()| speed_ratios(&model, &given));
     match checked {
         Ok(speeds) => {
+            // Standstill (0) is a planetary's right; a ratio beyond the
+            // range is a reference speed or a node speed mistyped.
+            let beyond = speeds
+                .iter()
+                .position(|r| r.is_nan() || r.abs() > MAX_SPEED_RATIO);
+            if let Some(i) = beyond {
+                let at = raw.nodes[i].name.clone();
+                raw.error(
+                    &at,
+                    Some(format!("node `{}`", model.nodes[i].name)),
+                    format!(
+                        "its speed ratio to the reference, {:.3e}, is beyond 1e12 in magnitude",
+                        speeds[i]
+                    ),
+                    "check the reference `speed` and the `speed` given on the nodes",
+                );
+                return None;
+            }
             model.speed_ratio = speeds;
             Some(model)
         }

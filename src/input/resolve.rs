@@ -13,7 +13,7 @@ use crate::text::closest;
 /// Largest magnitude of a node's speed ratio to the reference (and smallest
 /// of its inverse): a chain of gears that reaches it has a mistyped ratio,
 /// and the reduced inertias (the ratio squared) would leave the range.
-const MAX_SPEED_RATIO: f64 = 1e12;
+pub(super) const MAX_SPEED_RATIO: f64 = 1e12;
 
 /// One connection of the graph, for the topology checks.
 struct Edge {

@@ -3,7 +3,7 @@
 use serde_json::{json, Value};
 
 use super::number::{sig, table};
-use crate::analysis::reduction::{ReductionRow, RowKind};
+use crate::analysis::reduction::{series_compliance, ReductionRow, RowKind};
 use crate::model::Model;
 
 fn unit(kind: RowKind) -> &'static str {
@@ -49,10 +49,9 @@ pub fn to_table(model: &Model, rows: &[ReductionRow]) -> String {
                 sig(r.value, 5),
                 if ideal { "-".into() } else { sig(r.reduced, 5) },
                 unit(r.kind).to_string(),
-                if ideal {
-                    "-".into()
-                } else {
-                    format!("{:.2}", r.share_percent)
+                match r.share_percent {
+                    Some(share) => format!("{share:.2}"),
+                    None => "-".into(),
                 },
             ]
         })
@@ -76,11 +75,7 @@ pub fn to_table(model: &Model, rows: &[ReductionRow]) -> String {
         .filter(|r| matches!(r.kind, RowKind::Inertia | RowKind::ShaftInertia))
         .map(|r| r.reduced)
         .sum();
-    let compliance: f64 = rows
-        .iter()
-        .filter(|r| r.kind == RowKind::Stiffness)
-        .map(|r| 1.0 / r.reduced)
-        .sum();
+    let compliance = series_compliance(rows);
     out.push_str(&format!(
         "\ntotal reduced inertia {} kg m^2; all flexible elements in series {} N m/rad\n",
         sig(total_j, 5),
