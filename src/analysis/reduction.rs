@@ -127,6 +127,14 @@ pub fn series_compliance(rows: &[ReductionRow]) -> f64 {
 mod tests {
     use super::*;
 
+    /// The share of the stiffness row whose name holds `name`.
+    fn share(rows: &[ReductionRow], name: &str) -> Option<f64> {
+        rows.iter()
+            .find(|r| r.kind == RowKind::Stiffness && r.name.contains(name))
+            .unwrap()
+            .share_percent
+    }
+
     /// A chain rotor - k1 - gearbox - k2 - engine at ratios 1, 2, 2: the
     /// shares are of the reduced inertia (1, 4, 4 times J) and of the series
     /// compliance (1/k1 + 1/(4 k2)). With the engine side at standstill (as
@@ -162,16 +170,10 @@ mod tests {
         "#;
         let mut model = crate::input::load_str("chain.toml", text).unwrap();
         let rows = reduction_table(&model);
-        let share = |name: &str| {
-            rows.iter()
-                .find(|r| r.kind == RowKind::Stiffness && r.name.contains(name))
-                .unwrap()
-                .share_percent
-        };
         // Reduced: gearbox-engine 4 x 100 = 400, rotor-hub 300.
         let total = 1.0 / 400.0 + 1.0 / 300.0;
         assert!((series_compliance(&rows) - total).abs() < 1e-15);
-        let engine_side = share("engine").unwrap();
+        let engine_side = share(&rows, "engine").unwrap();
         assert!(
             (engine_side - 100.0 / 400.0 / total).abs() < 1e-12,
             "{engine_side}"
@@ -185,15 +187,9 @@ mod tests {
         model.speed_ratio[engine] = 0.0;
         model.speed_ratio[gearbox] = 0.0;
         let rows = reduction_table(&model);
-        let share = |name: &str| {
-            rows.iter()
-                .find(|r| r.kind == RowKind::Stiffness && r.name.contains(name))
-                .unwrap()
-                .share_percent
-        };
-        assert_eq!(share("engine"), None);
+        assert_eq!(share(&rows, "engine"), None);
         // 1e-12: 100 / k / (1 / k) in floating point.
-        assert!((share("hub").unwrap() - 100.0).abs() < 1e-12);
+        assert!((share(&rows, "hub").unwrap() - 100.0).abs() < 1e-12);
         assert!((series_compliance(&rows) - 1.0 / 300.0).abs() < 1e-15);
         assert!(rows
             .iter()

@@ -9,9 +9,14 @@
 
 use super::document::RawModel;
 use super::raw::RawName;
-use super::resolve::MAX_SPEED_RATIO;
 use crate::assembly::kinematic::{check_angles, speed_ratios, KinematicError, Source};
 use crate::model::Model;
+
+/// Largest magnitude of a node's speed ratio to the reference (and smallest
+/// of its inverse, in a tree): a chain of gears or a given node speed that
+/// reaches it is mistyped, and the reduced inertias (the ratio squared)
+/// would leave the range.
+pub(super) const MAX_SPEED_RATIO: f64 = 1e12;
 
 /// Fill in the speeds of a planetary model and check its constraints;
 /// problems go into `raw.diags` (then `None`).

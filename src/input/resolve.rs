@@ -5,15 +5,11 @@
 use std::collections::HashMap;
 
 use super::document::RawModel;
+use super::loops::MAX_SPEED_RATIO;
 use super::raw::RawName;
 use crate::elements::rotor::{Attachment, RotorBeams, RotorBeamsError};
 use crate::model::{Gear, Model, Node, NodeId, Planetary, Reference, Rotor, Shaft};
 use crate::text::closest;
-
-/// Largest magnitude of a node's speed ratio to the reference (and smallest
-/// of its inverse): a chain of gears that reaches it has a mistyped ratio,
-/// and the reduced inertias (the ratio squared) would leave the range.
-pub(super) const MAX_SPEED_RATIO: f64 = 1e12;
 
 /// One connection of the graph, for the topology checks.
 struct Edge {
