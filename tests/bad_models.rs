@@ -103,7 +103,7 @@ fn a_planetary_model_with_a_mistyped_reference_speed_is_refused() {
     assert!(
         text.contains(
             "node `main_gearbox`: its speed ratio to the reference, 6.021e302, is beyond 1e12"
-        ) && text.contains("check the reference `speed`"),
+        ) && text.contains("the reference `speed`"),
         "{text}"
     );
 }

@@ -16,7 +16,7 @@ use crate::model::Model;
 /// of its inverse, in a tree): a chain of gears or a given node speed that
 /// reaches it is mistyped, and the reduced inertias (the ratio squared)
 /// would leave the range.
-pub(super) const MAX_SPEED_RATIO: f64 = 1e12;
+const MAX_SPEED_RATIO: f64 = 1e12;
 
 /// Fill in the speeds of a planetary model and check its constraints;
 /// problems go into `raw.diags` (then `None`).
@@ -29,6 +29,10 @@ pub fn finish(raw: &mut RawModel, mut model: Model) -> Option<Model> {
         .filter_map(|(i, n)| n.speed.as_ref().map(|(w, _)| (i, w / reference_speed)))
         .collect();
     if model.planetaries.is_empty() {
+        // A tree has no standstill: every speed within the range both ways.
+        if !speeds_in_range(raw, &model, &model.speed_ratio, 1.0 / MAX_SPEED_RATIO) {
+            return None;
+        }
         for &(i, ratio) in &given {
             let implied = model.speed_ratio[i];
             // 1e-9: ratios from tooth counts and rpm strings carry ~1e-12 rounding.
@@ -46,33 +50,43 @@ pub fn finish(raw: &mut RawModel, mut model: Model) -> Option<Model> {
     }
     let checked = check_angles(&model).and_then(|()| speed_ratios(&model, &given));
     match checked {
-        Ok(speeds) => {
-            // Standstill (0) is a planetary's right; a ratio beyond the
-            // range is a reference speed or a node speed mistyped.
-            let beyond = speeds
-                .iter()
-                .position(|r| r.is_nan() || r.abs() > MAX_SPEED_RATIO);
-            if let Some(i) = beyond {
-                let at = raw.nodes[i].name.clone();
-                raw.error(
-                    &at,
-                    Some(format!("node `{}`", model.nodes[i].name)),
-                    format!(
-                        "its speed ratio to the reference, {:.3e}, is beyond 1e12 in magnitude",
-                        speeds[i]
-                    ),
-                    "check the reference `speed` and the `speed` given on the nodes",
-                );
-                return None;
-            }
+        // Standstill (0) is a planetary's right (its housing, a variator at
+        // its mechanical point).
+        Ok(speeds) if speeds_in_range(raw, &model, &speeds, 0.0) => {
             model.speed_ratio = speeds;
             Some(model)
         }
+        Ok(_) => None,
         Err(e) => {
             report(raw, &e);
             None
         }
     }
+}
+
+/// Whether every node's speed ratio in `speeds` lies within `lower` and
+/// [`MAX_SPEED_RATIO`] in magnitude; the first that does not is reported at
+/// the node (a gear ratio, the reference speed or a node's given speed is
+/// mistyped).
+fn speeds_in_range(raw: &mut RawModel, model: &Model, speeds: &[f64], lower: f64) -> bool {
+    let Some(i) = speeds
+        .iter()
+        .position(|r| r.is_nan() || r.abs() > MAX_SPEED_RATIO || r.abs() < lower)
+    else {
+        return true;
+    };
+    let at = raw.nodes[i].name.clone();
+    let range = if lower > 0.0 { "1e-12..1e12" } else { "1e12" };
+    raw.error(
+        &at,
+        Some(format!("node `{}`", model.nodes[i].name)),
+        format!(
+            "its speed ratio to the reference, {:.3e}, is beyond {range} in magnitude",
+            speeds[i]
+        ),
+        "check the gear ratios on its path to the reference node, the reference `speed` and any `speed` given on a node",
+    );
+    false
 }
 
 fn label(kind: &str, name: &Option<RawName>, between: &[RawName; 2]) -> String {

@@ -5,7 +5,6 @@
 use std::collections::HashMap;
 
 use super::document::RawModel;
-use super::loops::MAX_SPEED_RATIO;
 use super::raw::RawName;
 use crate::elements::rotor::{Attachment, RotorBeams, RotorBeamsError};
 use crate::model::{Gear, Model, Node, NodeId, Planetary, Reference, Rotor, Shaft};
@@ -563,7 +562,7 @@ fn check_tree(
                 ),
                 "connect it with a [[shaft]] or [[gear]], or remove it",
             );
-        } else if !(1.0 / MAX_SPEED_RATIO..=MAX_SPEED_RATIO).contains(&ratio[i].abs()) {
+        } else if !ratio[i].is_finite() || ratio[i] == 0.0 {
             let at = RawName {
                 text: node.name.clone(),
                 file: 0,
@@ -572,10 +571,7 @@ fn check_tree(
             raw.error(
                 &at,
                 Some(format!("node `{}`", node.name)),
-                format!(
-                    "its speed ratio to the reference, {:e}, is beyond 1e-12..1e12 in magnitude",
-                    ratio[i]
-                ),
+                "its speed ratio to the reference overflows",
                 "check the gear ratios on the path to the reference node",
             );
         }
