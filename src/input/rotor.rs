@@ -16,6 +16,12 @@ use crate::model::{BladeSection, Hinge};
 use crate::text::sig;
 use crate::units::Quantity;
 
+/// Largest factor by which EI or GJ may change between neighbouring
+/// stations: the transfer steps shrink towards the pole of 1/EI beyond the
+/// interval, and at 3e15 (1e20 next to 3.3e4, a mistyped exponent) the pole
+/// came within a rounding of the station and the integration never ended.
+const MAX_STATION_FACTOR: f64 = 1e9;
+
 const ROTOR_KEYS: &[&str] = &[
     "name",
     "hub",
@@ -494,6 +500,29 @@ fn check_stations(
                     "bending stiffness EI is positive; use a large value for a rigid direction",
                 );
                 ok = false;
+            }
+        }
+        if i > 0 {
+            let before = &sections[i - 1].0;
+            let pairs = [
+                ("ei_lag", before.ei_lag, s.ei_lag),
+                ("ei_flap", before.ei_flap, s.ei_flap),
+                ("gj", before.gj.unwrap_or(1.0), s.gj.unwrap_or(1.0)),
+            ];
+            for (key, a, b) in pairs {
+                let factor = a.max(b) / a.min(b);
+                if a > 0.0 && b > 0.0 && factor > MAX_STATION_FACTOR {
+                    bad(
+                        sink,
+                        format!(
+                            "section {}: {key} changes by a factor {factor:.1e} from the section before (r = {} m), more than the {MAX_STATION_FACTOR:e} the blade solvers take between neighbours",
+                            i + 1,
+                            before.radius
+                        ),
+                        "the stiffness is linear between stations, and its inverse then has a pole just outside the interval; check the exponent, give a rigid direction the same large value all along, or add stations between",
+                    );
+                    ok = false;
+                }
             }
         }
         for (key, v) in [
