@@ -96,7 +96,7 @@ pub fn fit_condensed(model: &Model, rotor: usize) -> Result<CondensedFit, FitErr
     };
     if lag.len() < 2 {
         return Err(FitError::Setup(format!(
-            "rotor `{}` has fewer than two coupled collective lag modes in the first 12 modes",
+            "rotor `{}` has fewer than two coupled collective lag modes among the modes searched (the first 12 of the TMM tree, or up to 384 by the FEM)",
             r.name
         )));
     }

@@ -505,11 +505,12 @@ fn check_stations(
         if i > 0 {
             let before = &sections[i - 1].0;
             let pairs = [
-                ("ei_lag", before.ei_lag, s.ei_lag),
-                ("ei_flap", before.ei_flap, s.ei_flap),
-                ("gj", before.gj.unwrap_or(1.0), s.gj.unwrap_or(1.0)),
+                ("ei_lag", Some(before.ei_lag), Some(s.ei_lag)),
+                ("ei_flap", Some(before.ei_flap), Some(s.ei_flap)),
+                ("gj", before.gj, s.gj),
             ];
             for (key, a, b) in pairs {
+                let (Some(a), Some(b)) = (a, b) else { continue };
                 let factor = a.max(b) / a.min(b);
                 if a > 0.0 && b > 0.0 && factor > MAX_STATION_FACTOR {
                     bad(

@@ -357,27 +357,30 @@ impl Blade {
     /// bending stiffness that sets how finely a beam must be meshed (12 at
     /// the end of the published tables; 10 to 15 on helicopter blades).
     pub fn rotation_parameter(&self, omega_rot: f64) -> f64 {
-        let (m, ei) = self
-            .intervals
+        let (m, [ei_min, _]) = self.extremes();
+        omega_rot.abs() * self.length().powi(2) * (m / ei_min).sqrt()
+    }
+
+    /// The largest mass per length and the smallest and largest EI over
+    /// the stations (linear between them, so the extremes are at stations).
+    fn extremes(&self) -> (f64, [f64; 2]) {
+        self.intervals
             .iter()
-            .fold((0.0f64, f64::INFINITY), |(m, e), iv| {
+            .fold((0.0f64, [f64::INFINITY, 0.0f64]), |(m, [lo, hi]), iv| {
                 (
                     m.max(iv.mass[0]).max(iv.mass[1]),
-                    e.min(iv.stiffness[0]).min(iv.stiffness[1]),
+                    [
+                        lo.min(iv.stiffness[0]).min(iv.stiffness[1]),
+                        hi.max(iv.stiffness[0]).max(iv.stiffness[1]),
+                    ],
                 )
-            });
-        omega_rot.abs() * self.length().powi(2) * (m / ei).sqrt()
+            })
     }
 
     /// A characteristic frequency sqrt(EI_max / (m_max L^4)) (rad/s), which
     /// sets the scale for "small" in root searches.
     pub fn frequency_scale(&self) -> f64 {
-        let (m, ei) = self.intervals.iter().fold((0.0f64, 0.0f64), |(m, e), iv| {
-            (
-                m.max(iv.mass[0]).max(iv.mass[1]),
-                e.max(iv.stiffness[0]).max(iv.stiffness[1]),
-            )
-        });
+        let (m, [_, ei]) = self.extremes();
         let l = self.length();
         (ei / (m.max(f64::MIN_POSITIVE) * l.powi(4))).sqrt()
     }
