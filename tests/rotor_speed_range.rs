@@ -152,3 +152,45 @@ fn campbell_refuses_speed_ratios_that_turn_a_rotor_too_fast() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn linearize_and_control_design_refuse_speeds_that_turn_a_rotor_too_fast() {
+    let dir = std::env::temp_dir().join(format!("rotordrive-linear-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("rotor.toml");
+    std::fs::write(&file, rotor(70.0).toml()).unwrap();
+    let path = file.to_str().unwrap();
+    // 70 rad/s is parameter 12.4: a speed ratio of 1000 takes it to 1.2e4,
+    // beyond the limit; 1.0 is a helicopter's own speed and is taken.
+    let runs: [(&[&str], i32); 4] = [
+        (&["linearize", path, "--input", "hub", "--speed", "1000"], 2),
+        (&["linearize", path, "--input", "hub", "--speed", "1"], 0),
+        (
+            &[
+                "control-design",
+                path,
+                "--input",
+                "hub",
+                "--speeds",
+                "1,1000",
+            ],
+            2,
+        ),
+        (
+            &["control-design", path, "--input", "hub", "--speeds", "1"],
+            0,
+        ),
+    ];
+    for (args, expected) in runs {
+        let (code, stdout, stderr) = rotordrive(args);
+        assert_eq!(code, expected, "{args:?}: {stderr}");
+        if expected == 2 {
+            assert!(stdout.is_empty(), "{args:?}");
+            assert!(
+                stderr.contains("rotor `rotor`") && stderr.contains("rotation parameter"),
+                "{args:?}: {stderr}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

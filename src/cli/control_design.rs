@@ -91,6 +91,14 @@ pub fn run(args: &ControlDesignArgs) -> Result<(), CliError> {
     let first = args.speeds.first().copied().unwrap_or(1.0);
     let params = args.model.params(first, &[]);
     let lin = linearize(&model, &params).map_err(|e| fail(e.into()))?;
+    // Speeds that are not positive and finite are refused by `schedule`.
+    let fastest = args
+        .speeds
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .fold(first, f64::max);
+    rotordrive::analysis::modes::check_rotor_speeds(&model, fastest)?;
     let points = schedule(&model, &params, &spec, &args.speeds).map_err(fail)?;
     let text = match args.format {
         DesignFormat::Json => format!("{:#}\n", report::design_to_json(&lin, &points)),

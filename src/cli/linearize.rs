@@ -71,6 +71,7 @@ pub fn run(args: &LinearizeArgs) -> Result<(), CliError> {
     let model = rotordrive::input::load_file(&args.model.file)?;
     let lin = linearize(&model, &args.model.params(args.speed, &args.output_shaft))
         .map_err(|e| CliError::Control(format!("{}: {e}", args.model.file.display())))?;
+    rotordrive::analysis::modes::check_rotor_speeds(&model, args.speed)?;
     let text = match args.format {
         LinearFormat::Json => format!("{:#}\n", report::linear_to_json(&lin)),
         LinearFormat::Csv => report::linear_to_csv(&lin),
