@@ -160,7 +160,13 @@ fn bo105_on(support: &str) -> String {
 /// condensed drive train. Same elements, two reductions (the model's
 /// rigid-body motion eliminated on a pivot coordinate, against the
 /// library's twist-and-spin coordinates) and the model's frequencies read
-/// back from the mode shapes: rounding, 1e-9.
+/// back from the mode shapes: rounding, 1e-9. The held-hub (cyclic)
+/// frequencies come from two formulations of the same 80-element blade:
+/// the model's Sturm count on K - w^2 M + w S and the library's Hermitian
+/// first-order form. Both are limited by the rounding of the blade's
+/// stiffness (its spread (w_max / w_1)^2 is 7e8): they differ by 1e-11 on
+/// 20 elements, 1e-10 on 40 and 1.3e-9 on 80 (first mode; a Rayleigh
+/// quotient of the mode shape lies between them), so 5e-9.
 #[test]
 fn preconed_model_is_the_library_rotor_on_every_support() {
     let (k, j) = (4.57385022e5, 201.345040);
@@ -216,7 +222,7 @@ fn preconed_model_is_the_library_rotor_on_every_support() {
         assert_eq!(cyclic.len(), 3 * held.len(), "{support:?}");
         for (k, a) in cyclic.iter().enumerate() {
             let b = held[k / 3];
-            assert!(rel(*a, b) < 1e-9, "{support:?}: cyclic {a} against {b}");
+            assert!(rel(*a, b) < 5e-9, "{support:?}: cyclic {a} against {b}");
         }
     }
 }

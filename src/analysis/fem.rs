@@ -13,7 +13,8 @@
 //! massless nodes).
 
 use super::fem_gyroscopic;
-use super::fem_residual::{Pencil, RESIDUAL_TOLERANCE};
+use super::fem_residual::{GyroscopicPencil, Pencil, RESIDUAL_TOLERANCE};
+use super::gyroscopic_count::{CountError, GyroscopicCount};
 use super::lanczos::lowest_eigenpairs;
 use super::modes::{
     check_frequency_limit, lumped_torques, normalise, start_vectors, AnalysisError, Method,
@@ -173,23 +174,18 @@ pub fn modes(model: &Model, params: &ModalParams) -> Result<ModalResult, Analysi
     })
 }
 
-/// Assemble with the given mesh and solve, densely up to [`DENSE_LIMIT`].
+/// Assemble with the given mesh and solve, densely up to [`DENSE_LIMIT`]
+/// (a preconed model by Sturm counts at any size).
 fn solve(model: &Model, elements: &[usize], want: Want) -> Result<Solution, AnalysisError> {
     let system = ConstrainedSystem::new(model, elements);
     if system.is_gyroscopic() {
-        if system.n > DENSE_LIMIT {
-            return Err(AnalysisError::GyroscopicTooLarge {
-                dofs: system.n,
-                limit: DENSE_LIMIT,
-            });
-        }
-        let values = gyroscopic_values(model, &system)?;
-        let coriolis = Some(fem_gyroscopic::real_coriolis(&system));
+        let coriolis = fem_gyroscopic::real_coriolis(&system);
+        let values = gyroscopic_values(model, &system, &coriolis, want)?;
         return Ok(Solution {
             system,
             values,
             vectors: None,
-            coriolis,
+            coriolis: Some(coriolis),
         });
     }
     if system.n > DENSE_LIMIT {
@@ -198,26 +194,33 @@ fn solve(model: &Model, elements: &[usize], want: Want) -> Result<Solution, Anal
     solve_dense(model, system)
 }
 
-/// The squared frequencies of a preconed `system` (`fem_gyroscopic`): its
-/// massless coordinates condensed out of K, its rigid-body motions given.
-fn gyroscopic_values(model: &Model, system: &ConstrainedSystem) -> Result<Vec<f64>, AnalysisError> {
+/// The squared frequencies of a preconed `system` (`fem_gyroscopic`), the
+/// rigid-body motions first (as zeros), by Sturm counts on its real-form
+/// dynamic stiffness with the real-form Coriolis triplets `coriolis`
+/// (`gyroscopic_count`): every one below the limit, or the lowest.
+fn gyroscopic_values(
+    model: &Model,
+    system: &ConstrainedSystem,
+    coriolis: &[(usize, usize, f64)],
+    want: Want,
+) -> Result<Vec<f64>, AnalysisError> {
     let n = system.n;
-    let k = Dense::from_triplets(n, &system.stiffness_triplets());
-    let m = Dense::from_triplets(n, &system.mass_triplets());
-    let g = Dense::from_triplets(n, &system.gyroscopic_triplets());
-    // Massless coordinates carry no Coriolis terms either (only blades do).
-    let (massive, massless) = mass_split(system);
-    let k = if massless.is_empty() {
-        k.select(&massive, &massive)
-    } else {
-        condensed_stiffness(model, system, &k, &massive, &massless)?
-    };
-    let (m, g) = (m.select(&massive, &massive), g.select(&massive, &massive));
-    let rigid: Vec<Vec<f64>> = rigid_vectors(model, system)
-        .into_iter()
-        .map(|r| massive.iter().map(|&i| r[i]).collect())
-        .collect();
-    fem_gyroscopic::frequencies_squared([&k, &m, &g], &rigid, n)
+    let rigid = rigid_vectors(model, system);
+    let (k, m) = (system.stiffness_triplets(), system.mass_triplets());
+    let mut count = GyroscopicCount::new(n, [&k, &m, coriolis], &rigid);
+    let omegas = match want {
+        Want::Below(lambda) => count.below(lambda.max(0.0).sqrt()),
+        Want::Lowest(c) => {
+            let elastic = mass_split(system).0.len().saturating_sub(rigid.len());
+            count.lowest(c.min(elastic))
+        }
+    }
+    .map_err(|e| match e {
+        CountError::NotDefinite => AnalysisError::GyroscopicNotDefinite { dofs: n },
+    })?;
+    let mut values = vec![0.0; rigid.len()];
+    values.extend(omegas.iter().map(|w| w * w));
+    Ok(values)
 }
 
 /// Lowest modes of a large system by Lanczos; the rigid mode is prepended exactly.
@@ -388,6 +391,12 @@ fn inverse_iteration(
         .last()
         .map_or(1.0, |v| v.abs())
         .max(f64::MIN_POSITIVE);
+    // A gyroscopic mode is a null vector of K + w S - w^2 M (`fem_gyroscopic`),
+    // solved in the envelope storage of its Sturm count.
+    let mut dynamic = sol
+        .coriolis
+        .as_ref()
+        .map(|s| GyroscopicCount::new(n, [&k, &system.mass_triplets(), s], &[]));
     let mut out: Vec<Vec<f64>> = Vec::with_capacity(wanted.len());
     let mut start = 0;
     let rigid_vectors = rigid_vectors(model, system);
@@ -418,12 +427,10 @@ fn inverse_iteration(
         let mut offset = 1e-10 * lambda.abs().max(1e-12 * scale);
         let block = loop {
             let sigma = lambda - offset;
-            // A gyroscopic mode is a null vector of K + w S - w^2 M (`fem_gyroscopic`).
-            let k = match &sol.coriolis {
-                None => k.clone(),
-                Some(s) => fem_gyroscopic::with_coriolis(&k, s, sigma.max(0.0).sqrt()),
+            let block = match dynamic.as_mut() {
+                Some(d) => gyroscopic_iterations(d, (&m, n), lambda, sigma, end - start),
+                None => shifted_iterations((&k, &m), n, lambda, sigma, end - start)?,
             };
-            let block = shifted_iterations((&k, &m), n, lambda, sigma, end - start)?;
             if block.iter().flatten().all(|v| v.is_finite()) || offset > 1e-4 * scale {
                 break block;
             }
@@ -433,6 +440,30 @@ fn inverse_iteration(
         start = end;
     }
     Ok(out)
+}
+
+/// As [`shifted_iterations`] for a gyroscopic system: the solves are with
+/// its dynamic stiffness D(w) = K + w S - w^2 M at w = sqrt(sigma), held by
+/// `dynamic` (`gyroscopic_count`, no rigid rows). A solve that is not
+/// finite leaves the block not finite (the caller moves the shift).
+fn gyroscopic_iterations(
+    dynamic: &mut GyroscopicCount,
+    (m, n): (&SparseSymmetric, usize),
+    lambda: f64,
+    sigma: f64,
+    count: usize,
+) -> Vec<Vec<f64>> {
+    let omega = sigma.max(0.0).sqrt();
+    let mut block = start_vectors(0x853c_49e6_748f_ea9b_u64 ^ lambda.to_bits(), count, n);
+    for _ in 0..3 {
+        let mut next: Vec<Vec<f64>> = block.iter().map(|x| m.apply(x)).collect();
+        if !dynamic.solve_at(omega, &mut next) {
+            return next;
+        }
+        block = next;
+        m_orthonormalise(m, &mut block);
+    }
+    block
 }
 
 /// `count` M-orthonormal vectors of the cluster at `lambda` (K, M of `n` DOFs) by
@@ -626,22 +657,27 @@ fn check_pairs(
 }
 
 /// The backward-error check of the gyroscopic pairs: each elastic mode's
-/// relative residual in K + w S - w^2 M (the modes are not M-orthogonal,
-/// so the cosine tests of [`Pencil::check`] do not apply).
+/// relative residual in K + w S - w^2 M ([`GyroscopicPencil`]; the modes
+/// are not M-orthogonal, so the cosine tests of [`Pencil::check`] do not
+/// apply).
 fn check_gyroscopic(
     system: &ConstrainedSystem,
     coriolis: &[(usize, usize, f64)],
     modes: &[Mode],
     vectors: &[Vec<f64>],
 ) -> Result<(), AnalysisError> {
-    let (k, m) = (system.stiffness_triplets(), system.mass_triplets());
+    let pencil = GyroscopicPencil::new(
+        system.n,
+        &system.stiffness_triplets(),
+        &system.mass_triplets(),
+        coriolis,
+    );
     for (index, (mode, x)) in modes.iter().zip(vectors).enumerate() {
         if mode.rigid {
             continue;
         }
         let w = 2.0 * std::f64::consts::PI * mode.frequency_hz;
-        let k_eff = fem_gyroscopic::with_coriolis(&k, coriolis, w);
-        let residual = Pencil::new(system.n, &k_eff, &m).relative_residual(w * w, x);
+        let residual = pencil.relative_residual(w, x);
         if residual.is_nan() || residual > RESIDUAL_TOLERANCE {
             return Err(AnalysisError::InaccurateMode {
                 mode: index + 1,

@@ -3,25 +3,16 @@
 //! the skew G coupling lag and the hub with flap.
 //!
 //! # Frequencies
-//! The frequencies are the real omega of (K - omega^2 M + i omega G) x = 0
-//! (`linalg::gyroscopic`), which needs K positive definite. The drive
-//! train's rigid-body motions R (K R = 0) are cyclic coordinates: with
-//! q = R s + E y (E the unit columns of every coordinate but one pivot per
-//! rigid motion) the momentum M_ss s_t + M_sy y_t + G_sy y = 0 is conserved
-//! (zero in a vibration; `G_ss` = R^T G R = 0, the rigid motions move no
-//! blade), and eliminating s (Routh) leaves, with P = M_ss^-1,
-//!
-//! ```text
-//! M_r = M_yy - M_sy^T P M_sy
-//! G_r = G_yy - M_sy^T P G_sy + G_sy^T P M_sy
-//! K_r = K_yy + G_sy^T P G_sy
-//! ```
-//!
-//! (K_sy = R^T K E = 0), a gyroscopic system with K_r positive definite:
-//! the last term is the stiffening of collective flap by the rotor speed
-//! change it causes. Coordinates without inertia are condensed out of K
-//! first (they carry neither mass nor Coriolis terms).
-//!
+//! The frequencies are the real omega of (K - omega^2 M + i omega G) x = 0.
+//! In the real form below, the number of them under omega is the number of
+//! negative pivots of K - omega^2 M + omega S once the drive train's rigid
+//! motions are split off (their momentum is conserved: Routh), so they are
+//! found by Sturm counts, bisection and Brent refinement on the sparse
+//! matrix (`gyroscopic_count`). (Until 2026-12-25 they came from a dense
+//! Hermitian eigenproblem of the Routh-reduced first-order form,
+//! `linalg::gyroscopic`, which the library's `coupled::precone` functions
+//! still use: the model-file tests compare the two.)
+
 //! # Mode shapes
 //! G couples only in-plane coordinates (lag, hub, drive train) with flap
 //! ones, and K and M couple none of them (a preconed blade has no pitch or
@@ -36,10 +27,7 @@
 //! root of x^T (K - omega^2 M + omega S) x = 0, the gyroscopic Rayleigh
 //! quotient.
 
-use super::modes::AnalysisError;
 use crate::assembly::constrained::ConstrainedSystem;
-use crate::linalg::gyroscopic::{gyroscopic_frequencies, routh_reduction};
-use crate::linalg::symmetric::LinalgError;
 
 /// The real-form Coriolis matrix S of the module docs as triplets on the
 /// generalized coordinates of `system`.
@@ -53,20 +41,6 @@ pub(super) fn real_coriolis(system: &ConstrainedSystem) -> Vec<(usize, usize, f6
         .collect()
 }
 
-/// K + omega S as triplets: the real-form dynamic stiffness at `omega`
-/// (rad/s) less its mass term, from the stiffness triplets `k` and the
-/// [`real_coriolis`] triplets `s`.
-pub(super) fn with_coriolis(
-    k: &[(usize, usize, f64)],
-    s: &[(usize, usize, f64)],
-    omega: f64,
-) -> Vec<(usize, usize, f64)> {
-    k.iter()
-        .copied()
-        .chain(s.iter().map(|&(i, j, v)| (i, j, omega * v)))
-        .collect()
-}
-
 /// The entry of S for the entry `g` of G between a coordinate that is flap
 /// (`flap_i`) or in-plane and one that is flap (`flap_j`) or in-plane
 /// (module docs); same-kind entries are zero in a preconed blade.
@@ -76,27 +50,6 @@ pub(super) fn real_form(flap_i: bool, flap_j: bool, g: f64) -> f64 {
         (true, false) => g,
         _ => 0.0,
     }
-}
-
-/// The squared natural frequencies (rad/s)^2, ascending, the rigid-body
-/// motions first (as zeros), of the gyroscopic system (K, M, G) whose
-/// rigid-body motions are `rigid` (K's null space; any number, possibly
-/// none), on coordinates that all carry inertia; `dofs` names the model's
-/// size in errors.
-pub(super) fn frequencies_squared(
-    [k, m, g]: [&[Vec<f64>]; 3],
-    rigid: &[Vec<f64>],
-    dofs: usize,
-) -> Result<Vec<f64>, AnalysisError> {
-    let [k, m, g] =
-        routh_reduction(k, m, g, rigid).map_err(|_| AnalysisError::MassNotPositive { dofs })?;
-    let omegas = gyroscopic_frequencies(&k, &m, &g).map_err(|e| match e {
-        LinalgError::NotPositiveDefinite => AnalysisError::GyroscopicNotDefinite { dofs },
-        LinalgError::NoConvergence => AnalysisError::EigenSolver { dofs },
-    })?;
-    let mut values = vec![0.0; rigid.len()];
-    values.extend(omegas.iter().map(|w| w * w));
-    Ok(values)
 }
 
 /// The natural frequency (rad/s) of the real-form mode `q`: the positive

@@ -62,6 +62,72 @@ fn frobenius(triplets: &[(usize, usize, f64)]) -> f64 {
     norm2(&entries)
 }
 
+/// ||r(x)|| / (norm ||x||) for the residual and matrix norm `(r, norm)`
+/// that `of` gives for x scaled to unit largest entry (the ratio is scale
+/// invariant, and the products stay finite for entries up to the
+/// floating-point range). Zero for a zero residual with zero matrices;
+/// infinite for a zero vector (no mode at all).
+fn residual_ratio(x: &[f64], of: impl FnOnce(&[f64]) -> (Vec<f64>, f64)) -> f64 {
+    let big = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if big == 0.0 {
+        return f64::INFINITY;
+    }
+    let x: Vec<f64> = x.iter().map(|v| v / big).collect();
+    let (r, norm) = of(&x);
+    let scale = norm * norm2(&x);
+    let residual = norm2(&r);
+    if scale > 0.0 {
+        residual / scale
+    } else if residual == 0.0 {
+        0.0
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The gyroscopic pencil K + w S - w^2 M (S the real-form Coriolis matrix
+/// of a preconed model, `fem_gyroscopic`) with the norms its residual is
+/// measured against, built once for every mode.
+pub struct GyroscopicPencil {
+    pencil: Pencil,
+    s: SparseSymmetric,
+    s_norm: f64,
+}
+
+impl GyroscopicPencil {
+    /// From the assembled triplets (both triangles).
+    pub fn new(
+        n: usize,
+        k: &[(usize, usize, f64)],
+        m: &[(usize, usize, f64)],
+        s: &[(usize, usize, f64)],
+    ) -> Self {
+        GyroscopicPencil {
+            pencil: Pencil::new(n, k, m),
+            s: SparseSymmetric::new(n, s),
+            s_norm: frobenius(s),
+        }
+    }
+
+    /// ||(K + w S - w^2 M) x|| / ((||K|| + |w| ||S|| + w^2 ||M||) ||x||),
+    /// norms as in [`Pencil::relative_residual`] (the sum of the three
+    /// Frobenius norms bounds that of K + w S - w^2 M).
+    pub fn relative_residual(&self, omega: f64, x: &[f64]) -> f64 {
+        let p = &self.pencil;
+        residual_ratio(x, |x| {
+            let (kx, sx, mx) = (p.k.apply(x), self.s.apply(x), p.m.apply(x));
+            let r = kx
+                .iter()
+                .zip(&sx)
+                .zip(&mx)
+                .map(|((k, s), m)| k + omega * s - omega * omega * m)
+                .collect();
+            let norm = p.k_norm + omega.abs() * self.s_norm + omega * omega * p.m_norm;
+            (r, norm)
+        })
+    }
+}
+
 /// A mode vector prepared for M-cosines.
 struct Weighted {
     unit: Vec<f64>,
@@ -101,25 +167,11 @@ impl Pencil {
     /// sqrt(n)). Zero for a zero vector with zero matrices; infinite for a
     /// zero vector otherwise (no mode at all).
     pub fn relative_residual(&self, lambda: f64, x: &[f64]) -> f64 {
-        // Scale x to unit largest entry: the ratio is scale invariant, and
-        // K x stays finite for entries of K up to the floating-point range.
-        let big = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        if big == 0.0 {
-            return f64::INFINITY;
-        }
-        let x: Vec<f64> = x.iter().map(|v| v / big).collect();
-        let kx = self.k.apply(&x);
-        let mx = self.m.apply(&x);
-        let r: Vec<f64> = kx.iter().zip(&mx).map(|(a, b)| a - lambda * b).collect();
-        let scale = (self.k_norm + lambda.abs() * self.m_norm) * norm2(&x);
-        let residual = norm2(&r);
-        if scale > 0.0 {
-            residual / scale
-        } else if residual == 0.0 {
-            0.0
-        } else {
-            f64::INFINITY
-        }
+        residual_ratio(x, |x| {
+            let (kx, mx) = (self.k.apply(x), self.m.apply(x));
+            let r = kx.iter().zip(&mx).map(|(a, b)| a - lambda * b).collect();
+            (r, self.k_norm + lambda.abs() * self.m_norm)
+        })
     }
 
     /// `x` scaled to unit largest entry with its M product and M norm, once

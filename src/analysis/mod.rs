@@ -15,6 +15,7 @@ pub mod fan_correction;
 pub mod fem;
 mod fem_gyroscopic;
 mod fem_residual;
+mod gyroscopic_count;
 mod hub_branch;
 mod lanczos;
 pub mod modes;

@@ -234,14 +234,6 @@ pub enum AnalysisError {
         /// Problem size.
         dofs: usize,
     },
-    /// A preconed model too large for the dense gyroscopic solve.
-    #[error("the preconed model has {dofs} DOFs, more than the {limit} the dense gyroscopic FEM solve takes: give fewer shaft elements (--fem-elements) or lump the long shafts")]
-    GyroscopicTooLarge {
-        /// Problem size.
-        dofs: usize,
-        /// The dense limit.
-        limit: usize,
-    },
     /// The mass matrix is not positive definite.
     #[error("the FEM mass matrix is not positive definite ({dofs} DOFs); check for nodes with zero inertia")]
     MassNotPositive {

@@ -15,6 +15,7 @@
 //! a share needs no more accuracy than that.
 
 use super::fem_gyroscopic::real_form;
+use super::gyroscopic_count::{CountError, GyroscopicCount};
 use super::modes::{AnalysisError, BladeMotion, Method};
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::branch::hub_dynamic_stiffness;
@@ -23,8 +24,7 @@ use crate::elements::rotating_beam::coupled::fem::{
 };
 use crate::elements::rotating_beam::coupled::precone::assemble_coupled_gyroscopic;
 use crate::elements::rotating_beam::coupled::{
-    coupled_blade_frequencies, coupled_modes_below, precone_held_frequencies, Component,
-    CoupledBlade, CoupledBranch, PreconeError,
+    coupled_blade_frequencies, coupled_modes_below, Component, CoupledBlade, CoupledBranch,
 };
 use crate::elements::rotating_beam::{clamped_modes_below, Bending};
 use crate::linalg::band_lu::{band_product as product, bandwidths, BandLu};
@@ -100,22 +100,7 @@ pub(crate) fn coupled_family(
 ) -> Result<Vec<f64>, AnalysisError> {
     if blade.precone() != 0.0 {
         // Only the FEM takes precone (the TMM refuses it before this).
-        let all = limit.map_or(count, |_| usize::MAX);
-        let omegas =
-            precone_held_frequencies(blade, speed, BLADE_ELEMENTS, all).map_err(|e| match e {
-                PreconeError::NotPositiveDefinite { .. } => AnalysisError::GyroscopicNotDefinite {
-                    dofs: 4 * BLADE_ELEMENTS,
-                },
-                PreconeError::NoConvergence | PreconeError::BadParameter { .. } => {
-                    AnalysisError::EigenSolver {
-                        dofs: 4 * BLADE_ELEMENTS,
-                    }
-                }
-            })?;
-        return Ok(match limit {
-            Some(w) => omegas.into_iter().filter(|&o| o < w).collect(),
-            None => omegas,
-        });
+        return precone_family(blade, speed, limit, count);
     }
     match method {
         Method::Tmm => {
@@ -159,6 +144,37 @@ pub(crate) fn hub_stiffness(rotor: &Rotor, speed: f64, omega: f64) -> f64 {
     }
 }
 
+/// Held-hub frequencies (rad/s) of a preconed blade on [`BLADE_ELEMENTS`]
+/// elements, Coriolis terms included: every one below `limit`, or the
+/// first `count`, by Sturm counts on the real-form dynamic stiffness
+/// (`gyroscopic_count`; the held blade has no rigid motion).
+fn precone_family(
+    blade: &CoupledBlade,
+    speed: f64,
+    limit: Option<f64>,
+    count: usize,
+) -> Result<Vec<f64>, AnalysisError> {
+    let held = assemble_coupled_blade(blade, speed, BLADE_ELEMENTS);
+    let coriolis = RealCoriolis::new(blade, speed, &held, BLADE_ELEMENTS);
+    let n = held.mass.len();
+    let triplets = |a: &[Vec<f64>]| -> Vec<(usize, usize, f64)> {
+        (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .filter(|&(i, j)| a[i][j] != 0.0)
+            .map(|(i, j)| (i, j, a[i][j]))
+            .collect()
+    };
+    let [k, m, s] = [&held.stiffness, &held.mass, &coriolis.matrix].map(|a| triplets(a));
+    let mut sturm = GyroscopicCount::new(n, [&k, &m, &s], &[]);
+    match limit {
+        Some(w) => sturm.below(w),
+        None => sturm.lowest(count),
+    }
+    .map_err(|e| match e {
+        CountError::NotDefinite => AnalysisError::GyroscopicNotDefinite { dofs: n },
+    })
+}
+
 /// Tells lag from flap in the modes of one coupled rotor at one speed.
 ///
 /// A preconed blade's modes are taken in the real form of
@@ -192,9 +208,10 @@ struct RealCoriolis {
 }
 
 impl RealCoriolis {
-    /// The terms of `blade` at rotor speed `speed` on the DOFs of `held`.
-    fn new(blade: &CoupledBlade, speed: f64, held: &CoupledMatrices) -> Self {
-        let g = assemble_coupled_gyroscopic(blade, speed, SHAPE_ELEMENTS);
+    /// The terms of `blade` at rotor speed `speed` on the DOFs of `held`,
+    /// assembled on `elements` elements.
+    fn new(blade: &CoupledBlade, speed: f64, held: &CoupledMatrices, elements: usize) -> Self {
+        let g = assemble_coupled_gyroscopic(blade, speed, elements);
         let n = held.mass.len();
         let flap = held.flap_dofs();
         let matrix = (0..n)
@@ -223,7 +240,8 @@ impl MotionSplit {
         let one = assemble_coupled_collective(blade, 1, 0.0, speed, SHAPE_ELEMENTS);
         let n = held.mass.len();
         let coupling = (0..n).map(|i| one.mass[i][n]).collect();
-        let coriolis = (blade.precone() != 0.0).then(|| RealCoriolis::new(blade, speed, &held));
+        let coriolis = (blade.precone() != 0.0)
+            .then(|| RealCoriolis::new(blade, speed, &held, SHAPE_ELEMENTS));
         let band = bandwidths(n, |i, j| {
             let s = coriolis.as_ref().map_or(0.0, |c| c.matrix[i][j]);
             if held.mass[i][j] != 0.0 {

@@ -74,7 +74,7 @@ pub fn gyroscopic_frequencies(k: &Dense, m: &Dense, g: &Dense) -> Result<Vec<f64
 /// One pivot coordinate per rigid motion, the rigid motions' restriction to
 /// the pivots well conditioned (Gaussian elimination with complete
 /// pivoting on the columns of `rigid`).
-fn pivots(rigid: &[Vec<f64>]) -> Vec<usize> {
+pub(crate) fn pivots(rigid: &[Vec<f64>]) -> Vec<usize> {
     let mut columns: Vec<Vec<f64>> = rigid.to_vec();
     let mut chosen = Vec::new();
     for j in 0..columns.len() {
