@@ -325,6 +325,11 @@ impl ConstrainedSystem {
     fn block(&self, dofs: &[usize], a: &[Vec<f64>], out: &mut Vec<(usize, usize, f64)>) {
         for (i, &di) in dofs.iter().enumerate() {
             for (j, &dj) in dofs.iter().enumerate() {
+                // A blade's block is held dense but banded: its zeros would
+                // make every triplet list (and what is built from it) dense.
+                if a[i][j] == 0.0 {
+                    continue;
+                }
                 for &(qi, ci) in &self.physical_to_q[di] {
                     for &(qj, cj) in &self.physical_to_q[dj] {
                         out.push((qi, qj, a[i][j] * ci * cj));
