@@ -220,3 +220,58 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// `rotordrive modes --method fem` on random preconed rotors (0.5 to 8
+    /// deg) on condensed drive trains, whose frequencies come from Sturm
+    /// counts on the real-form dynamic stiffness
+    /// (`analysis/gyroscopic_count.rs`), against the library's rotor on the
+    /// same 80-element mesh solved by the Hermitian eigenproblem of the
+    /// Routh-reduced first-order form: every mode below 4/rev, collective
+    /// once and held-hub N - 1 times, and the same count. Two solvers of one
+    /// discretization differ by rounding only: 1.3e-9 on the Bo105's first
+    /// held mode (docs/rotor.md, "Precone"), growing with the blade's
+    /// stiffness spread: up to 3.8e-9 over 60 random cases, so 1e-8.
+    #[test]
+    fn preconed_random_rotors_count_as_the_hermitian_solve(
+        p in rotor_strategy(),
+        degrees in 0.5..8.0_f64,
+    ) {
+        let rotor = RotorOnDriveTrain {
+            speed: p.speed,
+            hub: p.hub,
+            k_dt: p.k_dt,
+            j_dt: p.j_dt,
+            blades: p.blades,
+            span: [p.root, p.root + p.length],
+            mass: [p.mass, p.mass * p.taper[0]],
+            ei_lag: [p.ei_lag, p.ei_lag * p.taper[1]],
+            ei_flap: [p.ei_flap, p.ei_flap * p.taper[2]],
+        };
+        let model = common::model(&rotor.toml_with_precone(degrees));
+        let limit_hz = 4.0 * p.speed / TAU;
+        let result = common::solve(&model, Method::Fem, Selection::MaxFrequency(limit_hz));
+        let got = common::elastic_hz(&result);
+        let blade = model.rotors[0].beams.coupled.as_ref().expect("the coned blade");
+        let support = HubSupport::Condensed { stiffness: p.k_dt, inertia: p.j_dt };
+        let collective =
+            precone_collective_frequencies(blade, p.blades, p.hub, support, p.speed, 80, 12)
+                .unwrap();
+        let held = precone_held_frequencies(blade, p.speed, 80, 12).unwrap();
+        let mut expect: Vec<f64> = collective.clone();
+        for _ in 1..p.blades {
+            expect.extend(&held);
+        }
+        let mut expect: Vec<f64> = expect.iter().map(|w| w / TAU).collect();
+        expect.sort_by(f64::total_cmp);
+        prop_assume!(expect.iter().all(|f| (f / limit_hz - 1.0).abs() > 1e-6));
+        let expect: Vec<f64> = expect.into_iter().filter(|f| *f < limit_hz).collect();
+        prop_assert!(collective[11].min(held[11]) / TAU > limit_hz);
+        prop_assert_eq!(got.len(), expect.len(), "{:?} against {:?}", got, expect);
+        for (g, e) in got.iter().zip(&expect) {
+            prop_assert!((g / e - 1.0).abs() < 1e-8, "{:?} against {:?}", got, expect);
+        }
+    }
+}
