@@ -115,9 +115,8 @@ fn the_bo105_rotor_meets_the_independent_reference() {
     }
 }
 
-/// A random tapered rotor (2 to 5 blades, hub on a condensed drive train)
-/// as a model file.
-fn random_rotor(p: &RotorParams) -> String {
+/// A random tapered rotor (2 to 5 blades, hub on a condensed drive train).
+fn random_rotor(p: &RotorParams) -> RotorOnDriveTrain {
     RotorOnDriveTrain {
         speed: p.speed,
         hub: p.hub,
@@ -129,7 +128,51 @@ fn random_rotor(p: &RotorParams) -> String {
         ei_lag: [p.ei_lag, p.ei_lag * p.taper[1]],
         ei_flap: [p.ei_flap, p.ei_flap * p.taper[2]],
     }
-    .toml()
+}
+
+/// `model` (the rotor `p`, its blade `blade`) solved by `method` below
+/// 4/rev against the library's rotor on 80 elements (Routh elimination of
+/// the spin, Hermitian solve of the first-order form): collective once and
+/// held-hub N - 1 times, the same count and every frequency within
+/// `tolerance` (relative).
+fn meets_the_library(
+    p: &RotorParams,
+    model: &Model,
+    blade: &CoupledBlade,
+    method: Method,
+    tolerance: f64,
+) -> Result<(), TestCaseError> {
+    let limit_hz = 4.0 * p.speed / TAU;
+    let result = common::solve(model, method, Selection::MaxFrequency(limit_hz));
+    let got = common::elastic_hz(&result);
+    let support = HubSupport::Condensed {
+        stiffness: p.k_dt,
+        inertia: p.j_dt,
+    };
+    let collective =
+        precone_collective_frequencies(blade, p.blades, p.hub, support, p.speed, 80, 12).unwrap();
+    let held = precone_held_frequencies(blade, p.speed, 80, 12).unwrap();
+    let mut expect: Vec<f64> = collective.clone();
+    for _ in 1..p.blades {
+        expect.extend(&held);
+    }
+    let mut expect: Vec<f64> = expect.iter().map(|w| w / TAU).collect();
+    expect.sort_by(f64::total_cmp);
+    // A mode within rounding of the limit may fall on either side.
+    prop_assume!(expect.iter().all(|f| (f / limit_hz - 1.0).abs() > 1e-6));
+    let expect: Vec<f64> = expect.into_iter().filter(|f| *f < limit_hz).collect();
+    // Twelve modes per family reach past the limit.
+    prop_assert!(collective[11].min(held[11]) / TAU > limit_hz);
+    prop_assert_eq!(got.len(), expect.len(), "{:?} against {:?}", got, expect);
+    for (g, e) in got.iter().zip(&expect) {
+        prop_assert!(
+            (g / e - 1.0).abs() < tolerance,
+            "{:?} against {:?}",
+            got,
+            expect
+        );
+    }
+    Ok(())
 }
 
 #[derive(Clone, Debug)]
@@ -193,31 +236,9 @@ proptest! {
     /// same count.
     #[test]
     fn modes_of_random_rotors_are_the_libraries_rotor(p in rotor_strategy()) {
-        let model = common::model(&random_rotor(&p));
-        let limit_hz = 4.0 * p.speed / TAU;
-        let result = common::solve(&model, Method::Tmm, Selection::MaxFrequency(limit_hz));
-        let got = common::elastic_hz(&result);
+        let model = common::model(&random_rotor(&p).toml());
         let blade = model.rotors[0].beams.coned(0.0).unwrap();
-        let support = HubSupport::Condensed { stiffness: p.k_dt, inertia: p.j_dt };
-        let collective =
-            precone_collective_frequencies(&blade, p.blades, p.hub, support, p.speed, 80, 12)
-                .unwrap();
-        let held = precone_held_frequencies(&blade, p.speed, 80, 12).unwrap();
-        let mut expect: Vec<f64> = collective.clone();
-        for _ in 1..p.blades {
-            expect.extend(&held);
-        }
-        let mut expect: Vec<f64> = expect.iter().map(|w| w / TAU).collect();
-        expect.sort_by(f64::total_cmp);
-        // A mode within rounding of the limit may fall on either side.
-        prop_assume!(expect.iter().all(|f| (f / limit_hz - 1.0).abs() > 1e-6));
-        let expect: Vec<f64> = expect.into_iter().filter(|f| *f < limit_hz).collect();
-        // Twelve modes per family reach past the limit.
-        prop_assert!(collective[11].min(held[11]) / TAU > limit_hz);
-        prop_assert_eq!(got.len(), expect.len(), "{:?} against {:?}", got, expect);
-        for (g, e) in got.iter().zip(&expect) {
-            prop_assert!((g / e - 1.0).abs() < 1e-6, "{:?} against {:?}", got, expect);
-        }
+        meets_the_library(&p, &model, &blade, Method::Tmm, 1e-6)?;
     }
 }
 
@@ -239,39 +260,8 @@ proptest! {
         p in rotor_strategy(),
         degrees in 0.5..8.0_f64,
     ) {
-        let rotor = RotorOnDriveTrain {
-            speed: p.speed,
-            hub: p.hub,
-            k_dt: p.k_dt,
-            j_dt: p.j_dt,
-            blades: p.blades,
-            span: [p.root, p.root + p.length],
-            mass: [p.mass, p.mass * p.taper[0]],
-            ei_lag: [p.ei_lag, p.ei_lag * p.taper[1]],
-            ei_flap: [p.ei_flap, p.ei_flap * p.taper[2]],
-        };
-        let model = common::model(&rotor.toml_with_precone(degrees));
-        let limit_hz = 4.0 * p.speed / TAU;
-        let result = common::solve(&model, Method::Fem, Selection::MaxFrequency(limit_hz));
-        let got = common::elastic_hz(&result);
+        let model = common::model(&random_rotor(&p).toml_with_precone(degrees));
         let blade = model.rotors[0].beams.coupled.as_ref().expect("the coned blade");
-        let support = HubSupport::Condensed { stiffness: p.k_dt, inertia: p.j_dt };
-        let collective =
-            precone_collective_frequencies(blade, p.blades, p.hub, support, p.speed, 80, 12)
-                .unwrap();
-        let held = precone_held_frequencies(blade, p.speed, 80, 12).unwrap();
-        let mut expect: Vec<f64> = collective.clone();
-        for _ in 1..p.blades {
-            expect.extend(&held);
-        }
-        let mut expect: Vec<f64> = expect.iter().map(|w| w / TAU).collect();
-        expect.sort_by(f64::total_cmp);
-        prop_assume!(expect.iter().all(|f| (f / limit_hz - 1.0).abs() > 1e-6));
-        let expect: Vec<f64> = expect.into_iter().filter(|f| *f < limit_hz).collect();
-        prop_assert!(collective[11].min(held[11]) / TAU > limit_hz);
-        prop_assert_eq!(got.len(), expect.len(), "{:?} against {:?}", got, expect);
-        for (g, e) in got.iter().zip(&expect) {
-            prop_assert!((g / e - 1.0).abs() < 1e-8, "{:?} against {:?}", got, expect);
-        }
+        meets_the_library(&p, &model, blade, Method::Fem, 1e-8)?;
     }
 }
