@@ -53,6 +53,11 @@ use crate::linalg::gyroscopic::pivots;
 /// meshes here; blade and drive-train coordinates with 5 to 15).
 const WIDE_DEGREE: usize = 40;
 
+/// Times the search floor is lowered (by 1e-3 each) below a frequency
+/// before the stiffness is called not definite: down to 1e-24 of the
+/// search scale, where a frequency is a mechanism to rounding.
+const FLOOR_STEPS: usize = 7;
+
 /// What the count says it cannot answer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum CountError {
@@ -253,14 +258,23 @@ impl GyroscopicCount {
         self.lowest_from(count, scale)
     }
 
+    /// The search of [`find_frequencies`] from `scale`, whose floor
+    /// (`RIGID_FLOOR` x scale) must have no frequency below it: a floor
+    /// above a frequency (a drive train on a very soft spring) is lowered
+    /// by 1e-3 at a time, [`FLOOR_STEPS`] times at most, before the
+    /// stiffness is called not definite.
     fn lowest_from(&mut self, count: usize, scale: f64) -> Result<Vec<f64>, CountError> {
         if count == 0 {
             return Ok(Vec::new());
         }
-        if self.trial(RIGID_FLOOR * scale).count > 0 {
-            return Err(CountError::NotDefinite);
+        let mut scale = scale;
+        for _ in 0..FLOOR_STEPS {
+            if self.trial(RIGID_FLOOR * scale).count == 0 {
+                return Ok(find_frequencies(|w| self.trial(w), count, scale));
+            }
+            scale *= 1e-3;
         }
-        Ok(find_frequencies(|w| self.trial(w), count, scale))
+        Err(CountError::NotDefinite)
     }
 }
 
@@ -449,6 +463,33 @@ mod tests {
         for (a, b) in count.lowest(12).unwrap().iter().zip(&got) {
             assert!((a / b - 1.0).abs() < 1e-14, "{a} against {b}");
         }
+    }
+
+    #[test]
+    fn a_frequency_far_below_the_limit_is_found() {
+        // The two coordinates above with a lag spring of 1e-12: the low
+        // root, 6.8e-7 rad/s, lies below the first search floor (5e-7 of
+        // the limit). Its closed form from the product of the roots,
+        // w_lo^2 = k1 k2 / (m1 m2 w_hi^2), keeps its digits.
+        let (m1, k1, m2, k2, g) = (2.0, 1e-12, 3.0, 90.0, 4.0);
+        let k = symmetric(&[(0, 0, k1), (1, 1, k2)]);
+        let m = symmetric(&[(0, 0, m1), (1, 1, m2)]);
+        let s = real_form(&skew(&[(0, 1, g)]), &[false, true]);
+        let (a, b) = (m1 * m2, -(k1 * m2 + k2 * m1 + g * g));
+        let high2 = (-b + (b * b - 4.0 * a * k1 * k2).sqrt()) / (2.0 * a);
+        let low = (k1 * k2 / (a * high2)).sqrt();
+        let got = GyroscopicCount::new(2, [&k, &m, &s], &[])
+            .below(2.0 * high2.sqrt())
+            .unwrap();
+        assert_eq!(got.len(), 2);
+        // 1e-12: Brent's bracket of a few ulps and the closed form's
+        // rounding (measured 1e-16), with margin.
+        assert!(
+            (got[0] / low - 1.0).abs() < 1e-12,
+            "{} against {low}",
+            got[0]
+        );
+        assert!((got[1] / high2.sqrt() - 1.0).abs() < 1e-13);
     }
 
     #[test]
