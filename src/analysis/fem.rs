@@ -444,8 +444,7 @@ fn inverse_iteration(
 
 /// As [`shifted_iterations`] for a gyroscopic system: the solves are with
 /// its dynamic stiffness D(w) = K + w S - w^2 M at w = sqrt(sigma), held by
-/// `dynamic` (`gyroscopic_count`, no rigid rows). A solve that is not
-/// finite leaves the block not finite (the caller moves the shift).
+/// `dynamic` (`gyroscopic_count`, no rigid rows) and factored once.
 fn gyroscopic_iterations(
     dynamic: &mut GyroscopicCount,
     (m, n): (&SparseSymmetric, usize),
@@ -453,17 +452,8 @@ fn gyroscopic_iterations(
     sigma: f64,
     count: usize,
 ) -> Vec<Vec<f64>> {
-    let omega = sigma.max(0.0).sqrt();
-    let mut block = start_vectors(0x853c_49e6_748f_ea9b_u64 ^ lambda.to_bits(), count, n);
-    for _ in 0..3 {
-        let mut next: Vec<Vec<f64>> = block.iter().map(|x| m.apply(x)).collect();
-        if !dynamic.solve_at(omega, &mut next) {
-            return next;
-        }
-        block = next;
-        m_orthonormalise(m, &mut block);
-    }
-    block
+    dynamic.factor_at(sigma.max(0.0).sqrt());
+    iterate((m, n), lambda, count, |y| dynamic.solve(y))
 }
 
 /// `count` M-orthonormal vectors of the cluster at `lambda` (K, M of `n` DOFs) by
@@ -478,16 +468,28 @@ fn shifted_iterations(
     let mut shifted = k.to_vec();
     shifted.extend(m.triplets().map(|(r, c, v)| (r, c, -sigma * v)));
     let lu = SparseLu::new(n, &shifted).map_err(|_| AnalysisError::EigenSolver { dofs: n })?;
+    Ok(iterate((m, n), lambda, count, |y| lu.solve_in_place(y)))
+}
+
+/// Three steps of inverse iteration on `count` start vectors (seeded by
+/// `lambda`) with the shifted solve `solve` (in place), M-orthonormalised
+/// after each; a solve that is not finite leaves the block not finite.
+fn iterate(
+    (m, n): (&SparseSymmetric, usize),
+    lambda: f64,
+    count: usize,
+    mut solve: impl FnMut(&mut [f64]),
+) -> Vec<Vec<f64>> {
     let mut block = start_vectors(0x853c_49e6_748f_ea9b_u64 ^ lambda.to_bits(), count, n);
     for _ in 0..3 {
         for x in block.iter_mut() {
             let mut y = m.apply(x);
-            lu.solve_in_place(&mut y);
+            solve(&mut y);
             *x = y;
         }
         m_orthonormalise(m, &mut block);
     }
-    Ok(block)
+    block
 }
 
 /// Modified Gram-Schmidt in the M inner product, twice.

@@ -197,29 +197,30 @@ impl GyroscopicCount {
         }
     }
 
-    /// Solves D(omega) x = b in place for every b of `rhs` (generalized
-    /// coordinates); `false` if a solution is not finite. For a count
+    /// Factors D(omega) for [`GyroscopicCount::solve`]. For a count
     /// without rigid motions only, where D is the dynamic stiffness itself
-    /// (the shifted solves of inverse iteration; D is refactored here).
-    pub(super) fn solve_at(&mut self, omega: f64, rhs: &mut [Vec<f64>]) -> bool {
+    /// (the shifted solves of inverse iteration).
+    pub(super) fn factor_at(&mut self, omega: f64) {
         debug_assert!(self.border.is_empty(), "a count with rigid motions");
         self.fill(omega);
         self.envelope.factor();
+    }
+
+    /// Solves D(omega) x = b in place (generalized coordinates) with the
+    /// factors of the last [`GyroscopicCount::factor_at`].
+    pub(super) fn solve(&self, b: &mut [f64]) {
         let mut work = vec![0.0; self.order.len()];
-        for b in rhs.iter_mut() {
-            for (i, e) in self.order.iter().enumerate() {
-                if let Some(e) = *e {
-                    work[e] = b[i];
-                }
-            }
-            self.envelope.solve_in_place(&mut work);
-            for (i, e) in self.order.iter().enumerate() {
-                if let Some(e) = *e {
-                    b[i] = work[e];
-                }
+        for (i, e) in self.order.iter().enumerate() {
+            if let Some(e) = *e {
+                work[e] = b[i];
             }
         }
-        rhs.iter().flatten().all(|v| v.is_finite())
+        self.envelope.solve_in_place(&mut work);
+        for (i, e) in self.order.iter().enumerate() {
+            if let Some(e) = *e {
+                b[i] = work[e];
+            }
+        }
     }
 
     /// Puts D(omega) (transformed, with its rigid rows) into the envelope.
