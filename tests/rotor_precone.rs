@@ -253,8 +253,14 @@ proptest! {
     /// Routh-reduced first-order form: every mode below 4/rev, collective
     /// once and held-hub N - 1 times, and the same count. Two solvers of one
     /// discretization differ by rounding only: 1.3e-9 on the Bo105's first
-    /// held mode (docs/rotor.md, "Precone"), growing with the blade's
-    /// stiffness spread: up to 3.8e-9 over 60 random cases, so 1e-8.
+    /// held mode (docs/rotor.md, "Precone"), up to 3.8e-9 over 60 random
+    /// cases. The reference loses more where the hub is light: on the case
+    /// in `rotor_precone.proptest-regressions` (hub 5 kg m^2, blades from
+    /// the axis) its collective frequency of 8.853 Hz moves by 8e-9 from 40
+    /// to 80 elements and by 1.2e-8 from 80 to 160 (not monotone: rounding
+    /// of its Routh reduction, M_yy - c c^T / mu with a small mu), while the
+    /// count and the mode shape's Rayleigh quotient agree to 2e-10 and sit
+    /// 1.2e-8 from it; hence 5e-8.
     #[test]
     fn preconed_random_rotors_count_as_the_hermitian_solve(
         p in rotor_strategy(),
@@ -262,6 +268,6 @@ proptest! {
     ) {
         let model = common::model(&random_rotor(&p).toml_with_precone(degrees));
         let blade = model.rotors[0].beams.coupled.as_ref().expect("the coned blade");
-        meets_the_library(&p, &model, blade, Method::Fem, 1e-8)?;
+        meets_the_library(&p, &model, blade, Method::Fem, 5e-8)?;
     }
 }
