@@ -253,8 +253,8 @@ proptest! {
     /// Routh-reduced first-order form: every mode below 4/rev, collective
     /// once and held-hub N - 1 times, and the same count. Two solvers of one
     /// discretization differ by rounding only: 1.3e-9 on the Bo105's first
-    /// held mode (docs/rotor.md, "Precone"), up to 3.8e-9 over 60 random
-    /// cases. The reference loses more where the hub is light: on the case
+    /// held mode (docs/rotor.md, "Precone"); over 150 random cases 4.2e-9
+    /// but one at 1.05e-8. The reference loses more where the hub is light: on the case
     /// in `rotor_precone.proptest-regressions` (hub 5 kg m^2, blades from
     /// the axis) its collective frequency of 8.853 Hz moves by 8e-9 from 40
     /// to 80 elements and by 1.2e-8 from 80 to 160 (not monotone: rounding
