@@ -14,7 +14,7 @@
 
 use super::fem_gyroscopic;
 use super::fem_residual::{GyroscopicPencil, Pencil, RESIDUAL_TOLERANCE};
-use super::gyroscopic_count::{CountError, GyroscopicCount};
+use super::gyroscopic_count::GyroscopicCount;
 use super::lanczos::lowest_eigenpairs;
 use super::modes::{
     check_frequency_limit, lumped_torques, normalise, start_vectors, AnalysisError, Method,
@@ -215,9 +215,7 @@ fn gyroscopic_values(
             count.lowest(c.min(elastic))
         }
     }
-    .map_err(|e| match e {
-        CountError::NotDefinite => AnalysisError::GyroscopicNotDefinite { dofs: n },
-    })?;
+    .map_err(|e| e.in_system(n))?;
     let mut values = vec![0.0; rigid.len()];
     values.extend(omegas.iter().map(|w| w * w));
     Ok(values)

@@ -46,6 +46,7 @@
 
 use std::collections::VecDeque;
 
+use super::modes::AnalysisError;
 use crate::elements::rotating_beam::frequencies::{find_frequencies, Trial, RIGID_FLOOR};
 use crate::linalg::envelope::Envelope;
 use crate::linalg::gyroscopic::pivots;
@@ -66,6 +67,15 @@ pub(super) enum CountError {
     /// D has negative pivots at a frequency near zero: K (without its
     /// rigid motions) is not positive definite.
     NotDefinite,
+}
+
+impl CountError {
+    /// The analysis error of a count on a system of `dofs` coordinates.
+    pub(super) fn in_system(self, dofs: usize) -> AnalysisError {
+        match self {
+            CountError::NotDefinite => AnalysisError::GyroscopicNotDefinite { dofs },
+        }
+    }
 }
 
 /// The row of one rigid motion R_r in the transformed D.
@@ -121,11 +131,14 @@ impl GyroscopicCount {
             }
             out
         };
+        // M R_r, once per rigid motion: its row entries and R_q^T M R_r.
+        let m_rigid: Vec<Vec<f64>> = rigid.iter().map(|x| apply(m, x)).collect();
         let border: Vec<RigidRow> = rigid
             .iter()
+            .zip(&m_rigid)
             .enumerate()
-            .map(|(r, x)| {
-                let (mx, sx) = (apply(m, x), apply(s, x));
+            .map(|(r, (x, mx))| {
+                let sx = apply(s, x);
                 let row = (0..n)
                     .filter_map(|i| order[i].map(|e| (e, mx[i], sx[i])))
                     .filter(|e| e.1 != 0.0 || e.2 != 0.0)
@@ -136,13 +149,12 @@ impl GyroscopicCount {
                 }
             })
             .collect();
-        let rigid_mass = rigid
+        let rigid_mass = m_rigid
             .iter()
-            .map(|a| {
-                let ma = apply(m, a);
+            .map(|ma| {
                 rigid
                     .iter()
-                    .map(|b| b.iter().zip(&ma).map(|(x, y)| x * y).sum())
+                    .map(|b| b.iter().zip(ma).map(|(x, y)| x * y).sum())
                     .collect()
             })
             .collect();

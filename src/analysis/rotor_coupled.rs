@@ -15,7 +15,7 @@
 //! a share needs no more accuracy than that.
 
 use super::fem_gyroscopic::real_form;
-use super::gyroscopic_count::{CountError, GyroscopicCount};
+use super::gyroscopic_count::GyroscopicCount;
 use super::modes::{AnalysisError, BladeMotion, Method};
 use crate::assembly::constrained::BLADE_ELEMENTS;
 use crate::elements::rotating_beam::branch::hub_dynamic_stiffness;
@@ -170,9 +170,7 @@ fn precone_family(
         Some(w) => sturm.below(w),
         None => sturm.lowest(count),
     }
-    .map_err(|e| match e {
-        CountError::NotDefinite => AnalysisError::GyroscopicNotDefinite { dofs: n },
-    })
+    .map_err(|e| e.in_system(n))
 }
 
 /// Tells lag from flap in the modes of one coupled rotor at one speed.
